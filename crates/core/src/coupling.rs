@@ -1,0 +1,123 @@
+//! The coupling-law interface shared by every model (FEM fit, reluctance network, torque maps).
+//!
+//! ## Sign convention (used by every implementation)
+//! - `motor_nm` is the coupling torque on the motor rotor about z1 = z0; `propeller_nm` the torque
+//!   on the propeller about z3.
+//! - Twist δ = θm − θh. δ = 0 at α = 0 is the stable no-load equilibrium (limbs aligned with their
+//!   poles), so the equilibrium offset is zero by construction. Positive twist (motor ahead)
+//!   drives the propeller forward (`propeller_nm > 0`) and brakes the motor (`motor_nm < 0`).
+//! - At α ≠ 0 the torque at δ = 0 varies with θh: that is the nonhomokinetic ripple.
+
+use std::f64::consts::PI;
+
+/// The angles a coupling law depends on [rad].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct AngleState {
+    /// Motor shaft angle θm about z0 [rad].
+    pub theta_m_rad: f64,
+    /// Propeller angle θh about z2, relative to the fork [rad].
+    pub theta_h_rad: f64,
+    /// Reconfiguration angle α about y0 [rad].
+    pub alpha_rad: f64,
+}
+
+impl AngleState {
+    /// State from the propeller angle, the twist δ = θm − θh and α.
+    pub fn from_twist(twist_rad: f64, theta_h_rad: f64, alpha_rad: f64) -> Self {
+        Self {
+            theta_m_rad: theta_h_rad + twist_rad,
+            theta_h_rad,
+            alpha_rad,
+        }
+    }
+
+    /// Twist δ = θm − θh [rad].
+    pub fn twist_rad(&self) -> f64 {
+        self.theta_m_rad - self.theta_h_rad
+    }
+}
+
+/// Coupling torques at one state [N·m].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct CouplingTorques {
+    /// Torque on the motor rotor about z1 [N·m] (negative for positive twist).
+    pub motor_nm: f64,
+    /// Torque on the propeller about z3 [N·m] (positive for positive twist).
+    pub propeller_nm: f64,
+}
+
+/// How the propeller-axis torque is obtained from the motor-axis torque.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Projection {
+    /// The paper's eq. 13: propeller torque = −(motor torque)·cos α. Does not conserve energy at
+    /// α ≠ 0: in steady running it absorbs Γ·(1 − cos α)·ω.
+    #[default]
+    Paper,
+    /// Both torques derived from one magnetic energy U(θm, θh, α): T_m = −∂U/∂θm,
+    /// T_h = −∂U/∂θh. Conserves energy at constant α.
+    Energy,
+}
+
+impl Projection {
+    /// Name as written in files and on the command line.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Projection::Paper => "paper",
+            Projection::Energy => "energy",
+        }
+    }
+}
+
+/// A coupling-torque model: torques on both rotors as a function of (θm, θh, α).
+pub trait CouplingLaw: Send + Sync + std::fmt::Debug {
+    /// Short name (`fem-fit`, `reluctance`, …).
+    fn name(&self) -> &str;
+
+    /// Number of magnets N (= number of poles and of limbs); torque is 2π/N-periodic in twist.
+    fn pole_count(&self) -> u32;
+
+    /// Torques on the motor and the propeller at `s` (sign convention in the module doc).
+    fn torques(&self, s: &AngleState) -> CouplingTorques;
+
+    /// Magnetic energy U(θm, θh, α) [J] (minus the co-energy, up to a constant): with the
+    /// energy-consistent projection T_m = −∂U/∂θm and T_h = −∂U/∂θh.
+    fn energy_j(&self, s: &AngleState) -> f64;
+
+    /// Stiffness dT_h/dδ at fixed θh and α [N·m/rad], by a central difference (step 1e-5 rad).
+    fn stiffness_nm_per_rad(&self, s: &AngleState) -> f64 {
+        let h = 1e-5;
+        let plus = AngleState {
+            theta_m_rad: s.theta_m_rad + h,
+            ..*s
+        };
+        let minus = AngleState {
+            theta_m_rad: s.theta_m_rad - h,
+            ..*s
+        };
+        (self.torques(&plus).propeller_nm - self.torques(&minus).propeller_nm) / (2.0 * h)
+    }
+
+    /// Twist period 2π/N [rad].
+    fn twist_period_rad(&self) -> f64 {
+        2.0 * PI / self.pole_count() as f64
+    }
+}
+
+impl<T: CouplingLaw + ?Sized> CouplingLaw for std::sync::Arc<T> {
+    fn name(&self) -> &str {
+        (**self).name()
+    }
+    fn pole_count(&self) -> u32 {
+        (**self).pole_count()
+    }
+    fn torques(&self, s: &AngleState) -> CouplingTorques {
+        (**self).torques(s)
+    }
+    fn energy_j(&self, s: &AngleState) -> f64 {
+        (**self).energy_j(s)
+    }
+    fn stiffness_nm_per_rad(&self, s: &AngleState) -> f64 {
+        (**self).stiffness_nm_per_rad(s)
+    }
+}

@@ -1,0 +1,233 @@
+//! The sections of a design file. Units are in the field names; defaults in the docs.
+
+use super::{check, non_negative, positive, Param};
+use crate::coupling::Projection;
+use crate::error::Error;
+use serde::{Deserialize, Serialize};
+
+/// `[fem_fit]`: the FEM-fit coupling law, eq. 15.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FemFitDesign {
+    /// Amplitude A of each term of eq. 15 [N·m] (paper: 0.115).
+    pub amplitude_nm: Param,
+    /// Exponent of cos α (paper: 0.5).
+    pub alpha_exponent: Param,
+    /// Number of magnets = poles = limbs N, even, 2–24 (paper: 4).
+    pub pole_count: u32,
+    /// Propeller-torque projection: `paper` (eq. 13, T_h = Γ cos α) or `energy` (default `paper`).
+    #[serde(default)]
+    pub projection: Projection,
+    /// The stiffness K_θ the paper uses in eq. 19 [N·m/rad] (paper: 0.987); documents I_z3.
+    pub documented_stiffness_nm_per_rad: Param,
+}
+
+impl FemFitDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("fem_fit.amplitude_nm", &self.amplitude_nm)?;
+        non_negative("fem_fit.alpha_exponent", &self.alpha_exponent)?;
+        positive(
+            "fem_fit.documented_stiffness_nm_per_rad",
+            &self.documented_stiffness_nm_per_rad,
+        )?;
+        validate_pole_count("fem_fit.pole_count", self.pole_count)
+    }
+}
+
+/// Checks N even, 2 ≤ N ≤ 24.
+pub fn validate_pole_count(key: &str, n: u32) -> Result<(), Error> {
+    if !(2..=24).contains(&n) || !n.is_multiple_of(2) {
+        return Err(Error::invalid(
+            key,
+            format!("must be even and between 2 and 24, got {n}"),
+        ));
+    }
+    Ok(())
+}
+
+/// `[motor]`: brushed DC motor (eq. 10) and body S1 (motor shaft + magnet carrier).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct MotorDesign {
+    /// Armature resistance R [Ω].
+    pub resistance_ohm: Param,
+    /// Armature inductance L [H].
+    pub inductance_h: Param,
+    /// Torque / back-EMF constant λ [N·m/A = V·s/rad].
+    pub torque_constant_nm_per_a: Param,
+    /// Moment of inertia I_z1 of S1 about z1 [kg·m²].
+    pub inertia_kg_m2: Param,
+    /// Dry friction Γ_Fms (eq. 8) [N·m].
+    pub dry_friction_nm: Param,
+    /// Viscous friction Γ_Fmf (eq. 8) [N·m·s/rad].
+    pub viscous_friction_nm_s_per_rad: Param,
+}
+
+impl MotorDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("motor.resistance_ohm", &self.resistance_ohm)?;
+        positive("motor.inductance_h", &self.inductance_h)?;
+        positive(
+            "motor.torque_constant_nm_per_a",
+            &self.torque_constant_nm_per_a,
+        )?;
+        positive("motor.inertia_kg_m2", &self.inertia_kg_m2)?;
+        non_negative("motor.dry_friction_nm", &self.dry_friction_nm)?;
+        non_negative(
+            "motor.viscous_friction_nm_s_per_rad",
+            &self.viscous_friction_nm_s_per_rad,
+        )
+    }
+}
+
+/// `[propeller]`: body S3 (propeller + spherical inner rotor) and its joint to the fork.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PropellerDesign {
+    /// Moment of inertia I_z3 about the propeller axis z3 [kg·m²].
+    pub inertia_z_kg_m2: Param,
+    /// Transverse moment of inertia I_x3 (= I_y3, symmetric propeller) [kg·m²].
+    pub inertia_x_kg_m2: Param,
+    /// Dry friction Γ_Fhs (eq. 9) [N·m].
+    pub dry_friction_nm: Param,
+    /// Viscous friction Γ_Fhf (eq. 9) [N·m·s/rad].
+    pub viscous_friction_nm_s_per_rad: Param,
+    /// Quadratic (fluid) drag [N·m·s²/rad²] (default 0: the prototype ran in air).
+    #[serde(default = "zero")]
+    pub quadratic_drag_nm_s2_per_rad2: Param,
+}
+
+impl PropellerDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("propeller.inertia_z_kg_m2", &self.inertia_z_kg_m2)?;
+        positive("propeller.inertia_x_kg_m2", &self.inertia_x_kg_m2)?;
+        non_negative("propeller.dry_friction_nm", &self.dry_friction_nm)?;
+        non_negative(
+            "propeller.viscous_friction_nm_s_per_rad",
+            &self.viscous_friction_nm_s_per_rad,
+        )?;
+        non_negative(
+            "propeller.quadratic_drag_nm_s2_per_rad2",
+            &self.quadratic_drag_nm_s2_per_rad2,
+        )
+    }
+}
+
+/// `[fork]`: body S2 and its revolute joint about y0.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForkDesign {
+    /// Combined inertia I_y23 of fork and propeller about y2 = y0 (eq. 11) [kg·m²].
+    pub inertia_y_kg_m2: Param,
+    /// Dry friction of the fork joint (Γ_Ff of eq. 11) [N·m].
+    pub dry_friction_nm: Param,
+    /// Viscous friction of the fork joint [N·m·s/rad].
+    pub viscous_friction_nm_s_per_rad: Param,
+}
+
+impl ForkDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("fork.inertia_y_kg_m2", &self.inertia_y_kg_m2)?;
+        non_negative("fork.dry_friction_nm", &self.dry_friction_nm)?;
+        non_negative(
+            "fork.viscous_friction_nm_s_per_rad",
+            &self.viscous_friction_nm_s_per_rad,
+        )
+    }
+}
+
+/// `[servo]`: the position servo that sets α (prototype: Futaba S3003 at 6 V).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServoDesign {
+    /// Stall torque [N·m] (S3003 at 6 V: 4.1 kg·cm ≈ 0.40 N·m).
+    pub max_torque_nm: Param,
+    /// No-load speed [°/s] (S3003 at 6 V: 0.19 s/60° ≈ 316 °/s).
+    pub max_speed_deg_per_s: Param,
+    /// Acceleration limit of α profiles [°/s²] (default 20 000).
+    #[serde(default = "default_servo_accel")]
+    pub max_accel_deg_per_s2: Param,
+    /// Bandwidth of the position loop used by the rigid-body servo [Hz] (default 10).
+    #[serde(default = "default_servo_bandwidth")]
+    pub bandwidth_hz: Param,
+}
+
+impl ServoDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("servo.max_torque_nm", &self.max_torque_nm)?;
+        positive("servo.max_speed_deg_per_s", &self.max_speed_deg_per_s)?;
+        positive("servo.max_accel_deg_per_s2", &self.max_accel_deg_per_s2)?;
+        positive("servo.bandwidth_hz", &self.bandwidth_hz)
+    }
+}
+
+/// `[bushing]`: the plain bushing at A that guides the propeller shaft in the fork.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct BushingDesign {
+    /// Bushing bore radius: friction torque = μ·F_radial·radius [m].
+    pub radius_m: Param,
+    /// Distance from O to the bushing along z3: F_radial = |M_transverse| / lever arm [m].
+    pub lever_arm_m: Param,
+    /// Coulomb friction coefficient μ of the bushing [-].
+    pub friction_coefficient: Param,
+}
+
+impl BushingDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive("bushing.radius_m", &self.radius_m)?;
+        positive("bushing.lever_arm_m", &self.lever_arm_m)?;
+        check(
+            "bushing.friction_coefficient",
+            &self.friction_coefficient,
+            |v| (0.0..=2.0).contains(&v),
+            "in [0, 2]",
+        )
+    }
+}
+
+/// `[friction]`: numerics of the dry-friction law shared by the dynamic models.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FrictionModelDesign {
+    /// Velocity scale ω_ε of the regularised Coulomb law Γ_s·tanh(ω/ω_ε) [rad/s] (default 0.05).
+    #[serde(default = "default_friction_velocity")]
+    pub velocity_scale_rad_per_s: Param,
+}
+
+impl Default for FrictionModelDesign {
+    fn default() -> Self {
+        Self {
+            velocity_scale_rad_per_s: default_friction_velocity(),
+        }
+    }
+}
+
+impl FrictionModelDesign {
+    /// Checks the section's physical ranges.
+    pub fn validate(&self) -> Result<(), Error> {
+        positive(
+            "friction.velocity_scale_rad_per_s",
+            &self.velocity_scale_rad_per_s,
+        )
+    }
+}
+
+fn zero() -> Param {
+    Param::new(0.0)
+}
+fn default_servo_accel() -> Param {
+    Param::new(20_000.0)
+}
+fn default_servo_bandwidth() -> Param {
+    Param::new(10.0)
+}
+fn default_friction_velocity() -> Param {
+    Param::new(0.05)
+}

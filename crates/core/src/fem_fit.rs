@@ -1,0 +1,211 @@
+//! The paper's FEM-fit coupling law, eq. 15, with a restoring sign.
+//!
+//! Eq. 15: Γ_C0 = A·cos(α)^0.5·[sin 4θ− + sin 4θ+], A = 0.115 N·m,
+//! θ− = θm − arctan(tan θh cos α), θ+ = θm + π/2 − arctan(tan(θh + π/2) cos α).
+//!
+//! **Sign.** Taken literally with eq. 12–14 the law is anti-restoring at θ = 0 (its stable
+//! equilibrium is at θ = π/4). We keep the magnitude and flip the sign: the torque on the motor
+//! is T_m = −Γ_C0, so the limbs' stable position is aligned with their poles (θ = 0, as the paper's
+//! §III-A describes) and twist 0 is the no-load equilibrium. |T_m| equals eq. 15 at every state.
+//!
+//! **Generalisation to N poles** (an extrapolation; the fit was made for N = 4):
+//! Γ = A·cos(α)^e·Σ_{k<N/2} sin(N·θ_k), θ_k = θm + kp − arctan(tan(θh + kp)·cos α), p = 2π/N.
+//! The limbs k and k + N/2 are opposite and give identical terms, so eq. 15 sums N/2 of them.
+//!
+//! **Propeller torque**: [`Projection::Paper`] gives eq. 13 (T_h = Γ·cos α);
+//! [`Projection::Energy`] gives T_h = −∂U/∂θh = A·cos(α)^e·Σ sin(Nθ_k)·ψ'(θh + kp) with
+//! U = −(A·cos(α)^e/N)·Σ cos(Nθ_k) and ψ' = dθhp/dθh.
+
+use crate::coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
+use crate::magnetic_angle::{limb_magnetic_angle, projected_limb_angle_rate};
+use std::f64::consts::PI;
+
+/// Eq. 15 as a [`CouplingLaw`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct FemFit {
+    /// Amplitude A of each term [N·m] (paper: 0.115; peak at α = 0 is A·N/2 = 0.23).
+    pub amplitude_nm: f64,
+    /// Exponent e of cos α (paper: 0.5).
+    pub alpha_exponent: f64,
+    /// Number of poles N (paper: 4).
+    pub pole_count: u32,
+    /// How the propeller torque is obtained.
+    pub projection: Projection,
+}
+
+impl Default for FemFit {
+    /// The paper's law: A = 0.115 N·m, e = 0.5, N = 4, paper projection.
+    fn default() -> Self {
+        Self {
+            amplitude_nm: 0.115,
+            alpha_exponent: 0.5,
+            pole_count: 4,
+            projection: Projection::Paper,
+        }
+    }
+}
+
+impl FemFit {
+    /// Eq. 15 exactly as printed: Γ_C0 (the anti-restoring sign of the paper).
+    pub fn paper_gamma_c0_nm(&self, s: &AngleState) -> f64 {
+        let (sum, _) = self.sums(s);
+        self.scale(s.alpha_rad) * sum
+    }
+
+    /// Peak torque at α = 0: A·N/2 [N·m] (0.23 N·m for the paper).
+    pub fn peak_torque_nm(&self) -> f64 {
+        self.amplitude_nm * self.pole_count as f64 / 2.0
+    }
+
+    /// Stiffness at α = 0 and twist 0: dT/dδ = A·N²/2 [N·m/rad] (0.92 N·m/rad for the paper).
+    pub fn stiffness_at_alignment_nm_per_rad(&self) -> f64 {
+        self.amplitude_nm * (self.pole_count as f64).powi(2) / 2.0
+    }
+
+    fn scale(&self, alpha_rad: f64) -> f64 {
+        self.amplitude_nm * alpha_rad.cos().abs().powf(self.alpha_exponent)
+    }
+
+    /// (Σ sin Nθ_k, Σ sin Nθ_k · ψ'_k) over the N/2 distinct limbs.
+    fn sums(&self, s: &AngleState) -> (f64, f64) {
+        let n = self.pole_count as f64;
+        let pitch = 2.0 * PI / n;
+        let (mut plain, mut weighted) = (0.0, 0.0);
+        for k in 0..self.pole_count / 2 {
+            let phi = k as f64 * pitch;
+            let th = limb_magnetic_angle(s.theta_m_rad, s.theta_h_rad, s.alpha_rad, phi);
+            let sn = (n * th).sin();
+            plain += sn;
+            if self.projection == Projection::Energy {
+                weighted += sn * projected_limb_angle_rate(s.theta_h_rad + phi, s.alpha_rad);
+            }
+        }
+        (plain, weighted)
+    }
+}
+
+impl CouplingLaw for FemFit {
+    fn name(&self) -> &str {
+        "fem-fit"
+    }
+
+    fn pole_count(&self) -> u32 {
+        self.pole_count
+    }
+
+    fn torques(&self, s: &AngleState) -> CouplingTorques {
+        let a = self.scale(s.alpha_rad);
+        let (plain, weighted) = self.sums(s);
+        let gamma = a * plain;
+        let propeller_nm = match self.projection {
+            Projection::Paper => gamma * s.alpha_rad.cos(),
+            Projection::Energy => a * weighted,
+        };
+        CouplingTorques {
+            motor_nm: -gamma,
+            propeller_nm,
+        }
+    }
+
+    fn energy_j(&self, s: &AngleState) -> f64 {
+        let n = self.pole_count as f64;
+        let pitch = 2.0 * PI / n;
+        let sum: f64 = (0..self.pole_count / 2)
+            .map(|k| {
+                let phi = k as f64 * pitch;
+                (n * limb_magnetic_angle(s.theta_m_rad, s.theta_h_rad, s.alpha_rad, phi)).cos()
+            })
+            .sum();
+        -self.scale(s.alpha_rad) / n * sum
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Eq. 15 magnitude, restoring sign, periodicity, and T = −∇U for the energy projection.
+    use super::*;
+    use crate::units::deg_to_rad;
+
+    fn literal_eq15(tm: f64, th: f64, a: f64) -> f64 {
+        let tminus = tm - (th.tan() * a.cos()).atan();
+        let tplus = tm + PI / 2.0 - ((th + PI / 2.0).tan() * a.cos()).atan();
+        0.115 * a.cos().powf(0.5) * ((4.0 * tminus).sin() + (4.0 * tplus).sin())
+    }
+
+    #[test]
+    fn magnitude_is_eq15_everywhere() {
+        let law = FemFit::default();
+        for i in 0..200 {
+            let tm = -3.0 + 0.031 * i as f64;
+            let th = 1.7 - 0.047 * i as f64;
+            for a in [0.0, deg_to_rad(15.0), deg_to_rad(30.0)] {
+                let t = law.torques(&AngleState {
+                    theta_m_rad: tm,
+                    theta_h_rad: th,
+                    alpha_rad: a,
+                });
+                assert!((t.motor_nm.abs() - literal_eq15(tm, th, a).abs()).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn restoring_with_peak_023_and_stiffness_092() {
+        let law = FemFit::default();
+        let s = AngleState::from_twist(deg_to_rad(1.0), 0.3, 0.0);
+        let t = law.torques(&s);
+        assert!(t.propeller_nm > 0.0 && t.motor_nm < 0.0);
+        let peak = law
+            .torques(&AngleState::from_twist(PI / 8.0, 0.0, 0.0))
+            .propeller_nm;
+        assert!((peak - 0.23).abs() < 1e-12);
+        let k0 = law.stiffness_nm_per_rad(&AngleState::default());
+        assert!((k0 - 0.92).abs() < 1e-6, "{k0}");
+        // slope of the fit at 1.2° (the paper's "around 1.2°": 0.917, not 0.987)
+        let k12 = law.stiffness_nm_per_rad(&AngleState::from_twist(deg_to_rad(1.2), 0.0, 0.0));
+        assert!((k12 - 0.917).abs() < 1e-3, "{k12}");
+    }
+
+    #[test]
+    fn energy_projection_is_minus_gradient_of_energy() {
+        let law = FemFit {
+            projection: Projection::Energy,
+            ..FemFit::default()
+        };
+        let h = 1e-6;
+        for i in 0..50 {
+            let s = AngleState {
+                theta_m_rad: 0.1 * i as f64,
+                theta_h_rad: 0.13 * i as f64 - 2.0,
+                alpha_rad: 0.5,
+            };
+            let t = law.torques(&s);
+            let dm = (law.energy_j(&AngleState {
+                theta_m_rad: s.theta_m_rad + h,
+                ..s
+            }) - law.energy_j(&AngleState {
+                theta_m_rad: s.theta_m_rad - h,
+                ..s
+            })) / (2.0 * h);
+            let dh = (law.energy_j(&AngleState {
+                theta_h_rad: s.theta_h_rad + h,
+                ..s
+            }) - law.energy_j(&AngleState {
+                theta_h_rad: s.theta_h_rad - h,
+                ..s
+            })) / (2.0 * h);
+            assert!((t.motor_nm + dm).abs() < 1e-8 && (t.propeller_nm + dh).abs() < 1e-8);
+        }
+    }
+
+    #[test]
+    fn periodic_in_twist_and_alpha_zero_independent_of_theta_h() {
+        let law = FemFit::default();
+        for i in 0..40 {
+            let d = 0.05 * i as f64;
+            let a = law.torques(&AngleState::from_twist(d, 0.0, 0.0));
+            let b = law.torques(&AngleState::from_twist(d + PI / 2.0, 1.234, 0.0));
+            assert!((a.propeller_nm - b.propeller_nm).abs() < 1e-12);
+        }
+    }
+}

@@ -1,0 +1,33 @@
+//! Shared foundation of the RMCT models (Chocron, Prieur, Pino, IEEE/ASME TMech 19(2), 2014).
+//!
+//! - [`frames`]: the reference frames R0–R3 of the paper's §II (Fig. 4–5).
+//! - [`magnetic_angle`]: the magnetic angle of each limb, from eq. 2–3 and from general 3-D
+//!   orientations, and the nonhomokinetic deviation.
+//! - [`coupling`]: the [`CouplingLaw`] trait every coupling-torque model implements.
+//! - [`fem_fit`]: the paper's FEM-fit coupling law (eq. 15) with a restoring sign.
+//! - [`design`]: the design file (`geometry/*.toml`): serde types, validation, overrides.
+//! - [`scenario`], [`drive`], [`timeseries`]: what the dynamic models share — scenarios (voltage,
+//!   α profile), the motor / friction / servo laws (eqs. 8–11), the output samples and the
+//!   [`timeseries::Simulator`] trait.
+//! - [`units`]: degree / r/min conversions used at the file and CLI edge.
+//!
+//! Everything inside is SI (rad, s, N·m, kg·m², V, A, Ω, H).
+#![warn(missing_docs)]
+
+pub mod coupling;
+pub mod design;
+pub mod drive;
+pub mod error;
+pub mod fem_fit;
+pub mod frames;
+pub mod magnetic_angle;
+pub mod scenario;
+pub mod timeseries;
+pub mod units;
+
+pub use coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
+pub use design::Design;
+pub use error::{Error, ErrorKind};
+pub use fem_fit::FemFit;
+pub use scenario::{AlphaProfile, Scenario};
+pub use timeseries::{Sample, Simulator, TimeSeries};

@@ -18,8 +18,6 @@ pub struct FemFitDesign {
     /// Propeller-torque projection: `paper` (eq. 13, T_h = Γ cos α) or `energy` (default `paper`).
     #[serde(default)]
     pub projection: Projection,
-    /// The stiffness K_θ the paper uses in eq. 19 [N·m/rad] (paper: 0.987); documents I_z3.
-    pub documented_stiffness_nm_per_rad: Param,
 }
 
 impl FemFitDesign {

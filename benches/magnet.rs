@@ -1,0 +1,11 @@
+//! Criterion benches of the magnet crate (placeholder until its issue lands).
+use criterion::{criterion_group, criterion_main, Criterion};
+
+fn placeholder(c: &mut Criterion) {
+    c.bench_function("magnet_placeholder", |b| {
+        b.iter(|| std::hint::black_box(1.0_f64).sqrt())
+    });
+}
+
+criterion_group!(benches, placeholder);
+criterion_main!(benches);

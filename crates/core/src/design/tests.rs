@@ -11,8 +11,9 @@ fn prototype_loads_and_carries_sources() {
         .sources()
         .iter()
         .any(|(k, _, s)| k == "propeller.inertia_z_kg_m2" && s.contains("eq. 19")));
-    // I_z3 documents eq. 19: f_n = sqrt(K/I)/2pi = 32.9 Hz with K = 0.987
-    let f = (d.fem_fit.documented_stiffness_nm_per_rad.value / d.propeller.inertia_z_kg_m2.value)
+    // I_z3 from eq. 19: f_n = sqrt(K/I)/2pi = 32.9 Hz with K = A*N^2/2 = 0.92 (slope of the fit)
+    let f = (d.fem_fit_law().stiffness_at_alignment_nm_per_rad()
+        / d.propeller.inertia_z_kg_m2.value)
         .sqrt()
         / (2.0 * std::f64::consts::PI);
     assert!((f - 32.9).abs() < 0.01, "{f}");

@@ -1,0 +1,224 @@
+//! The metrics (names exactly as they appear in results; definitions in `docs/metrics.md`) and
+//! the static ones, computed from any [`CouplingLaw`].
+//!
+//! With θh_j = 2π·j/M (j < M, M = `theta_h_steps`, one propeller revolution) and
+//! T_h(δ, θh, α) the propeller torque at twist δ:
+//! - `stiffness_nm_per_rad` = mean_j ∂T_h/∂δ (0, θh_j, α) (central difference, step 1e-5 rad);
+//! - pull-out torque at θh_j: P_j = max_δ T_h(δ, θh_j, α) over one twist period (scan of
+//!   `twist_steps` samples, then golden-section refinement to 1e-10 rad);
+//! - `slip_torque_nm` = min_j P_j, `pullout_twist_deg` = the maximising δ at that j, wrapped to
+//!   half a period around 0;
+//! - `torque_ripple_pct` = 100·(max_j P_j − min_j P_j)/mean_j P_j;
+//! - `natural_freq_hz` = √(K/I_z3)/2π with K = `stiffness_nm_per_rad` (eq. 19).
+
+use rmct_core::{AngleState, CouplingLaw};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// One result metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Metric {
+    /// Slope of propeller torque vs twist at twist 0, averaged over θh [N·m/rad].
+    #[serde(rename = "stiffness_nm_per_rad")]
+    StiffnessNmPerRad,
+    /// Pull-out torque at the worst propeller angle [N·m].
+    #[serde(rename = "slip_torque_nm")]
+    SlipTorqueNm,
+    /// Twist where the pull-out torque is reached [deg].
+    #[serde(rename = "pullout_twist_deg")]
+    PulloutTwistDeg,
+    /// Peak-to-peak of the pull-out torque over a revolution, % of its mean [%].
+    #[serde(rename = "torque_ripple_pct")]
+    TorqueRipplePct,
+    /// Coupling natural frequency √(K/I_z3)/2π [Hz].
+    #[serde(rename = "natural_freq_hz")]
+    NaturalFreqHz,
+    /// Lowest flux density in a magnet (reluctance only) [T].
+    #[serde(rename = "magnet_min_b_t")]
+    MagnetMinBT,
+    /// Highest flux density in the steel (reluctance only) [T].
+    #[serde(rename = "steel_max_b_t")]
+    SteelMaxBT,
+    /// Mean propeller speed over the end window of a voltage step [r/min].
+    #[serde(rename = "speed_rpm")]
+    SpeedRpm,
+    /// Peak-to-peak propeller speed over the end window [r/min].
+    #[serde(rename = "speed_ripple_rpm")]
+    SpeedRippleRpm,
+    /// Speed at α = 0 minus speed at the row's α (same design, voltage, load) [r/min].
+    #[serde(rename = "speed_loss_rpm")]
+    SpeedLossRpm,
+    /// Largest |servo torque| over the whole run [N·m].
+    #[serde(rename = "servo_torque_peak_nm")]
+    ServoTorquePeakNm,
+}
+
+impl Metric {
+    /// Every metric, in column order.
+    pub const ALL: [Metric; 11] = [
+        Metric::StiffnessNmPerRad,
+        Metric::SlipTorqueNm,
+        Metric::PulloutTwistDeg,
+        Metric::TorqueRipplePct,
+        Metric::NaturalFreqHz,
+        Metric::MagnetMinBT,
+        Metric::SteelMaxBT,
+        Metric::SpeedRpm,
+        Metric::SpeedRippleRpm,
+        Metric::SpeedLossRpm,
+        Metric::ServoTorquePeakNm,
+    ];
+
+    /// Column name.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Metric::StiffnessNmPerRad => "stiffness_nm_per_rad",
+            Metric::SlipTorqueNm => "slip_torque_nm",
+            Metric::PulloutTwistDeg => "pullout_twist_deg",
+            Metric::TorqueRipplePct => "torque_ripple_pct",
+            Metric::NaturalFreqHz => "natural_freq_hz",
+            Metric::MagnetMinBT => "magnet_min_b_t",
+            Metric::SteelMaxBT => "steel_max_b_t",
+            Metric::SpeedRpm => "speed_rpm",
+            Metric::SpeedRippleRpm => "speed_ripple_rpm",
+            Metric::SpeedLossRpm => "speed_loss_rpm",
+            Metric::ServoTorquePeakNm => "servo_torque_peak_nm",
+        }
+    }
+
+    /// Needs a dynamic simulation.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(
+            self,
+            Metric::SpeedRpm
+                | Metric::SpeedRippleRpm
+                | Metric::SpeedLossRpm
+                | Metric::ServoTorquePeakNm
+        )
+    }
+
+    /// Which way is better, for the summary: `Some(true)` larger, `Some(false)` smaller.
+    pub fn larger_is_better(&self) -> Option<bool> {
+        match self {
+            Metric::StiffnessNmPerRad
+            | Metric::SlipTorqueNm
+            | Metric::NaturalFreqHz
+            | Metric::MagnetMinBT
+            | Metric::SpeedRpm => Some(true),
+            Metric::TorqueRipplePct
+            | Metric::SteelMaxBT
+            | Metric::SpeedRippleRpm
+            | Metric::SpeedLossRpm
+            | Metric::ServoTorquePeakNm => Some(false),
+            Metric::PulloutTwistDeg => None,
+        }
+    }
+}
+
+/// Sampling of the static metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StaticOptions {
+    /// Propeller-angle samples over one revolution (default 72).
+    pub theta_h_steps: usize,
+    /// Twist samples over one period for the pull-out scan (default 64).
+    pub twist_steps: usize,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        Self {
+            theta_h_steps: 72,
+            twist_steps: 64,
+        }
+    }
+}
+
+/// The static metrics of one coupling at one α.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticMetrics {
+    /// [N·m/rad]
+    pub stiffness_nm_per_rad: f64,
+    /// [N·m]
+    pub slip_torque_nm: f64,
+    /// [deg]
+    pub pullout_twist_deg: f64,
+    /// [%]
+    pub torque_ripple_pct: f64,
+}
+
+/// Static metrics of `law` at `alpha_rad` (definitions in the module doc).
+pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) -> StaticMetrics {
+    let m = o.theta_h_steps.max(1);
+    let mut k_sum = 0.0;
+    let mut pull = Vec::with_capacity(m);
+    for j in 0..m {
+        let th = 2.0 * PI * j as f64 / m as f64;
+        k_sum += law.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
+        pull.push(pullout(law, th, alpha_rad, o.twist_steps.max(4)));
+    }
+    let (jmin, &(slip, twist)) = pull
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+        .expect("at least one sample");
+    let _ = jmin;
+    let hi = pull.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let mean = pull.iter().map(|p| p.0).sum::<f64>() / m as f64;
+    StaticMetrics {
+        stiffness_nm_per_rad: k_sum / m as f64,
+        slip_torque_nm: slip,
+        pullout_twist_deg: twist.to_degrees(),
+        torque_ripple_pct: 100.0 * (hi - slip) / mean,
+    }
+}
+
+/// Natural frequency √(K/I)/2π [Hz] (eq. 19); `None` unless K > 0 and I > 0.
+pub fn natural_freq_hz(stiffness_nm_per_rad: f64, inertia_kg_m2: f64) -> Option<f64> {
+    (stiffness_nm_per_rad > 0.0 && inertia_kg_m2 > 0.0)
+        .then(|| (stiffness_nm_per_rad / inertia_kg_m2).sqrt() / (2.0 * PI))
+}
+
+/// (max_δ T_h, argmax δ wrapped to (−P/2, P/2]) at fixed θh and α.
+fn pullout(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> (f64, f64) {
+    let period = law.twist_period_rad();
+    let t = |d: f64| {
+        law.torques(&AngleState::from_twist(d, theta_h, alpha))
+            .propeller_nm
+    };
+    let h = period / steps as f64;
+    let (mut best_d, mut best) = (0.0, f64::NEG_INFINITY);
+    for i in 0..steps {
+        let d = -0.5 * period + (i as f64 + 0.5) * h;
+        let v = t(d);
+        if v > best {
+            (best_d, best) = (d, v);
+        }
+    }
+    // golden-section refinement on [best_d − h, best_d + h]
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (best_d - h, best_d + h);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (t(c), t(d));
+    while b - a > 1e-10 {
+        if fc > fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = t(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = t(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    let v = t(x);
+    let (x, v) = if v >= best { (x, v) } else { (best_d, best) };
+    let wrapped = x - period * ((x / period) + 0.5).floor();
+    (v, wrapped)
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,375 @@
+//! The resolved study: base design loaded, sweep expanded into design points, metrics chosen.
+//!
+//! Stage two of two: [`Study::load`] reads a study file ([`StudyFile`]), checks every key and
+//! dotted parameter against the base design, and expands the sweep. Errors are one
+//! [`Error::StudyFile`] naming file, line and key.
+
+use crate::error::Error;
+use crate::metrics::{Metric, StaticOptions};
+use crate::study_file::{
+    error_at, find_base_design, CouplingKind, DynamicKind, ModelsSection, StudyFile,
+};
+use crate::sweep::{ParamSpec, Sweep};
+use rmct_core::{Design, ErrorKind};
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+/// Operating-point keys that can be swept as `operating.<key>`.
+pub const OPERATING_KEYS: [&str; 3] = ["alpha_deg", "voltage_v", "load_torque_nm"];
+
+/// The column that carries α when it is not swept.
+pub const ALPHA_COLUMN: &str = "operating.alpha_deg";
+
+/// Operating point defaults of the dynamic runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Operating {
+    /// α values every design point is evaluated at [deg] (when α is not swept).
+    pub alpha_deg: Vec<f64>,
+    /// Motor voltage [V].
+    pub voltage_v: f64,
+    /// Load torque on the propeller [N·m].
+    pub load_torque_nm: f64,
+    /// Duration of each dynamic run [s].
+    pub duration_s: f64,
+    /// End window of the dynamic measurements [s].
+    pub window_s: f64,
+}
+
+/// One design point: values aligned with [`Study::columns`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignPoint {
+    /// Position in the study (0-based); rows are written in this order.
+    pub index: usize,
+    /// Parameter values.
+    pub values: Vec<toml::Value>,
+}
+
+/// A resolved study, ready to run.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// Study name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The study file.
+    pub path: PathBuf,
+    /// Its text.
+    pub source: String,
+    /// The base design file.
+    pub base_design_path: PathBuf,
+    /// Its text (overrides are applied to it for each point).
+    pub base_source: String,
+    /// The base design, validated.
+    pub base_design: Design,
+    /// Model choices (a sweep over `models.*` overrides them per point).
+    pub models: ModelsSection,
+    /// The sweep as parsed.
+    pub sweep: Sweep,
+    /// Metrics computed, in column order.
+    pub metrics: Vec<Metric>,
+    /// Operating point.
+    pub operating: Operating,
+    /// Static-metric sampling.
+    pub static_options: StaticOptions,
+    /// Parameter columns: the swept keys in file order, then `operating.alpha_deg` if not swept.
+    pub columns: Vec<String>,
+    /// Every design point, in order.
+    pub points: Vec<DesignPoint>,
+}
+
+impl Study {
+    /// Reads and resolves the study file at `path`.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_source(path, source)
+    }
+
+    /// Resolves study text (`path` locates the base design and names errors).
+    pub fn from_source(path: &Path, source: String) -> Result<Self, Error> {
+        let file = StudyFile::from_toml_str(&source, path)?;
+        let err = |key: &str, m: String| error_at(path, &source, key, m);
+        if file.name.trim().is_empty()
+            || file.name.contains(['/', '\\'])
+            || file.name.starts_with('.')
+        {
+            return Err(err(
+                "name",
+                format!(
+                    "must be a plain non-empty name (it names out/<name>/), got {:?}",
+                    file.name
+                ),
+            ));
+        }
+        let base_design_path = find_base_design(path, &file.base_design).ok_or_else(|| {
+            err(
+                "base_design",
+                format!(
+                    "design file `{}` not found next to the study file nor in geometry/",
+                    file.base_design
+                ),
+            )
+        })?;
+        let base_source = std::fs::read_to_string(&base_design_path)
+            .map_err(|e| Error::io(&base_design_path, e))?;
+        let base_design = Design::from_toml_str(&base_source).map_err(|e| Error::Design {
+            path: base_design_path.clone(),
+            source: e,
+        })?;
+        let sweep = Sweep::parse(&file.sweep, &source, path)?;
+        for p in &sweep.params {
+            check_param(p, &base_source, &|k, m| err(k, m))?;
+        }
+        let m = &file.metrics;
+        let swept = |k: &str| sweep.params.iter().any(|p| p.key == k);
+        let alpha_deg = m.alpha_deg.to_vec();
+        if alpha_deg.is_empty() {
+            return Err(err("metrics.alpha_deg", "empty list".into()));
+        }
+        if let Some(a) = alpha_deg.iter().find(|a| !a.is_finite() || a.abs() >= 90.0) {
+            return Err(err(
+                "metrics.alpha_deg",
+                format!("|alpha| must be below 90 deg, got {a}"),
+            ));
+        }
+        if swept(ALPHA_COLUMN) && alpha_deg.len() > 1 {
+            return Err(err(
+                "metrics.alpha_deg",
+                "alpha is swept as operating.alpha_deg: give one value here or none".into(),
+            ));
+        }
+        if !(m.duration_s.is_finite() && m.duration_s > 0.0) {
+            return Err(err(
+                "metrics.duration_s",
+                format!("must be > 0, got {}", m.duration_s),
+            ));
+        }
+        if !(m.window_s > 0.0 && m.window_s <= m.duration_s) {
+            return Err(err(
+                "metrics.window_s",
+                format!(
+                    "must be in (0, duration_s = {}], got {}",
+                    m.duration_s, m.window_s
+                ),
+            ));
+        }
+        if m.theta_h_steps < 4 || m.twist_steps < 8 {
+            return Err(err(
+                "metrics",
+                "theta_h_steps must be >= 4 and twist_steps >= 8".into(),
+            ));
+        }
+        let dynamic_possible = file.models.dynamic != DynamicKind::None || swept("models.dynamic");
+        let metrics: Vec<Metric> = match &m.compute {
+            Some(list) => {
+                if list.is_empty() {
+                    return Err(err("metrics.compute", "empty list of metrics".into()));
+                }
+                if let Some(d) = list.iter().find(|x| x.is_dynamic()) {
+                    if !dynamic_possible {
+                        return Err(err(
+                            "metrics.compute",
+                            format!(
+                                "`{}` needs models.dynamic = \"reduced\" or \"rigid\"",
+                                d.name()
+                            ),
+                        ));
+                    }
+                }
+                Metric::ALL
+                    .into_iter()
+                    .filter(|x| list.contains(x))
+                    .collect()
+            }
+            None => Metric::ALL
+                .into_iter()
+                .filter(|x| !x.is_dynamic() || dynamic_possible)
+                .collect(),
+        };
+        let mut columns: Vec<String> = sweep.params.iter().map(|p| p.key.clone()).collect();
+        let add_alpha = !swept(ALPHA_COLUMN);
+        if add_alpha {
+            columns.push(ALPHA_COLUMN.to_string());
+        }
+        let mut points = Vec::new();
+        for values in sweep.expand() {
+            if add_alpha {
+                for a in &alpha_deg {
+                    let mut v = values.clone();
+                    v.push(toml::Value::Float(*a));
+                    points.push(DesignPoint {
+                        index: points.len(),
+                        values: v,
+                    });
+                }
+            } else {
+                points.push(DesignPoint {
+                    index: points.len(),
+                    values,
+                });
+            }
+        }
+        Ok(Study {
+            name: file.name.clone(),
+            description: file.description.clone(),
+            path: path.to_path_buf(),
+            base_design_path,
+            base_design,
+            models: file.models.clone(),
+            sweep,
+            metrics,
+            operating: Operating {
+                alpha_deg,
+                voltage_v: m.voltage_v,
+                load_torque_nm: m.load_torque_nm,
+                duration_s: m.duration_s,
+                window_s: m.window_s,
+            },
+            static_options: StaticOptions {
+                theta_h_steps: m.theta_h_steps,
+                twist_steps: m.twist_steps,
+            },
+            columns,
+            points,
+            source,
+            base_source,
+        })
+    }
+
+    /// SHA-256 (hex) of the study text followed by the base design text.
+    pub fn input_sha256(&self) -> String {
+        hex(&Sha256::new()
+            .chain_update(&self.source)
+            .chain_update(&self.base_source)
+            .finalize())
+    }
+
+    /// The default output directory `out/<name>/`.
+    pub fn default_out_dir(&self) -> PathBuf {
+        Path::new("out").join(&self.name)
+    }
+
+    /// The resolved inputs of design point `p`: design overrides, operating point and models.
+    pub fn point_inputs(&self, p: &DesignPoint) -> PointInputs {
+        let mut inputs = PointInputs {
+            overrides: Vec::new(),
+            alpha_deg: self.operating.alpha_deg[0],
+            voltage_v: self.operating.voltage_v,
+            load_torque_nm: self.operating.load_torque_nm,
+            coupling: self.models.coupling,
+            dynamic: self.models.dynamic,
+        };
+        for (key, v) in self.columns.iter().zip(&p.values) {
+            let x = as_f64(v).unwrap_or(f64::NAN);
+            match key.as_str() {
+                "operating.alpha_deg" => inputs.alpha_deg = x,
+                "operating.voltage_v" => inputs.voltage_v = x,
+                "operating.load_torque_nm" => inputs.load_torque_nm = x,
+                "models.coupling" => {
+                    inputs.coupling =
+                        CouplingKind::parse(v.as_str().unwrap_or("")).unwrap_or_default()
+                }
+                "models.dynamic" => {
+                    inputs.dynamic =
+                        DynamicKind::parse(v.as_str().unwrap_or("")).unwrap_or_default()
+                }
+                _ => inputs.overrides.push((key.clone(), v.clone())),
+            }
+        }
+        inputs
+    }
+}
+
+/// What one design point runs with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointInputs {
+    /// Dotted design overrides applied to the base design.
+    pub overrides: Vec<(String, toml::Value)>,
+    /// α [deg].
+    pub alpha_deg: f64,
+    /// Motor voltage [V].
+    pub voltage_v: f64,
+    /// Load torque [N·m].
+    pub load_torque_nm: f64,
+    /// Coupling model.
+    pub coupling: CouplingKind,
+    /// Dynamic model.
+    pub dynamic: DynamicKind,
+}
+
+/// A TOML number as f64.
+pub fn as_f64(v: &toml::Value) -> Option<f64> {
+    v.as_float().or_else(|| v.as_integer().map(|i| i as f64))
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}
+
+/// Checks that a swept key names a parameter: `operating.*`, `models.*` or a design key
+/// (probed by applying its first value to the base design; unknown keys and wrong types are
+/// study errors, out-of-range values are left to the rows).
+fn check_param(
+    p: &crate::sweep::SweepParam,
+    base_source: &str,
+    err: &dyn Fn(&str, String) -> Error,
+) -> Result<(), Error> {
+    let at = format!("sweep.{}", p.key);
+    let first = match &p.spec {
+        ParamSpec::List(v) => v[0].clone(),
+        ParamSpec::Uniform {
+            min, integer: true, ..
+        } => toml::Value::Integer(*min as i64),
+        ParamSpec::Uniform { min, .. } => toml::Value::Float(*min),
+    };
+    let all: Vec<toml::Value> = match &p.spec {
+        ParamSpec::List(v) => v.clone(),
+        ParamSpec::Uniform { .. } => vec![first.clone()],
+    };
+    if let Some(op) = p.key.strip_prefix("operating.") {
+        if !OPERATING_KEYS.contains(&op) {
+            return Err(err(
+                &at,
+                format!(
+                    "unknown operating parameter `{op}` (expected one of {})",
+                    OPERATING_KEYS.join(", ")
+                ),
+            ));
+        }
+        if let Some(v) = all.iter().find(|v| as_f64(v).is_none()) {
+            return Err(err(&at, format!("expected numbers, got {v}")));
+        }
+        return Ok(());
+    }
+    if let Some(m) = p.key.strip_prefix("models.") {
+        let ok = |s: &str| match m {
+            "coupling" => CouplingKind::parse(s).is_some(),
+            "dynamic" => DynamicKind::parse(s).is_some(),
+            _ => false,
+        };
+        if m != "coupling" && m != "dynamic" {
+            return Err(err(
+                &at,
+                format!("unknown model key `{m}` (expected coupling or dynamic)"),
+            ));
+        }
+        if let Some(v) = all.iter().find(|v| !v.as_str().is_some_and(ok)) {
+            return Err(err(&at, format!("not a {m} model: {v}")));
+        }
+        return Ok(());
+    }
+    match Design::from_toml_str_with(base_source, &[(p.key.clone(), first)]) {
+        Ok(_) => Ok(()),
+        Err(e) => match e.kind() {
+            ErrorKind::Invalid { .. } => Ok(()),
+            ErrorKind::Override { message, .. } => Err(err(
+                &at,
+                format!("not a parameter of the base design: {message}"),
+            )),
+            ErrorKind::Parse { message, .. } => Err(err(
+                &at,
+                format!("not a parameter of the base design: {message}"),
+            )),
+        },
+    }
+}

@@ -1,0 +1,416 @@
+//! The `[sweep]` table: parameters by dotted key and how they combine into design points.
+//!
+//! - `grid`: cartesian product of every parameter's values (lists and `{ start, stop, steps }`
+//!   ranges); the first parameter in the file varies slowest.
+//! - `zip`: the i-th point takes the i-th value of every parameter (all of one length).
+//! - `random`: `samples` points, each parameter drawn independently (`{ min, max }` uniform,
+//!   a list uniformly among its values) from a seeded generator.
+//! - `latin-hypercube`: `samples` points; each parameter's range is cut into `samples` equal
+//!   strata, each stratum used exactly once, strata paired by seeded permutations.
+
+use crate::error::Error;
+use crate::study_file::error_at;
+use rmct_core::design::line_of_key;
+use std::path::Path;
+
+/// How parameters combine.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum SweepMode {
+    /// Cartesian product.
+    Grid,
+    /// Element-wise.
+    Zip,
+    /// Independent seeded draws.
+    Random,
+    /// Latin hypercube with seeded permutations.
+    LatinHypercube,
+}
+
+/// The values one parameter takes.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum ParamSpec {
+    /// Explicit values (numbers or strings, as in the file).
+    List(Vec<toml::Value>),
+    /// `{ min, max }`: uniform on [min, max] (integers inclusive when both are integers).
+    Uniform {
+        /// Lower bound.
+        min: f64,
+        /// Upper bound.
+        max: f64,
+        /// Both bounds were integers: draw integers.
+        integer: bool,
+    },
+}
+
+/// One swept parameter.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct SweepParam {
+    /// Dotted key: a design key (`fem_fit.pole_count`), `operating.*` or `models.*`.
+    pub key: String,
+    /// Its values.
+    pub spec: ParamSpec,
+}
+
+/// The parsed `[sweep]` table.
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct Sweep {
+    /// How the parameters combine.
+    pub mode: SweepMode,
+    /// Seed of the random modes (default 0).
+    pub seed: u64,
+    /// Number of points of the random modes.
+    pub samples: usize,
+    /// The parameters, in file order.
+    pub params: Vec<SweepParam>,
+}
+
+const RESERVED: [&str; 3] = ["mode", "seed", "samples"];
+const SPEC_KEYS: [&str; 5] = ["start", "stop", "steps", "min", "max"];
+
+impl Sweep {
+    /// Parses `[sweep]`; `source` and `path` locate errors.
+    pub fn parse(table: &toml::Table, source: &str, path: &Path) -> Result<Self, Error> {
+        let err = |key: &str, m: String| error_at(path, source, key, m);
+        let mode =
+            match table.get("mode") {
+                None => SweepMode::Grid,
+                Some(toml::Value::String(s)) => match s.as_str() {
+                    "grid" => SweepMode::Grid,
+                    "zip" => SweepMode::Zip,
+                    "random" => SweepMode::Random,
+                    "latin-hypercube" => SweepMode::LatinHypercube,
+                    other => return Err(err(
+                        "sweep.mode",
+                        format!(
+                            "unknown mode `{other}`, expected grid, zip, random or latin-hypercube"
+                        ),
+                    )),
+                },
+                Some(v) => return Err(err("sweep.mode", format!("expected a string, got {v}"))),
+            };
+        let int = |k: &str| -> Result<Option<i64>, Error> {
+            match table.get(k) {
+                None => Ok(None),
+                Some(toml::Value::Integer(i)) if *i >= 0 => Ok(Some(*i)),
+                Some(v) => Err(err(
+                    &format!("sweep.{k}"),
+                    format!("expected an integer >= 0, got {v}"),
+                )),
+            }
+        };
+        let seed = int("seed")?.unwrap_or(0) as u64;
+        let samples = int("samples")?;
+        let random = matches!(mode, SweepMode::Random | SweepMode::LatinHypercube);
+        let samples = match (random, samples) {
+            (true, None) => {
+                return Err(err(
+                    "sweep",
+                    "mode random / latin-hypercube needs `samples`".into(),
+                ))
+            }
+            (true, Some(0)) => return Err(err("sweep.samples", "must be at least 1".into())),
+            (true, Some(n)) => n as usize,
+            (false, Some(_)) => {
+                return Err(err(
+                    "sweep.samples",
+                    "only used by mode random / latin-hypercube".into(),
+                ))
+            }
+            (false, None) => 0,
+        };
+        let mut params = Vec::new();
+        collect(table, "", &mut params, &|k, m| err(k, m), mode)?;
+        if params.is_empty() {
+            return Err(err("sweep", "empty sweep: give at least one parameter by dotted key, e.g. \"fem_fit.pole_count\" = [2, 4, 6]".into()));
+        }
+        // file order (toml tables are sorted by key)
+        params.sort_by_key(|p| {
+            line_of_key(source, &format!("sweep.{}", p.key)).unwrap_or(usize::MAX)
+        });
+        if mode == SweepMode::Zip {
+            let n = params[0].len();
+            if let Some(p) = params.iter().find(|p| p.len() != n) {
+                return Err(err(
+                    &format!("sweep.{}", p.key),
+                    format!(
+                        "zip needs lists of one length: {} has {}, {} has {n}",
+                        p.key,
+                        p.len(),
+                        params[0].key
+                    ),
+                ));
+            }
+        }
+        Ok(Sweep {
+            mode,
+            seed,
+            samples,
+            params,
+        })
+    }
+
+    /// The values of each point, aligned with [`Sweep::params`], in point order.
+    pub fn expand(&self) -> Vec<Vec<toml::Value>> {
+        match self.mode {
+            SweepMode::Grid => {
+                let mut points: Vec<Vec<toml::Value>> = vec![Vec::new()];
+                for p in &self.params {
+                    let vals = p.values();
+                    points = points
+                        .into_iter()
+                        .flat_map(|pt| {
+                            vals.iter()
+                                .map(move |v| [pt.clone(), vec![v.clone()]].concat())
+                        })
+                        .collect();
+                }
+                points
+            }
+            SweepMode::Zip => (0..self.params[0].len())
+                .map(|i| self.params.iter().map(|p| p.values()[i].clone()).collect())
+                .collect(),
+            SweepMode::Random => {
+                let mut rng = SplitMix64::new(self.seed);
+                (0..self.samples)
+                    .map(|_| self.params.iter().map(|p| p.at(rng.next_f64())).collect())
+                    .collect()
+            }
+            SweepMode::LatinHypercube => {
+                let mut rng = SplitMix64::new(self.seed);
+                let n = self.samples;
+                let strata: Vec<Vec<usize>> =
+                    self.params.iter().map(|_| rng.permutation(n)).collect();
+                (0..n)
+                    .map(|i| {
+                        self.params
+                            .iter()
+                            .zip(&strata)
+                            .map(|(p, perm)| p.at((perm[i] as f64 + rng.next_f64()) / n as f64))
+                            .collect()
+                    })
+                    .collect()
+            }
+        }
+    }
+}
+
+impl SweepParam {
+    fn len(&self) -> usize {
+        match &self.spec {
+            ParamSpec::List(v) => v.len(),
+            ParamSpec::Uniform { .. } => 0,
+        }
+    }
+
+    fn values(&self) -> Vec<toml::Value> {
+        match &self.spec {
+            ParamSpec::List(v) => v.clone(),
+            ParamSpec::Uniform { .. } => Vec::new(),
+        }
+    }
+
+    /// The value at quantile `u` ∈ [0, 1).
+    fn at(&self, u: f64) -> toml::Value {
+        match &self.spec {
+            ParamSpec::List(v) => v[((u * v.len() as f64) as usize).min(v.len() - 1)].clone(),
+            ParamSpec::Uniform {
+                min,
+                max,
+                integer: true,
+            } => {
+                let span = (max - min + 1.0).max(1.0);
+                toml::Value::Integer((min + (u * span).floor()).min(*max) as i64)
+            }
+            ParamSpec::Uniform { min, max, .. } => toml::Value::Float(min + u * (max - min)),
+        }
+    }
+}
+
+fn collect(
+    table: &toml::Table,
+    prefix: &str,
+    out: &mut Vec<SweepParam>,
+    err: &dyn Fn(&str, String) -> Error,
+    mode: SweepMode,
+) -> Result<(), Error> {
+    for (k, v) in table {
+        if prefix.is_empty() && RESERVED.contains(&k.as_str()) {
+            continue;
+        }
+        let key = if prefix.is_empty() {
+            k.clone()
+        } else {
+            format!("{prefix}.{k}")
+        };
+        let at = format!("sweep.{key}");
+        let spec = match v {
+            toml::Value::Array(a) => {
+                if a.is_empty() {
+                    return Err(err(&at, "empty list of values".into()));
+                }
+                if let Some(bad) = a.iter().find(|x| {
+                    !matches!(
+                        x,
+                        toml::Value::Integer(_)
+                            | toml::Value::Float(_)
+                            | toml::Value::String(_)
+                            | toml::Value::Boolean(_)
+                    )
+                }) {
+                    return Err(err(
+                        &at,
+                        format!("values must be numbers, strings or booleans, got {bad}"),
+                    ));
+                }
+                ParamSpec::List(a.clone())
+            }
+            toml::Value::Table(t) if t.keys().any(|k| SPEC_KEYS.contains(&k.as_str())) => {
+                spec_of(t, &at, err, mode)?
+            }
+            toml::Value::Table(t) => {
+                collect(t, &key, out, err, mode)?;
+                continue;
+            }
+            other => {
+                if prefix.is_empty() && !k.contains('.') {
+                    return Err(err(&at, format!("unknown key `{k}` in [sweep] (expected mode, seed, samples or a dotted parameter)")));
+                }
+                return Err(err(&at, format!("expected a list of values, {{ start, stop, steps }} or {{ min, max }}, got {other}")));
+            }
+        };
+        if !key.contains('.') {
+            return Err(err(&at, format!("unknown key `{key}` in [sweep] (expected mode, seed, samples or a dotted parameter)")));
+        }
+        out.push(SweepParam { key, spec });
+    }
+    Ok(())
+}
+
+fn num(v: Option<&toml::Value>) -> Option<(f64, bool)> {
+    match v? {
+        toml::Value::Integer(i) => Some((*i as f64, true)),
+        toml::Value::Float(f) => Some((*f, false)),
+        _ => None,
+    }
+}
+
+fn spec_of(
+    t: &toml::Table,
+    at: &str,
+    err: &dyn Fn(&str, String) -> Error,
+    mode: SweepMode,
+) -> Result<ParamSpec, Error> {
+    if let Some(k) = t.keys().find(|k| !SPEC_KEYS.contains(&k.as_str())) {
+        return Err(err(
+            &format!("{at}.{k}"),
+            format!("unknown key `{k}` (a range has start, stop, steps; a distribution min, max)"),
+        ));
+    }
+    let finite = |x: f64, what: &str| {
+        if x.is_finite() {
+            Ok(x)
+        } else {
+            Err(err(at, format!("`{what}` must be finite")))
+        }
+    };
+    if t.contains_key("min") || t.contains_key("max") {
+        let (min, imin) =
+            num(t.get("min")).ok_or_else(|| err(at, "`min` must be a number".into()))?;
+        let (max, imax) =
+            num(t.get("max")).ok_or_else(|| err(at, "`max` must be a number".into()))?;
+        if !matches!(mode, SweepMode::Random | SweepMode::LatinHypercube) {
+            return Err(err(
+                at,
+                "{ min, max } needs mode = \"random\" or \"latin-hypercube\"".into(),
+            ));
+        }
+        let (min, max) = (finite(min, "min")?, finite(max, "max")?);
+        if max < min {
+            return Err(err(at, format!("max ({max}) is below min ({min})")));
+        }
+        return Ok(ParamSpec::Uniform {
+            min,
+            max,
+            integer: imin && imax,
+        });
+    }
+    let (start, istart) =
+        num(t.get("start")).ok_or_else(|| err(at, "a range needs a number `start`".into()))?;
+    let (stop, istop) =
+        num(t.get("stop")).ok_or_else(|| err(at, "a range needs a number `stop`".into()))?;
+    let steps = match t.get("steps") {
+        Some(toml::Value::Integer(n)) if *n >= 1 => *n as usize,
+        Some(toml::Value::Integer(n)) => {
+            return Err(err(
+                &format!("{at}.steps"),
+                format!("steps must be at least 1 (the number of values), got {n}"),
+            ))
+        }
+        _ => {
+            return Err(err(
+                at,
+                "a range needs an integer `steps` (the number of values)".into(),
+            ))
+        }
+    };
+    let (start, stop) = (finite(start, "start")?, finite(stop, "stop")?);
+    let vals: Vec<f64> = (0..steps)
+        .map(|i| {
+            if steps == 1 {
+                start
+            } else {
+                start + (stop - start) * i as f64 / (steps - 1) as f64
+            }
+        })
+        .collect();
+    let integer = istart && istop && vals.iter().all(|v| v.fract() == 0.0);
+    Ok(ParamSpec::List(
+        vals.into_iter()
+            .map(|v| {
+                if integer {
+                    toml::Value::Integer(v as i64)
+                } else {
+                    toml::Value::Float(v)
+                }
+            })
+            .collect(),
+    ))
+}
+
+/// SplitMix64 (Steele, Lea & Flood 2014): a small, fully specified generator, so that a seed
+/// gives the same points on every platform and version.
+#[derive(Debug, Clone)]
+pub struct SplitMix64(u64);
+
+impl SplitMix64 {
+    /// Generator from a seed.
+    pub fn new(seed: u64) -> Self {
+        Self(seed)
+    }
+    /// Next 64 random bits.
+    pub fn next_u64(&mut self) -> u64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^ (z >> 31)
+    }
+    /// Uniform in [0, 1) with 53 random bits.
+    pub fn next_f64(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
+    }
+    /// A uniformly random permutation of 0..n (Fisher–Yates).
+    pub fn permutation(&mut self, n: usize) -> Vec<usize> {
+        let mut p: Vec<usize> = (0..n).collect();
+        for i in (1..n).rev() {
+            let j = (self.next_u64() % (i as u64 + 1)) as usize;
+            p.swap(i, j);
+        }
+        p
+    }
+}
+
+#[cfg(test)]
+mod tests;

@@ -73,23 +73,24 @@ impl Sweep {
     /// Parses `[sweep]`; `source` and `path` locate errors.
     pub fn parse(table: &toml::Table, source: &str, path: &Path) -> Result<Self, Error> {
         let err = |key: &str, m: String| error_at(path, source, key, m);
-        let mode =
-            match table.get("mode") {
-                None => SweepMode::Grid,
-                Some(toml::Value::String(s)) => match s.as_str() {
-                    "grid" => SweepMode::Grid,
-                    "zip" => SweepMode::Zip,
-                    "random" => SweepMode::Random,
-                    "latin-hypercube" => SweepMode::LatinHypercube,
-                    other => return Err(err(
+        let mode = match table.get("mode") {
+            None => SweepMode::Grid,
+            Some(toml::Value::String(s)) => match s.as_str() {
+                "grid" => SweepMode::Grid,
+                "zip" => SweepMode::Zip,
+                "random" => SweepMode::Random,
+                "latin-hypercube" => SweepMode::LatinHypercube,
+                other => {
+                    return Err(err(
                         "sweep.mode",
                         format!(
                             "unknown mode `{other}`, expected grid, zip, random or latin-hypercube"
                         ),
-                    )),
-                },
-                Some(v) => return Err(err("sweep.mode", format!("expected a string, got {v}"))),
-            };
+                    ))
+                }
+            },
+            Some(v) => return Err(err("sweep.mode", format!("expected a string, got {v}"))),
+        };
         let int = |k: &str| -> Result<Option<i64>, Error> {
             match table.get(k) {
                 None => Ok(None),

@@ -1,0 +1,274 @@
+//! `studies run` / `studies merge` from the command line: byte-identical results whatever
+//! `--jobs`, sharding (flag or Slurm variables) or a SIGINT followed by `--resume`; bad study
+//! files exit non-zero with one message naming file, line and key.
+use assert_cmd::Command;
+use std::path::{Path, PathBuf};
+use std::sync::Once;
+
+fn repo() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The `studies` binary (built once per test run: it lives in the rmct-cli package).
+fn studies_path() -> PathBuf {
+    static BUILD: Once = Once::new();
+    BUILD.call_once(|| {
+        let ok = std::process::Command::new(env!("CARGO"))
+            .args(["build", "-q", "-p", "rmct-cli", "--bin", "studies"])
+            .current_dir(repo())
+            .status()
+            .expect("cargo runs")
+            .success();
+        assert!(ok, "building the studies binary failed");
+    });
+    assert_cmd::cargo::cargo_bin("studies")
+}
+
+fn studies() -> Command {
+    let mut c = Command::new(studies_path());
+    c.current_dir(repo());
+    for v in [
+        "SLURM_ARRAY_TASK_ID",
+        "SLURM_ARRAY_TASK_COUNT",
+        "SLURM_ARRAY_TASK_MIN",
+        "JOB_COMPLETION_INDEX",
+    ] {
+        c.env_remove(v);
+    }
+    c
+}
+
+fn read(p: &Path) -> String {
+    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
+}
+
+/// A study in `dir` with `n` amplitude steps × 2 pole counts × 3 angles.
+fn write_study(dir: &Path, n: usize, theta_h_steps: usize) -> PathBuf {
+    let p = dir.join("sweep_test.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"sweep_test\"\nbase_design = \"{}\"\n[sweep]\n\"fem_fit.amplitude_nm\" = {{ start = 0.1, stop = 0.13, steps = {n} }}\n\"fem_fit.pole_count\" = [4, 8]\n[metrics]\nalpha_deg = [0, 15, 30]\ntheta_h_steps = {theta_h_steps}\n",
+            repo().join("geometry/chocron2014.toml").display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+#[test]
+fn jobs_1_and_2_give_identical_files() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    studies()
+        .args(["run", "fem_fit_demo", "-q", "--jobs", "1", "--out"])
+        .arg(&a)
+        .assert()
+        .success();
+    studies()
+        .args([
+            "run",
+            "studies/fem_fit_demo.toml",
+            "-q",
+            "--jobs",
+            "2",
+            "--out",
+        ])
+        .arg(&b)
+        .assert()
+        .success();
+    let csv = read(&a.join("results.csv"));
+    assert_eq!(csv.lines().count(), 1 + 96);
+    assert!(csv.starts_with("point,fem_fit.pole_count,fem_fit.amplitude_nm,propeller.inertia_z_kg_m2,operating.alpha_deg,stiffness_nm_per_rad,"));
+    for f in ["results.csv", "results.jsonl", "study.json", "summary.md"] {
+        assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f}");
+    }
+}
+
+#[test]
+fn shards_from_flag_and_slurm_variables_merge_to_the_same_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = write_study(tmp.path(), 7, 24);
+    let single = tmp.path().join("single");
+    studies()
+        .args(["run", "-q", "--out"])
+        .arg(&single)
+        .arg(&study)
+        .assert()
+        .success();
+    let shards = tmp.path().join("shards");
+    studies()
+        .args(["run", "-q", "--shard", "1/3", "--out"])
+        .arg(&shards)
+        .arg(&study)
+        .assert()
+        .success();
+    // shards 2 and 3 as Slurm array tasks 2 and 3 of --array=1-3
+    for id in ["2", "3"] {
+        studies()
+            .args(["run", "-q", "--out"])
+            .arg(&shards)
+            .arg(&study)
+            .env("SLURM_ARRAY_TASK_ID", id)
+            .env("SLURM_ARRAY_TASK_COUNT", "3")
+            .env("SLURM_ARRAY_TASK_MIN", "1")
+            .assert()
+            .success();
+    }
+    assert!(shards.join("shard-3-of-3/results.csv").is_file());
+    let merged = tmp.path().join("merged");
+    studies()
+        .args(["merge", "-q", "--out"])
+        .arg(&merged)
+        .arg(&shards)
+        .assert()
+        .success();
+    for f in ["results.csv", "results.jsonl", "study.json", "summary.md"] {
+        assert_eq!(read(&single.join(f)), read(&merged.join(f)), "{f}");
+    }
+    // an incomplete set does not merge
+    std::fs::remove_dir_all(shards.join("shard-2-of-3")).unwrap();
+    studies()
+        .args(["merge", "--out"])
+        .arg(tmp.path().join("m2"))
+        .arg(&shards)
+        .assert()
+        .failure()
+        .stderr(predicates::str::contains("design points missing"));
+}
+
+#[cfg(unix)]
+#[test]
+fn sigint_then_resume_gives_the_same_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = write_study(tmp.path(), 100, 180);
+    let full = tmp.path().join("full");
+    studies()
+        .args(["run", "-q", "--jobs", "2", "--out"])
+        .arg(&full)
+        .arg(&study)
+        .assert()
+        .success();
+    let part = tmp.path().join("part");
+    let mut child = std::process::Command::new(studies_path())
+        .args(["run", "-q", "--jobs", "2", "--out"])
+        .arg(&part)
+        .arg(&study)
+        .spawn()
+        .unwrap();
+    let csv = part.join("results.csv");
+    let t0 = std::time::Instant::now();
+    while std::fs::read_to_string(&csv)
+        .map(|s| s.lines().count())
+        .unwrap_or(0)
+        < 20
+    {
+        assert!(t0.elapsed().as_secs() < 60, "no rows written");
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    std::process::Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(130), "interrupted run exits 130");
+    let rows = read(&csv).lines().count() - 1;
+    assert!(rows >= 19 && rows < 900, "{rows} rows kept");
+    assert!(!part.join("summary.md").exists());
+    studies()
+        .args(["run", "-q", "--resume", "--jobs", "2", "--out"])
+        .arg(&part)
+        .arg(&study)
+        .assert()
+        .success();
+    for f in ["results.csv", "results.jsonl", "study.json", "summary.md"] {
+        assert_eq!(read(&full.join(f)), read(&part.join(f)), "{f}");
+    }
+}
+
+/// One clear message: `FILE:LINE: `KEY`: ...`, non-zero exit.
+fn bad_study(tmp: &Path, text: &str) -> String {
+    let p = tmp.join("bad.toml");
+    std::fs::write(&p, text).unwrap();
+    let out = studies()
+        .args(["run", "-q", "--out"])
+        .arg(tmp.join("o"))
+        .arg(&p)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(err.trim().lines().count(), 1, "one message: {err}");
+    assert!(err.contains("bad.toml:"), "names the file and line: {err}");
+    err
+}
+
+#[test]
+fn bad_studies_exit_non_zero_with_file_line_and_key() {
+    let tmp = tempfile::tempdir().unwrap();
+    let base = format!(
+        "name = \"bad\"\nbase_design = \"{}\"\n[sweep]\n\"fem_fit.pole_count\" = [2, 4]\n",
+        repo().join("geometry/chocron2014.toml").display()
+    );
+    let e = bad_study(tmp.path(), &base.replace("[2, 4]", "[2, 4"));
+    assert!(e.contains("bad.toml:4"), "{e}");
+    let e = bad_study(
+        tmp.path(),
+        &format!("{base}[models]\ncoupling = \"fem-fit\"\ncuopling = 1\n"),
+    );
+    assert!(
+        e.contains("bad.toml:7") && e.contains("models.cuopling"),
+        "{e}"
+    );
+    let e = bad_study(tmp.path(), &base.replace("pole_count", "pole_cuont"));
+    assert!(
+        e.contains("bad.toml:4") && e.contains("`sweep.fem_fit.pole_cuont`"),
+        "{e}"
+    );
+    let e = bad_study(
+        tmp.path(),
+        &base.replace("\"fem_fit.pole_count\" = [2, 4]", ""),
+    );
+    assert!(e.contains("bad.toml:3") && e.contains("empty sweep"), "{e}");
+    let e = bad_study(
+        tmp.path(),
+        &base.replace("[2, 4]", "{ start = 2, stop = 4, steps = 0 }"),
+    );
+    assert!(e.contains("bad.toml:4") && e.contains("steps"), "{e}");
+}
+
+#[test]
+fn physically_invalid_points_become_error_rows_and_exit_1() {
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("neg.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"neg\"\nbase_design = \"{}\"\n[sweep]\n\"propeller.inertia_z_kg_m2\" = [2.0e-5, -1.0e-5]\n\"fem_fit.amplitude_nm\" = [0.115, -0.1]\n",
+            repo().join("geometry/chocron2014.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("o");
+    studies()
+        .args(["run", "-q", "--out"])
+        .arg(&out)
+        .arg(&p)
+        .assert()
+        .code(1);
+    let csv = read(&out.join("results.csv"));
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 4);
+    assert!(
+        rows[0].ends_with(','),
+        "valid point has no error: {}",
+        rows[0]
+    );
+    assert!(
+        rows[1].contains("fem_fit.amplitude_nm") && rows[1].contains("> 0"),
+        "{}",
+        rows[1]
+    );
+    assert!(rows[2].contains("propeller.inertia_z_kg_m2"), "{}", rows[2]);
+    assert!(out.join("summary.md").is_file());
+}

@@ -1,1 +1,70 @@
-fn main() {}
+//! `studies`: the command line of the RMCT design-exploration engine. Glue only: parse flags,
+//! call rmct-study, print, map errors to exit codes (0 ok, 1 some design points failed, 2 bad input).
+
+mod check;
+mod merge;
+mod run;
+mod simulate;
+mod torque;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// Design exploration for reconfigurable magnetic-coupling thrusters (Chocron et al. 2014).
+#[derive(Parser, Debug)]
+#[command(name = "studies", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Run a study file: sweep designs in parallel, write results.csv/jsonl, study.json, plots.
+    Run(run::RunArgs),
+    /// Simulate one design over time (step response, reconfiguration) and write a CSV time series.
+    Simulate(simulate::SimulateArgs),
+    /// Static torque–twist curves of a design's coupling law.
+    Torque(torque::TorqueArgs),
+    /// Merge shard outputs of `studies run --shard` into one result set.
+    Merge(merge::MergeArgs),
+    /// Validate a design or study file and print the resolved values.
+    Check(check::CheckArgs),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match &cli.command {
+        Command::Run(a) => run::execute(a),
+        Command::Simulate(a) => simulate::execute(a),
+        Command::Torque(a) => torque::execute(a),
+        Command::Merge(a) => merge::execute(a),
+        Command::Check(a) => check::execute(a),
+    };
+    match result {
+        Ok(code) => code,
+        Err(e) => {
+            eprintln!("error: {e:#}");
+            ExitCode::from(2)
+        }
+    }
+}
+
+/// Parses a comma-separated list of numbers (`0,15,30`).
+pub(crate) fn parse_list(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> {
+    text.split(',')
+        .map(|t| {
+            t.trim().parse::<f64>().map_err(|_| {
+                anyhow::anyhow!("{flag}: `{t}` is not a number (expected a list like 0,15,30)")
+            })
+        })
+        .collect()
+}
+
+/// Creates the parent directory of an output file.
+pub(crate) fn ensure_parent(path: &std::path::Path) -> anyhow::Result<()> {
+    if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+        std::fs::create_dir_all(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    }
+    Ok(())
+}

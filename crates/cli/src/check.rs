@@ -1,0 +1,23 @@
+//! `studies check FILE`: validate a design (or study) file and print the resolved values.
+
+use rmct_study::design_file::{describe, load_design};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `studies check`.
+#[derive(clap::Args, Debug)]
+pub struct CheckArgs {
+    /// A design file (geometry/*.toml) or a study file (studies/*.toml).
+    file: PathBuf,
+}
+
+pub fn execute(a: &CheckArgs) -> anyhow::Result<ExitCode> {
+    let loaded = load_design(&a.file, &[])?;
+    print!("{}", describe(&loaded.design));
+    eprintln!(
+        "{}: valid design `{}`",
+        a.file.display(),
+        loaded.design.name
+    );
+    Ok(ExitCode::SUCCESS)
+}

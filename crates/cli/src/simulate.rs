@@ -1,0 +1,101 @@
+//! `studies simulate DESIGN`: a time series of one scenario.
+
+use crate::ensure_parent;
+use anyhow::Context;
+use rmct_study::design_file::load_design;
+use rmct_study::models::{CouplingKind, DynamicKind};
+use rmct_study::simulate::{simulate, SimulateRequest};
+use rmct_study::{csv_out, plot};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `studies simulate`.
+#[derive(clap::Args, Debug)]
+pub struct SimulateArgs {
+    /// Design file (e.g. geometry/chocron2014.toml).
+    design: PathBuf,
+    /// Dynamic model: reduced (eq. 14) or rigid (Rapier).
+    #[arg(long, default_value = "reduced")]
+    model: DynamicKind,
+    /// Coupling law: fem-fit (eq. 15) or reluctance (network of the design's [magnetics]).
+    #[arg(long, default_value = "fem-fit")]
+    coupling: CouplingKind,
+    /// Motor voltage step at t = 0 from rest [V].
+    #[arg(long, default_value_t = 6.44)]
+    voltage: f64,
+    /// Reconfiguration angle α [deg] (start angle when --alpha-to-deg is given).
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    alpha_deg: f64,
+    /// Move α to this angle at the servo's speed limit [deg].
+    #[arg(long, allow_hyphen_values = true)]
+    alpha_to_deg: Option<f64>,
+    /// Time at which the α move starts [s].
+    #[arg(long, default_value_t = 1.0)]
+    alpha_move_at: f64,
+    /// Simulated time [s].
+    #[arg(long, default_value_t = 3.0, allow_hyphen_values = true)]
+    duration: f64,
+    /// Integrator / physics time step [s] (reduced: fixed-step RK4 instead of adaptive).
+    #[arg(long)]
+    dt: Option<f64>,
+    /// Output sampling interval [s].
+    #[arg(long, default_value_t = 1e-3)]
+    sample_interval: f64,
+    /// Constant load torque on the propeller [N·m].
+    #[arg(long, default_value_t = 0.0, allow_hyphen_values = true)]
+    load_nm: f64,
+    /// Rigid model: switch the bushing radial-load friction off.
+    #[arg(long)]
+    no_bushing_load_friction: bool,
+    /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+    /// CSV output file (default: standard output).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// SVG plot of speeds, current and torques.
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
+    let loaded = load_design(&a.design, &a.overrides)?;
+    let request = SimulateRequest {
+        model: a.model,
+        coupling: a.coupling,
+        voltage_v: a.voltage,
+        alpha_deg: a.alpha_deg,
+        alpha_to_deg: a.alpha_to_deg,
+        alpha_move_at_s: a.alpha_move_at,
+        duration_s: a.duration,
+        dt_s: a.dt,
+        sample_interval_s: a.sample_interval,
+        load_torque_nm: a.load_nm,
+        bushing_load_friction: !a.no_bushing_load_friction,
+    };
+    let ts = simulate(&loaded.design, &request)?;
+    match &a.out {
+        Some(path) => {
+            ensure_parent(path)?;
+            let f = std::fs::File::create(path).with_context(|| format!("{}", path.display()))?;
+            csv_out::write_timeseries(std::io::BufWriter::new(f), &ts)
+                .with_context(|| format!("{}", path.display()))?;
+        }
+        None => csv_out::write_timeseries(std::io::stdout().lock(), &ts)?,
+    }
+    if let Some(path) = &a.plot {
+        ensure_parent(path)?;
+        let title = format!("{} ({:?}, {:?})", loaded.design.name, a.model, a.coupling);
+        plot::plot_timeseries(path, &title, &ts)?;
+    }
+    if let Some(last) = ts.last() {
+        eprintln!(
+            "final: omega_m = {:.1} r/min, omega_h = {:.1} r/min, I = {:.1} mA at t = {} s",
+            rmct_core::units::rad_per_s_to_rpm(last.omega_m_rad_per_s),
+            rmct_core::units::rad_per_s_to_rpm(last.omega_h_rad_per_s),
+            last.current_a * 1e3,
+            last.t_s
+        );
+    }
+    Ok(ExitCode::SUCCESS)
+}

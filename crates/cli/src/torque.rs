@@ -1,0 +1,93 @@
+//! `studies torque DESIGN`: static torque–twist curves.
+
+use crate::{ensure_parent, parse_list};
+use anyhow::Context;
+use rmct_study::csv_out;
+use rmct_study::design_file::load_design;
+use rmct_study::models::{build_coupling, CouplingKind};
+use rmct_study::plot::{plot_torque_curves, Series};
+use rmct_study::torque::{summarize, torque_curves, TorqueRow};
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+/// Arguments of `studies torque`.
+#[derive(clap::Args, Debug)]
+pub struct TorqueArgs {
+    /// Design file (e.g. geometry/chocron2014.toml).
+    design: PathBuf,
+    /// Coupling law: fem-fit (eq. 15) or reluctance.
+    #[arg(long, default_value = "fem-fit")]
+    coupling: CouplingKind,
+    /// Reconfiguration angles α [deg], comma-separated.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    alpha_deg: String,
+    /// Propeller angles θh [deg], comma-separated.
+    #[arg(long, default_value = "0", allow_hyphen_values = true)]
+    theta_h_deg: String,
+    /// Twist step [deg]; the twist spans one period, −180/N to +180/N.
+    #[arg(long, default_value_t = 0.5)]
+    step_deg: f64,
+    /// Override a design value: --set KEY=VALUE (repeatable).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    overrides: Vec<String>,
+    /// CSV output file (default: standard output).
+    #[arg(long)]
+    out: Option<PathBuf>,
+    /// SVG plot (overlays the FEM fit, eq. 15, when the coupling is not the FEM fit).
+    #[arg(long)]
+    plot: Option<PathBuf>,
+}
+
+fn curves(rows: &[TorqueRow], label: &str) -> Vec<Series> {
+    let mut out: Vec<Series> = Vec::new();
+    for r in rows {
+        let name = format!("{label} α = {}°, θh = {}°", r.alpha_deg, r.theta_h_deg);
+        match out.iter_mut().find(|s| s.label == name) {
+            Some(s) => s.points.push((r.twist_deg, r.propeller_torque_nm)),
+            None => out.push(Series {
+                label: name,
+                points: vec![(r.twist_deg, r.propeller_torque_nm)],
+                dashed: false,
+            }),
+        }
+    }
+    out
+}
+
+pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
+    let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
+    let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
+    let loaded = load_design(&a.design, &a.overrides)?;
+    let law = build_coupling(&loaded.design, a.coupling)?;
+    let rows = torque_curves(law.as_ref(), &alphas, &thetas, a.step_deg)?;
+    match &a.out {
+        Some(path) => {
+            ensure_parent(path)?;
+            let f = std::fs::File::create(path).with_context(|| format!("{}", path.display()))?;
+            csv_out::write_torque(std::io::BufWriter::new(f), &rows)
+                .with_context(|| format!("{}", path.display()))?;
+        }
+        None => csv_out::write_torque(std::io::stdout().lock(), &rows)?,
+    }
+    for s in summarize(law.as_ref(), &rows) {
+        eprintln!(
+            "alpha = {} deg, theta_h = {} deg: peak propeller torque {:.4} N.m at twist {} deg, peak motor torque {:.4} N.m, stiffness at twist 0 {:.4} N.m/rad",
+            s.alpha_deg, s.theta_h_deg, s.peak_propeller_torque_nm, s.peak_twist_deg, s.peak_motor_torque_nm, s.stiffness_nm_per_rad
+        );
+    }
+    if let Some(path) = &a.plot {
+        ensure_parent(path)?;
+        let reference = if a.coupling == CouplingKind::FemFit {
+            Vec::new()
+        } else {
+            let fit = loaded.design.fem_fit_law();
+            curves(
+                &torque_curves(&fit, &alphas, &thetas, a.step_deg)?,
+                "FEM fit (eq. 15)",
+            )
+        };
+        let title = format!("{}: coupling torque ({})", loaded.design.name, law.name());
+        plot_torque_curves(path, &title, curves(&rows, law.name()), reference)?;
+    }
+    Ok(ExitCode::SUCCESS)
+}

@@ -1,0 +1,53 @@
+//! Loading a design file from disk, with errors that name the file, the line and the key.
+
+use crate::Error;
+use rmct_core::design::parse_override;
+use rmct_core::Design;
+use std::path::{Path, PathBuf};
+
+/// A design read from a file, with the text it came from.
+#[derive(Debug, Clone)]
+pub struct LoadedDesign {
+    /// The file.
+    pub path: PathBuf,
+    /// The file's text.
+    pub source: String,
+    /// The validated design (overrides applied).
+    pub design: Design,
+}
+
+/// Reads and validates the design file at `path`, applying `KEY=VALUE` overrides (`--set`).
+pub fn load_design(path: &Path, overrides: &[String]) -> Result<LoadedDesign, Error> {
+    let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let parsed = overrides
+        .iter()
+        .map(|o| parse_override(o))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| Error::Design {
+            path: path.to_path_buf(),
+            error: e,
+        })?;
+    let design = Design::from_toml_str_with(&source, &parsed).map_err(|e| Error::Design {
+        path: path.to_path_buf(),
+        error: e,
+    })?;
+    Ok(LoadedDesign {
+        path: path.to_path_buf(),
+        source,
+        design,
+    })
+}
+
+/// A human-readable listing of the resolved design: every value in SI with its source.
+pub fn describe(design: &Design) -> String {
+    let mut out =
+        toml::to_string_pretty(design).unwrap_or_else(|e| format!("(cannot print design: {e})\n"));
+    let sources = design.sources();
+    if !sources.is_empty() {
+        out.push_str("\n# origin of each sourced value\n");
+        for (key, value, source) in sources {
+            out.push_str(&format!("# {key} = {value}: {source}\n"));
+        }
+    }
+    out
+}

@@ -1,0 +1,107 @@
+//! Building the coupling law and running the dynamic model a command or a study asks for.
+
+use crate::Error;
+use rmct_core::{CouplingLaw, Design, Scenario, Simulator, TimeSeries};
+use std::str::FromStr;
+use std::sync::Arc;
+
+/// Which coupling-torque model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingKind {
+    /// The paper's FEM-fit law, eq. 15 (`fem-fit`).
+    FemFit,
+    /// The reluctance network of the design's `[magnetics]` section, as a torque map (`reluctance`).
+    Reluctance,
+}
+
+/// Which dynamic model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynamicKind {
+    /// The paper's reduced state-space model, eq. 14 (`reduced`).
+    Reduced,
+    /// The Rapier rigid-body model (`rigid`).
+    Rigid,
+}
+
+impl FromStr for CouplingKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "fem-fit" => Ok(CouplingKind::FemFit),
+            "reluctance" => Ok(CouplingKind::Reluctance),
+            _ => Err(format!(
+                "unknown coupling `{s}` (expected fem-fit or reluctance)"
+            )),
+        }
+    }
+}
+
+impl FromStr for DynamicKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "reduced" => Ok(DynamicKind::Reduced),
+            "rigid" => Ok(DynamicKind::Rigid),
+            _ => Err(format!("unknown model `{s}` (expected reduced or rigid)")),
+        }
+    }
+}
+
+/// Numerical options of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DynamicOptions {
+    /// Fixed step [s]: RK4 step of the reduced model (adaptive Dormand–Prince when `None`),
+    /// time step of the rigid-body model (its default when `None`).
+    pub dt_s: Option<f64>,
+    /// Rigid-body model: bushing radial-load friction on (default) or off.
+    pub bushing_load_friction: Option<bool>,
+}
+
+/// The coupling law of `design` for `kind`.
+pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
+    match kind {
+        CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
+        CouplingKind::Reluctance => Err(Error::Unavailable(
+            "the reluctance network is not in this build".into(),
+        )),
+    }
+}
+
+/// Runs `scenario` on the dynamic model `kind`.
+pub fn run_dynamic(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+) -> Result<TimeSeries, Error> {
+    let _ = (design, coupling, scenario, options);
+    match kind {
+        DynamicKind::Reduced => Err(Error::Unavailable(
+            "the reduced model is not in this build".into(),
+        )),
+        DynamicKind::Rigid => Err(Error::Unavailable(
+            "the rigid-body model is not in this build".into(),
+        )),
+    }
+}
+
+#[allow(dead_code)]
+fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
+    move |e| Error::Model {
+        model: model.to_string(),
+        message: e.to_string(),
+    }
+}
+
+#[allow(dead_code)]
+fn simulate_with<S: Simulator>(
+    sim: &S,
+    model: &str,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+) -> Result<TimeSeries, Error> {
+    sim.simulate(coupling, scenario).map_err(model_error(model))
+}

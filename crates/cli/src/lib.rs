@@ -1,5 +1,8 @@
 //! `studies`: the command line of the RMCT design-exploration engine. Glue only: parse flags,
 //! call rmct-study, print, map errors to exit codes (0 ok, 1 some design points failed, 2 bad input).
+//!
+//! The binary itself is the root package's `src/bin/studies.rs`, one line calling [`main`], so that
+//! `cargo run --release -- …` works from the repository root and the root `tests/` can run it.
 
 mod check;
 mod merge;
@@ -32,7 +35,8 @@ enum Command {
     Check(check::CheckArgs),
 }
 
-fn main() -> ExitCode {
+/// Parses the command line and runs the command; the process exit code.
+pub fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match &cli.command {
         Command::Run(a) => run::execute(a),

@@ -1,1 +1,22 @@
-//! placeholder
+//! The paper's reduced state-space RMCT model (Chocron, Prieur & Pino 2014, eq. 14).
+//!
+//! - [`model`]: [`ReducedModel`], eq. 14 with eqs. 8–13 on any [`rmct_core::CouplingLaw`],
+//!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval.
+//! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4 or Dormand–Prince 5(4)), locked motor.
+//! - [`rk4`], [`dopri`], [`ode`]: the two deterministic integrators and what they share.
+//! - [`identify`]: identification of a prototype from measurements — least squares on steady
+//!   states (eqs. 16–17) and inertia from the step-response rise time (§IV-C).
+#![warn(missing_docs)]
+
+pub mod dopri;
+pub mod error;
+pub mod identify;
+pub mod model;
+pub mod ode;
+pub mod options;
+pub mod rk4;
+
+pub use error::Error;
+pub use model::{ReducedModel, Run, State};
+pub use ode::SolverStats;
+pub use options::{Integrator, ReducedOptions};

@@ -1,0 +1,276 @@
+//! The reduced state-space model of the paper, eq. 14 with eqs. 8–13.
+//!
+//! State y = [θm, δ, I_m, ω_m, ω_h] with the twist δ = θm − θh integrated instead of θh (both
+//! angles grow to ~2000 rad in 20 s; the twist stays small and keeps its precision):
+//! - θ̇m = ω_m, δ̇ = ω_m − ω_h;
+//! - L·İ_m = U − R·I_m − λ·ω_m (eq. 10);
+//! - I_z1·ω̇_m = λ·I_m + T_m − Γ_Fm(ω_m) (eq. 12);
+//! - I_z3·ω̇_h = T_h − Γ_Fh(ω_h) − Γ_load (eq. 13),
+//!
+//! where (T_m, T_h) are the coupling law's torques on the motor and the propeller (for the FEM
+//! fit T_m = −Γ_C0 with the restoring sign and T_h = Γ_C0·cos α with the paper's projection —
+//! the projection is a property of the law), Γ_F the regularised dry + viscous frictions of
+//! eqs. 8–9 and Γ_load the scenario's constant load torque, opposing positive propeller speed.
+//! α follows the scenario's profile exactly (perfect servo, as the paper assumes); the servo
+//! torque τf of eq. 11 is evaluated in each sample.
+
+use crate::dopri::{self, StepState, Tolerances};
+use crate::error::Error;
+use crate::ode::{SampleCursor, SolverStats};
+use crate::options::{Integrator, ReducedOptions};
+use crate::rk4;
+use rmct_core::drive::{
+    motor_current_rate, motor_friction_nm, motor_torque_nm, propeller_friction_nm,
+    servo_torque_eq11_nm,
+};
+use rmct_core::scenario::VoltageProfile;
+use rmct_core::{
+    AlphaProfile, AngleState, CouplingLaw, Design, Sample, Scenario, Simulator, TimeSeries,
+};
+
+/// Number of state components: [θm, δ, I_m, ω_m, ω_h].
+pub const STATE_LEN: usize = 5;
+
+/// The reduced model's state [θm rad, δ = θm − θh rad, I_m A, ω_m rad/s, ω_h rad/s].
+pub type State = [f64; STATE_LEN];
+
+/// The paper's reduced model (eq. 14) of one design, ready to run scenarios.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReducedModel {
+    design: Design,
+    options: ReducedOptions,
+}
+
+/// A simulation's samples and the integrator's work.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run {
+    /// The uniformly sampled output.
+    pub series: TimeSeries,
+    /// Steps, rejections and right-hand-side evaluations.
+    pub stats: SolverStats,
+}
+
+impl ReducedModel {
+    /// Builds the model of `design` (validated) with `options` (validated).
+    pub fn new(design: &Design, options: ReducedOptions) -> Result<Self, Error> {
+        design.validate()?;
+        options.validate()?;
+        Ok(Self {
+            design: design.clone(),
+            options,
+        })
+    }
+
+    /// The design simulated.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    /// The options in use.
+    pub fn options(&self) -> &ReducedOptions {
+        &self.options
+    }
+
+    /// Right-hand side of eq. 14 at time `t_s` and state `y`, for motor voltage `voltage_v`.
+    pub fn derivatives(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        voltage_v: f64,
+        t_s: f64,
+        y: &State,
+    ) -> State {
+        let d = &self.design;
+        let [theta_m, twist, current, w_m, w_h] = *y;
+        let alpha = scenario.alpha.at(t_s).alpha_rad;
+        let tq = coupling.torques(&AngleState {
+            theta_m_rad: theta_m,
+            theta_h_rad: theta_m - twist,
+            alpha_rad: alpha,
+        });
+        let di = motor_current_rate(voltage_v, current, w_m, d);
+        let dw_m = if self.options.lock_motor {
+            0.0
+        } else {
+            (motor_torque_nm(current, d) + tq.motor_nm - motor_friction_nm(w_m, d))
+                / d.motor.inertia_kg_m2.value
+        };
+        let dw_h = (tq.propeller_nm - propeller_friction_nm(w_h, d) - scenario.load_torque_nm)
+            / d.propeller.inertia_z_kg_m2.value;
+        [w_m, w_m - w_h, di, dw_m, dw_h]
+    }
+
+    /// The initial state of `scenario` (ω_m forced to 0 when the motor is locked).
+    pub fn initial_state(&self, scenario: &Scenario) -> State {
+        let i = &scenario.initial;
+        let w_m = if self.options.lock_motor {
+            0.0
+        } else {
+            i.omega_m_rad_per_s
+        };
+        [
+            i.theta_h_rad + i.twist_rad,
+            i.twist_rad,
+            i.current_a,
+            w_m,
+            i.omega_h_rad_per_s,
+        ]
+    }
+
+    /// The output sample at (t, y): angles, speeds, current, α, coupling torques and the servo
+    /// torque of eq. 11, τf = α̈·I_y23 + α̇·ω_h·(I_x3 − I_z3) + Γ_Ff(α̇). Bushing fields `None`.
+    pub fn sample(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        t_s: f64,
+        y: &State,
+    ) -> Sample {
+        let [theta_m, twist, current, w_m, w_h] = *y;
+        let a = scenario.alpha.at(t_s);
+        let s = AngleState {
+            theta_m_rad: theta_m,
+            theta_h_rad: theta_m - twist,
+            alpha_rad: a.alpha_rad,
+        };
+        let tq = coupling.torques(&s);
+        Sample {
+            t_s,
+            theta_m_rad: theta_m,
+            theta_h_rad: s.theta_h_rad,
+            omega_m_rad_per_s: w_m,
+            omega_h_rad_per_s: w_h,
+            current_a: current,
+            alpha_rad: a.alpha_rad,
+            motor_coupling_torque_nm: tq.motor_nm,
+            propeller_coupling_torque_nm: tq.propeller_nm,
+            servo_torque_nm: servo_torque_eq11_nm(
+                a.accel_rad_per_s2,
+                a.rate_rad_per_s,
+                w_h,
+                &self.design,
+            ),
+            bushing_radial_load_n: None,
+            bushing_friction_nm: None,
+        }
+    }
+
+    /// Runs `scenario` and also returns the integrator's statistics.
+    pub fn run(&self, coupling: &dyn CouplingLaw, scenario: &Scenario) -> Result<Run, Error> {
+        scenario.validate()?;
+        let n = (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize;
+        let times: Vec<f64> = (0..=n)
+            .map(|k| k as f64 * scenario.sample_interval_s)
+            .collect();
+        let t_end = times[n];
+        let mut samples = Vec::with_capacity(n + 1);
+        let mut y = self.initial_state(scenario);
+        samples.push(self.sample(coupling, scenario, 0.0, &y));
+        if n == 0 {
+            return Ok(Run {
+                series: TimeSeries { samples },
+                stats: SolverStats::default(),
+            });
+        }
+        let mut cursor = SampleCursor::new(&times[1..]);
+        let mut stats = SolverStats::default();
+        let mut out = |t: f64, y: &State| samples.push(self.sample(coupling, scenario, t, y));
+        let mut step = StepState { h: 1e-5 };
+        let breaks = breakpoints(scenario, t_end);
+        let mut t0 = 0.0;
+        for &t1 in &breaks {
+            let u = scenario.voltage.at(0.5 * (t0 + t1));
+            let f = |t: f64, y: &State| self.derivatives(coupling, scenario, u, t, y);
+            y = match self.options.integrator {
+                Integrator::Rk4 { dt_s } => {
+                    rk4::integrate_segment(&f, t0, t1, y, dt_s, &mut cursor, &mut out, &mut stats)?
+                }
+                Integrator::DormandPrince {
+                    rtol,
+                    atol,
+                    h_max_s,
+                } => {
+                    let tol = Tolerances {
+                        rtol,
+                        atol,
+                        h_max: h_max_s,
+                        absolute_only: [true, true, false, false, false],
+                    };
+                    dopri::integrate_segment(
+                        &f,
+                        t0,
+                        t1,
+                        y,
+                        &tol,
+                        &mut step,
+                        &mut cursor,
+                        &mut out,
+                        &mut stats,
+                    )?
+                }
+            };
+            t0 = t1;
+        }
+        debug_assert!(cursor.done());
+        Ok(Run {
+            series: TimeSeries { samples },
+            stats,
+        })
+    }
+}
+
+impl Simulator for ReducedModel {
+    type Error = Error;
+
+    fn simulate(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+    ) -> Result<TimeSeries, Error> {
+        self.run(coupling, scenario).map(|r| r.series)
+    }
+}
+
+/// Segment ends in (0, t_end]: the voltage step, the corners of the α profile, and t_end.
+/// The right-hand side is smooth between them, so the integrators never step across a kink.
+pub fn breakpoints(scenario: &Scenario, t_end: f64) -> Vec<f64> {
+    let mut b = Vec::new();
+    if let VoltageProfile::Step { at_s, .. } = scenario.voltage {
+        b.push(at_s);
+    }
+    match scenario.alpha {
+        AlphaProfile::Constant { .. } => {}
+        AlphaProfile::Ramp { start_s, end_s, .. } => b.extend([start_s, end_s]),
+        AlphaProfile::Move {
+            from_rad,
+            to_rad,
+            start_s,
+            max_rate_rad_per_s: v,
+            max_accel_rad_per_s2: a,
+        } => {
+            // corners of the trapezoidal velocity profile (as in AlphaProfile::at)
+            let dist = (to_rad - from_rad).abs();
+            let (ta, vp) = if dist < v * v / a {
+                ((dist / a).sqrt(), (dist * a).sqrt())
+            } else {
+                (v / a, v)
+            };
+            let tc = if vp > 0.0 { (dist - vp * ta) / vp } else { 0.0 };
+            b.extend([
+                start_s,
+                start_s + ta,
+                start_s + ta + tc,
+                start_s + 2.0 * ta + tc,
+            ]);
+        }
+    }
+    let min_gap = 1e-9 * t_end.max(1.0);
+    let mut b: Vec<f64> = b
+        .into_iter()
+        .filter(|&t| t.is_finite() && t > min_gap && t < t_end - min_gap)
+        .collect();
+    b.sort_by(f64::total_cmp);
+    b.dedup_by(|a, p| *a - *p < min_gap);
+    b.push(t_end);
+    b
+}

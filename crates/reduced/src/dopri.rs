@@ -63,13 +63,23 @@ pub struct Tolerances<const N: usize> {
 pub struct StepState {
     /// Next step to try [s].
     pub h: f64,
+    /// Error norm of the last accepted step (for the PI controller; start with 1e-4).
+    pub err_prev: f64,
+}
+
+impl StepState {
+    /// A first step `h` [s] with no error history.
+    pub fn new(h: f64) -> Self {
+        Self { h, err_prev: 1e-4 }
+    }
 }
 
 /// Integrates y' = f(t, y) from (t0, y0) to t1 (f must be smooth on [t0, t1]; discontinuities
 /// belong at segment ends), calling `out(t, y)` at each sample time of `cursor` in (t0, t1]
-/// from the dense output. The step controller is the standard one,
-/// h_new = h·clamp(0.9·err^(−1/5), 0.2, 5) (no growth right after a rejection), with the RMS
-/// error norm err = √(mean((Σ e_j k_j·h / sc_i)²)). Returns y(t1).
+/// from the dense output. Step control is Hairer's PI controller of `dopri5.f` (β = 0.04):
+/// h_new = h·clamp(0.9·err^(−(0.2 − 0.75β))·err_prev^β, 0.2, 5) after an accepted step
+/// (no growth right after a rejection), h·max(0.9·err^(−(0.2 − 0.75β)), 0.2) after a rejected
+/// one, with the RMS error norm err = √(mean((h·Σ e_j k_j / sc_i)²)). Returns y(t1).
 #[allow(clippy::too_many_arguments)]
 pub fn integrate_segment<const N: usize>(
     f: &impl Fn(f64, &[f64; N]) -> [f64; N],
@@ -91,6 +101,8 @@ pub fn integrate_segment<const N: usize>(
     }
     let mut h = step.h.min(tol.h_max);
     let mut rejected_last = false;
+    const BETA: f64 = 0.04;
+    const EXPO: f64 = 0.2 - 0.75 * BETA;
     while t < t1 {
         let h_min = 1e-14 * t.abs().max(1.0);
         let last = t + h >= t1 - h_min;
@@ -136,7 +148,7 @@ pub fn integrate_segment<const N: usize>(
         }
         if err > 1.0 {
             stats.rejected += 1;
-            h = h_try * (0.9 * err.powf(-0.2)).clamp(0.2, 1.0);
+            h = h_try * (0.9 * err.powf(-EXPO)).clamp(0.2, 1.0);
             rejected_last = true;
             if h < h_min {
                 return Err(Error::StepSizeTooSmall { t_s: t, step_s: h });
@@ -170,7 +182,8 @@ pub fn integrate_segment<const N: usize>(
             });
             out(ts, &v);
         }
-        let grow = (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        let grow = (0.9 * err.max(1e-10).powf(-EXPO) * step.err_prev.powf(BETA)).clamp(0.2, 5.0);
+        step.err_prev = err.max(1e-4);
         let grow = if rejected_last { grow.min(1.0) } else { grow };
         rejected_last = false;
         if !last {

@@ -175,7 +175,7 @@ impl ReducedModel {
         let mut cursor = SampleCursor::new(&times[1..]);
         let mut stats = SolverStats::default();
         let mut out = |t: f64, y: &State| samples.push(self.sample(coupling, scenario, t, y));
-        let mut step = StepState { h: 1e-5 };
+        let mut step = StepState::new(1e-5);
         let breaks = breakpoints(scenario, t_end);
         let mut t0 = 0.0;
         for &t1 in &breaks {

@@ -73,7 +73,7 @@ fn dormand_prince_meets_tolerance() {
                 10.0,
                 [1.0, 0.0],
                 &t,
-                &mut StepState { h: 1e-3 },
+                &mut StepState::new(1e-3),
                 &mut c,
                 &mut |t, y| out(t, y),
                 &mut s,

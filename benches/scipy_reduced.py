@@ -1,0 +1,52 @@
+"""The reduced model (eq. 14, FEM-fit law, paper projection) in Python for a timing comparison
+with scipy's solve_ivp (LSODA, rtol 1e-7), on the bench scenario of benches/reduced.rs:
+6.44 V step from rest, alpha = 30 deg, 20 s, output every 1 ms.
+
+Run: python3 benches/scipy_reduced.py [geometry/chocron2014.toml]
+Prints the wall time of solve_ivp and the final motor speed (for the accuracy comparison against
+a tight Rust reference, see the note in crates/reduced/README or the helper report)."""
+import math, sys, time, tomllib
+import numpy as np
+from scipy.integrate import solve_ivp
+
+path = sys.argv[1] if len(sys.argv) > 1 else "geometry/chocron2014.toml"
+with open(path, "rb") as f:
+    doc = tomllib.load(f)
+
+def v(x):
+    return x["value"] if isinstance(x, dict) else x
+
+m, p, ff, fr = doc["motor"], doc["propeller"], doc["fem_fit"], doc.get("friction", {})
+R, L, lam, J1 = v(m["resistance_ohm"]), v(m["inductance_h"]), v(m["torque_constant_nm_per_a"]), v(m["inertia_kg_m2"])
+sm, fm = v(m["dry_friction_nm"]), v(m["viscous_friction_nm_s_per_rad"])
+J3, sh, fh = v(p["inertia_z_kg_m2"]), v(p["dry_friction_nm"]), v(p["viscous_friction_nm_s_per_rad"])
+qh = v(p.get("quadratic_drag_nm_s2_per_rad2", 0.0))
+A, e, N = v(ff["amplitude_nm"]), v(ff["alpha_exponent"]), int(ff["pole_count"])
+eps = v(fr.get("velocity_scale_rad_per_s", 0.05))
+U, alpha, T = 6.44, math.radians(30.0), 20.0
+ca = math.cos(alpha)
+scale = A * abs(ca) ** e
+phis = [k * 2.0 * math.pi / N for k in range(N // 2)]
+
+def rhs(t, y):
+    th_m, twist, i, wm, wh = y
+    th_h = th_m - twist
+    s = 0.0
+    for phi in phis:
+        th = th_m + phi - math.atan2(math.sin(th_h + phi) * ca, math.cos(th_h + phi))
+        s += math.sin(N * th)
+    gamma = scale * s
+    t_m, t_h = -gamma, gamma * ca  # paper projection, eq. 13
+    di = (U - R * i - lam * wm) / L
+    dwm = (lam * i + t_m - (sm * math.tanh(wm / eps) + fm * wm)) / J1
+    dwh = (t_h - (sh * math.tanh(wh / eps) + fh * wh + qh * wh * abs(wh))) / J3
+    return [wm, wm - wh, di, dwm, dwh]
+
+t_eval = np.arange(0, 20001) * 1e-3
+for rtol in (1e-7,):
+    t0 = time.perf_counter()
+    sol = solve_ivp(rhs, (0.0, T), [0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", rtol=rtol,
+                    atol=1e-9, t_eval=t_eval)
+    dt = time.perf_counter() - t0
+    print(f"LSODA rtol {rtol:g}: {dt:.3f} s wall, status {sol.status}, nfev {sol.nfev}, "
+          f"final omega_m {sol.y[3, -1]:.12g} rad/s, mean last 0.5 s {sol.y[3, -501:].mean():.12g}")

@@ -1,0 +1,109 @@
+//! Bad inputs and failing integrations give typed errors carrying numbers, never panics; a
+//! voltage step inside the run is a segment boundary, handled identically by both integrators.
+mod common;
+
+use common::prototype;
+use rmct_core::scenario::VoltageProfile;
+use rmct_core::{Scenario, Simulator};
+use rmct_reduced::dopri::{self, StepState, Tolerances};
+use rmct_reduced::ode::{SampleCursor, SolverStats};
+use rmct_reduced::{Error, Integrator, ReducedModel, ReducedOptions};
+
+#[test]
+fn invalid_options_and_scenarios_are_errors() {
+    let d = prototype();
+    for bad in [
+        ReducedOptions::rk4(0.0),
+        ReducedOptions::rk4(f64::NAN),
+        ReducedOptions::default().with_integrator(Integrator::DormandPrince {
+            rtol: -1.0,
+            atol: 1e-8,
+            h_max_s: 1e-3,
+        }),
+    ] {
+        assert!(matches!(
+            ReducedModel::new(&d, bad),
+            Err(Error::InvalidOption { .. })
+        ));
+    }
+    let mut bad_design = d.clone();
+    bad_design.motor.inertia_kg_m2.value = -1.0;
+    assert!(matches!(
+        ReducedModel::new(&bad_design, ReducedOptions::default()),
+        Err(Error::Input(_))
+    ));
+    let m = ReducedModel::new(&d, ReducedOptions::default()).unwrap();
+    let law = d.fem_fit_law();
+    for sc in [
+        Scenario::step(6.44, 0.0, -1.0),
+        Scenario::step(6.44, 95f64.to_radians(), 1.0),
+        Scenario::step(f64::NAN, 0.0, 1.0),
+    ] {
+        assert!(matches!(m.simulate(&law, &sc), Err(Error::Input(_))));
+    }
+}
+
+/// y' = y², y(0) = 1 blows up at t = 1: the adaptive integrator stops there with an error
+/// naming the time instead of looping or returning garbage.
+#[test]
+fn blow_up_stops_with_an_error_at_the_singularity() {
+    let tol = Tolerances {
+        rtol: 1e-8,
+        atol: 1e-8,
+        h_max: 0.1,
+        absolute_only: [false],
+    };
+    let times = [2.0];
+    let r = dopri::integrate_segment(
+        &|_t, y: &[f64; 1]| [y[0] * y[0]],
+        0.0,
+        2.0,
+        [1.0],
+        &tol,
+        &mut StepState::new(1e-3),
+        &mut SampleCursor::new(&times),
+        &mut |_, _| {},
+        &mut SolverStats::default(),
+    );
+    match r {
+        Err(Error::StepSizeTooSmall { t_s, .. }) | Err(Error::NonFinite { t_s }) => {
+            assert!((t_s - 1.0).abs() < 1e-3, "{t_s}")
+        }
+        other => panic!("{other:?}"),
+    }
+}
+
+/// A voltage step at 0.3705 s (off both the sample grid and the RK4 grid): the response before
+/// the step is at rest, and both integrators agree after it to 1e-6 of the speed.
+#[test]
+fn voltage_step_inside_the_run() {
+    let d = prototype();
+    let law = d.fem_fit_law();
+    let mut sc = Scenario::step(0.0, 0.0, 1.5);
+    sc.voltage = VoltageProfile::Step {
+        before_v: 0.0,
+        after_v: 6.44,
+        at_s: 0.3705,
+    };
+    let run = |o| {
+        ReducedModel::new(&d, o)
+            .unwrap()
+            .simulate(&law, &sc)
+            .unwrap()
+    };
+    let (a, b) = (
+        run(ReducedOptions::default()),
+        run(ReducedOptions::rk4(1e-4)),
+    );
+    assert!(a
+        .window(0.0, 0.37)
+        .all(|s| s.omega_m_rad_per_s == 0.0 && s.current_a == 0.0));
+    assert!(a.samples[400].current_a > 0.1);
+    let max_dw = a
+        .samples
+        .iter()
+        .zip(&b.samples)
+        .map(|(x, y)| (x.omega_m_rad_per_s - y.omega_m_rad_per_s).abs())
+        .fold(0.0, f64::max);
+    assert!(max_dw < 1e-4, "{max_dw}");
+}

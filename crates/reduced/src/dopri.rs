@@ -51,7 +51,7 @@ pub struct Tolerances<const N: usize> {
     pub rtol: f64,
     /// Absolute tolerance (state units).
     pub atol: f64,
-    /// Largest step [s].
+    /// Largest step \[s\].
     pub h_max: f64,
     /// Components controlled with `atol` only (unbounded angles); the others with
     /// `atol + rtol·max(|y0|, |y1|)`.
@@ -61,14 +61,14 @@ pub struct Tolerances<const N: usize> {
 /// State carried between segments: the step size to try next.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepState {
-    /// Next step to try [s].
+    /// Next step to try \[s\].
     pub h: f64,
     /// Error norm of the last accepted step (for the PI controller; start with 1e-4).
     pub err_prev: f64,
 }
 
 impl StepState {
-    /// A first step `h` [s] with no error history.
+    /// A first step `h` \[s\] with no error history.
     pub fn new(h: f64) -> Self {
         Self { h, err_prev: 1e-4 }
     }

@@ -17,15 +17,15 @@ pub enum Error {
     /// The adaptive integrator needed a step below its floor (stiff or discontinuous system).
     #[error("step size too small at t = {t_s} s (step {step_s:e} s)")]
     StepSizeTooSmall {
-        /// Time reached [s].
+        /// Time reached \[s\].
         t_s: f64,
-        /// The rejected step [s].
+        /// The rejected step \[s\].
         step_s: f64,
     },
     /// The state or its derivative became NaN or infinite.
     #[error("non-finite state at t = {t_s} s")]
     NonFinite {
-        /// Time of the last finite state [s].
+        /// Time of the last finite state \[s\].
         t_s: f64,
     },
     /// Identification data are too few or degenerate for the requested fit.
@@ -43,7 +43,7 @@ pub enum Error {
     NotConverged {
         /// Iterations made.
         iters: usize,
-        /// Last residual (e.g. rise-time error [s]).
+        /// Last residual (e.g. rise-time error \[s\]).
         residual: f64,
     },
     /// A simulated response never reached the level a measurement needs.

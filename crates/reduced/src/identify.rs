@@ -18,9 +18,9 @@ use rmct_core::{AngleState, CouplingLaw, CouplingTorques, Design, Scenario, Time
 /// One steady operating point: voltage, mean current, mean motor speed.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SteadyPoint {
-    /// Motor voltage U [V].
+    /// Motor voltage U \[V\].
     pub voltage_v: f64,
-    /// Mean current I [A].
+    /// Mean current I \[A\].
     pub current_a: f64,
     /// Mean motor speed ω [rad/s].
     pub omega_rad_per_s: f64,
@@ -41,11 +41,11 @@ impl SteadyPoint {
 /// Motor resistance and torque constant from steady points.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ElectricalFit {
-    /// R [Ω].
+    /// R \[Ω\].
     pub resistance_ohm: f64,
     /// λ [N·m/A = V·s/rad].
     pub torque_constant_nm_per_a: f64,
-    /// RMS residual of U − R·I − λ·ω [V].
+    /// RMS residual of U − R·I − λ·ω \[V\].
     pub rms_residual_v: f64,
 }
 
@@ -236,9 +236,9 @@ impl CouplingLaw for Decoupled {
 pub struct StepMetrics {
     /// Final motor speed: mean over the last `final_window_s` [rad/s].
     pub final_speed_rad_per_s: f64,
-    /// Final current: mean over the same window [A].
+    /// Final current: mean over the same window \[A\].
     pub final_current_a: f64,
-    /// Time to (1 − 1/e) ≈ 63.2 % of the final speed, the time constant τ0 [s].
+    /// Time to (1 − 1/e) ≈ 63.2 % of the final speed, the time constant τ0 \[s\].
     pub rise_time_s: f64,
 }
 
@@ -268,7 +268,7 @@ pub fn step_metrics(series: &TimeSeries, final_window_s: f64) -> Result<StepMetr
 pub struct RiseTimeFit {
     /// The parameter found (e.g. I_z1 [kg·m²]).
     pub value: f64,
-    /// The rise time it gives [s].
+    /// The rise time it gives \[s\].
     pub rise_time_s: f64,
     /// Simulations run.
     pub iterations: usize,

@@ -6,11 +6,11 @@ use crate::error::Error;
 /// fixed operation order): the same inputs give bitwise the same samples.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Integrator {
-    /// Classical fixed-step Runge–Kutta 4 with step `dt_s` [s]; the last step before a
+    /// Classical fixed-step Runge–Kutta 4 with step `dt_s` \[s\]; the last step before a
     /// breakpoint (voltage step, α-profile corner) or the end is shortened to land on it.
     /// Samples between steps by cubic Hermite interpolation.
     Rk4 {
-        /// Step [s] (1e-4 resolves the 33 Hz coupling mode with < 1e-6 relative error).
+        /// Step \[s\] (1e-4 resolves the 33 Hz coupling mode with < 1e-6 relative error).
         dt_s: f64,
     },
     /// Adaptive Dormand–Prince 5(4) with error control and its 4th-order dense output.
@@ -23,7 +23,7 @@ pub enum Integrator {
         rtol: f64,
         /// Absolute tolerance, in the state's units (rad, A, rad/s) (default 1e-8).
         atol: f64,
-        /// Largest step [s] (default 2e-3).
+        /// Largest step \[s\] (default 2e-3).
         h_max_s: f64,
     },
 }

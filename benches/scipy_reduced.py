@@ -3,8 +3,9 @@ with scipy's solve_ivp (LSODA, rtol 1e-7), on the bench scenario of benches/redu
 6.44 V step from rest, alpha = 30 deg, 20 s, output every 1 ms.
 
 Run: python3 benches/scipy_reduced.py [geometry/chocron2014.toml]
-Prints the wall time of solve_ivp and the final motor speed (for the accuracy comparison against
-a tight Rust reference, see the note in crates/reduced/README or the helper report)."""
+Prints the wall time of solve_ivp and the final motor speed. Accuracy is judged on the final
+motor speed against the Rust model at Dormand-Prince rtol 1e-12 (91.869885956 rad/s with the
+bundled design); the numbers and the timing comparison are in crates/reduced/README.md."""
 import math, sys, time, tomllib
 import numpy as np
 from scipy.integrate import solve_ivp

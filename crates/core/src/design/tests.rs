@@ -45,9 +45,11 @@ fn syntax_error_names_line() {
 
 #[test]
 fn negative_inertia_and_nan_are_rejected_with_key_and_line() {
-    let src = PROTO.replace(
-        "inertia_kg_m2 = { value = 8.7064e-4",
-        "inertia_kg_m2 = { value = -8.7064e-4",
+    // negate the motor inertia, whatever its identified value
+    let src = PROTO.replacen(
+        "\ninertia_kg_m2 = { value = ",
+        "\ninertia_kg_m2 = { value = -",
+        1,
     );
     let e = Design::from_toml_str(&src).unwrap_err();
     assert!(e.to_string().contains("motor.inertia_kg_m2"), "{e}");

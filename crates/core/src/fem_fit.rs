@@ -17,7 +17,7 @@
 //! U = −(A·cos(α)^e/N)·Σ cos(Nθ_k) and ψ' = dθhp/dθh.
 
 use crate::coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
-use crate::magnetic_angle::{limb_magnetic_angle, projected_limb_angle_rate};
+use crate::magnetic_angle::limb_magnetic_angle;
 use std::f64::consts::PI;
 
 /// Eq. 15 as a [`CouplingLaw`].
@@ -48,7 +48,7 @@ impl Default for FemFit {
 impl FemFit {
     /// Eq. 15 exactly as printed: Γ_C0 (the anti-restoring sign of the paper).
     pub fn paper_gamma_c0_nm(&self, s: &AngleState) -> f64 {
-        let (sum, _) = self.sums(s);
+        let (sum, _) = self.sums(s, s.alpha_rad.cos());
         self.scale(s.alpha_rad) * sum
     }
 
@@ -63,21 +63,37 @@ impl FemFit {
     }
 
     fn scale(&self, alpha_rad: f64) -> f64 {
-        self.amplitude_nm * alpha_rad.cos().abs().powf(self.alpha_exponent)
+        self.scale_from_cos(alpha_rad.cos())
     }
 
-    /// (Σ sin Nθ_k, Σ sin Nθ_k · ψ'_k) over the N/2 distinct limbs.
-    fn sums(&self, s: &AngleState) -> (f64, f64) {
+    /// A·|cos α|^e from cos α (the paper's e = 0.5 through `sqrt`, the hot path of the
+    /// dynamic models).
+    fn scale_from_cos(&self, cos_alpha: f64) -> f64 {
+        let c = cos_alpha.abs();
+        let f = if self.alpha_exponent == 0.5 {
+            c.sqrt()
+        } else {
+            c.powf(self.alpha_exponent)
+        };
+        self.amplitude_nm * f
+    }
+
+    /// (Σ sin Nθ_k, Σ sin Nθ_k · ψ'_k) over the N/2 distinct limbs, given cos α. Same
+    /// arithmetic as [`limb_magnetic_angle`] and
+    /// [`crate::magnetic_angle::projected_limb_angle_rate`], with cos α
+    /// and the limb's sin/cos evaluated once.
+    fn sums(&self, s: &AngleState, cos_alpha: f64) -> (f64, f64) {
         let n = self.pole_count as f64;
         let pitch = 2.0 * PI / n;
         let (mut plain, mut weighted) = (0.0, 0.0);
         for k in 0..self.pole_count / 2 {
             let phi = k as f64 * pitch;
-            let th = limb_magnetic_angle(s.theta_m_rad, s.theta_h_rad, s.alpha_rad, phi);
+            let (sh, ch) = (s.theta_h_rad + phi).sin_cos();
+            let th = s.theta_m_rad + phi - (sh * cos_alpha).atan2(ch);
             let sn = (n * th).sin();
             plain += sn;
             if self.projection == Projection::Energy {
-                weighted += sn * projected_limb_angle_rate(s.theta_h_rad + phi, s.alpha_rad);
+                weighted += sn * cos_alpha / (ch * ch + cos_alpha * cos_alpha * sh * sh);
             }
         }
         (plain, weighted)
@@ -94,11 +110,12 @@ impl CouplingLaw for FemFit {
     }
 
     fn torques(&self, s: &AngleState) -> CouplingTorques {
-        let a = self.scale(s.alpha_rad);
-        let (plain, weighted) = self.sums(s);
+        let ca = s.alpha_rad.cos();
+        let a = self.scale_from_cos(ca);
+        let (plain, weighted) = self.sums(s, ca);
         let gamma = a * plain;
         let propeller_nm = match self.projection {
-            Projection::Paper => gamma * s.alpha_rad.cos(),
+            Projection::Paper => gamma * ca,
             Projection::Energy => a * weighted,
         };
         CouplingTorques {

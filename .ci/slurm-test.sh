@@ -13,7 +13,7 @@ if ! command -v slurmctld >/dev/null || ! command -v munged >/dev/null; then
   DEBIAN_FRONTEND=noninteractive apt-get install -y -qq slurm-wlm munge >/dev/null
 fi
 if [ -z "${STUDIES_BIN:-}" ]; then
-  cargo build -q -p rmct-cli --bin studies
+  cargo build -q --bin studies
   STUDIES_BIN="${CARGO_TARGET_DIR:-$REPO/target}/debug/studies"
 fi
 STUDIES_BIN="$(realpath "$STUDIES_BIN")"

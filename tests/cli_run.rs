@@ -3,25 +3,14 @@
 //! files exit non-zero with one message naming file, line and key.
 use assert_cmd::Command;
 use std::path::{Path, PathBuf};
-use std::sync::Once;
 
 fn repo() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
 }
 
-/// The `studies` binary (built once per test run: it lives in the rmct-cli package).
+/// The `studies` binary of the root package.
 fn studies_path() -> PathBuf {
-    static BUILD: Once = Once::new();
-    BUILD.call_once(|| {
-        let ok = std::process::Command::new(env!("CARGO"))
-            .args(["build", "-q", "-p", "rmct-cli", "--bin", "studies"])
-            .current_dir(repo())
-            .status()
-            .expect("cargo runs")
-            .success();
-        assert!(ok, "building the studies binary failed");
-    });
-    assert_cmd::cargo::cargo_bin("studies")
+    PathBuf::from(env!("CARGO_BIN_EXE_studies"))
 }
 
 fn studies() -> Command {

@@ -1,10 +1,53 @@
-//! The error type of rmct-study: study files, output directories, shards and merges.
+//! The error type of rmct-study.
 
 use std::path::PathBuf;
 
-/// An error from loading a study, running it, or merging shard outputs.
+/// An error of a study-runner operation; its message names the file and, where known, the line.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {
+    /// A file could not be read or written.
+    #[error("{}: {error}", path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// The OS error.
+        error: std::io::Error,
+    },
+    /// A design file is invalid (syntax, unknown key, value out of range).
+    #[error("{}: {error}", path.display())]
+    Design {
+        /// The design file.
+        path: PathBuf,
+        /// What is wrong, with line and key.
+        error: rmct_core::Error,
+    },
+    /// A command-line value is out of range.
+    #[error("{key}: {message}")]
+    Argument {
+        /// The option, e.g. `--duration`.
+        key: String,
+        /// What is wrong.
+        message: String,
+    },
+    /// A model failed on valid input (non-convergence, step size too small…).
+    #[error("{model}: {message}")]
+    Model {
+        /// Which model.
+        model: String,
+        /// Its error.
+        message: String,
+    },
+    /// The requested model is not available for this design (e.g. no `[magnetics]` section).
+    #[error("{0}")]
+    Unavailable(String),
+    /// A plot could not be drawn.
+    #[error("plot {}: {message}", path.display())]
+    Plot {
+        /// The SVG file.
+        path: PathBuf,
+        /// The drawing error.
+        message: String,
+    },
     /// The study file is wrong: syntax error, unknown key, unknown parameter, empty sweep…
     /// Displayed as `FILE:LINE: `KEY`: message` (the parts that are known).
     #[error("{}", located(path, *line, key.as_deref(), message))]
@@ -13,37 +56,12 @@ pub enum Error {
         path: PathBuf,
         /// 1-based line, where known.
         line: Option<usize>,
-        /// The key concerned (e.g. `sweep.magnetics.air_gap_mm`), where known.
+        /// The key concerned (e.g. `sweep.fem_fit.pole_count`), where known.
         key: Option<String>,
         /// What is wrong.
         message: String,
     },
-    /// The base design file could not be read or is invalid.
-    #[error("{}: {source}", path.display())]
-    Design {
-        /// The design file.
-        path: PathBuf,
-        /// The design error (carries key and line).
-        source: rmct_core::Error,
-    },
-    /// Reading or writing a file failed.
-    #[error("{}: {source}", path.display())]
-    Io {
-        /// The file or directory.
-        path: PathBuf,
-        /// The I/O error.
-        source: std::io::Error,
-    },
-    /// A model could not be built or run for one design point (becomes the row's `error`).
-    #[error("{0}")]
-    Model(String),
-    /// A model is not compiled into this build (e.g. the reluctance network before it is wired).
-    #[error("model `{model}` is not available in this build")]
-    NotAvailable {
-        /// The model name.
-        model: String,
-    },
-    /// `--shard I/N` is malformed or out of range.
+    /// `--shard I/N` or an array variable is malformed or out of range.
     #[error("bad shard `{spec}`: {message}")]
     Shard {
         /// The text given.
@@ -62,6 +80,9 @@ pub enum Error {
     /// Shard outputs do not merge: a point missing or duplicated, different studies.
     #[error("merge: {0}")]
     Merge(String),
+    /// A design point failed (invalid design, model error); becomes the row's `error`.
+    #[error("{0}")]
+    Point(String),
 }
 
 fn located(path: &std::path::Path, line: Option<usize>, key: Option<&str>, msg: &str) -> String {
@@ -79,10 +100,18 @@ fn located(path: &std::path::Path, line: Option<usize>, key: Option<&str>, msg: 
 
 impl Error {
     /// An I/O error on `path`.
-    pub fn io(path: impl Into<PathBuf>, source: std::io::Error) -> Self {
+    pub fn io(path: impl Into<PathBuf>, error: std::io::Error) -> Self {
         Error::Io {
             path: path.into(),
-            source,
+            error,
+        }
+    }
+
+    /// A command-line argument error.
+    pub fn argument(key: &str, message: impl Into<String>) -> Self {
+        Error::Argument {
+            key: key.to_string(),
+            message: message.into(),
         }
     }
 }

@@ -3,7 +3,7 @@
 use crate::dynamic::speed_metrics;
 use crate::error::Error;
 use crate::metrics::{natural_freq_hz, static_metrics, Metric};
-use crate::models::{build_coupling, magnet_health, run_dynamic};
+use crate::models::{build_coupling, run_dynamic, DynamicOptions};
 use crate::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
 use rmct_core::units::deg_to_rad;
@@ -72,9 +72,9 @@ pub fn metrics_of(
     inp: &PointInputs,
 ) -> Result<BTreeMap<Metric, Option<f64>>, Error> {
     let design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
-        .map_err(|e| Error::Model(format!("invalid design: {e}")))?;
+        .map_err(|e| Error::Point(format!("invalid design: {e}")))?;
     if !inp.alpha_deg.is_finite() || inp.alpha_deg.abs() >= 90.0 {
-        return Err(Error::Model(format!(
+        return Err(Error::Point(format!(
             "|alpha| must be below 90 deg, got {}",
             inp.alpha_deg
         )));
@@ -107,7 +107,7 @@ pub fn metrics_of(
         );
     }
     if want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT) {
-        let h = magnet_health(&design, inp.coupling, alpha)?;
+        let h = crate::health::magnet_health(&design, inp.coupling, alpha)?;
         out.insert(Metric::MagnetMinBT, h.map(|h| h.magnet_min_b_t));
         out.insert(Metric::SteelMaxBT, h.map(|h| h.steel_max_b_t));
     }
@@ -115,14 +115,22 @@ pub fn metrics_of(
         let run = |alpha_rad: f64| -> Result<crate::dynamic::SpeedMetrics, Error> {
             let mut sc = Scenario::step(inp.voltage_v, alpha_rad, study.operating.duration_s);
             sc.load_torque_nm = inp.load_torque_nm;
+            let kind = inp.dynamic.model().ok_or_else(|| {
+                Error::Point(
+                    "dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"".into(),
+                )
+            })?;
+            sc.validate()
+                .map_err(|e| Error::Point(format!("scenario: {e}")))?;
             let ts = run_dynamic(
                 &design,
-                inp.dynamic,
+                kind,
                 coupling.as_ref() as &dyn CouplingLaw,
                 &sc,
+                &DynamicOptions::default(),
             )?;
             speed_metrics(&ts, study.operating.window_s).ok_or_else(|| {
-                Error::Model("dynamic run returned no samples in the end window".into())
+                Error::Point("dynamic run returned no samples in the end window".into())
             })
         };
         let m = run(alpha)?;

@@ -1,75 +1,112 @@
-//! The one place where models are built: coupling laws and dynamic simulators by kind.
-//!
-//! Everything else in the crate works with `&dyn CouplingLaw` and [`TimeSeries`].
+//! Building the coupling law and running the dynamic model a command or a study asks for.
 
-use crate::error::Error;
-use crate::study_file::{CouplingKind, DynamicKind};
-use rmct_core::{CouplingLaw, Design, Scenario, TimeSeries};
+use crate::Error;
+use rmct_core::{CouplingLaw, Design, Scenario, Simulator, TimeSeries};
+use std::str::FromStr;
 use std::sync::Arc;
 
-/// Magnet-health numbers of a coupling (reluctance network only).
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MagnetHealth {
-    /// Lowest flux density in any magnet over the evaluated states [T].
-    pub magnet_min_b_t: f64,
-    /// Highest flux density in the steel [T].
-    pub steel_max_b_t: f64,
+/// Which coupling-torque model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingKind {
+    /// The paper's FEM-fit law, eq. 15 (`fem-fit`).
+    FemFit,
+    /// The reluctance network of the design's `[magnetics]` section, as a torque map (`reluctance`).
+    Reluctance,
 }
 
-/// Builds the coupling law of `design` for `kind`.
+/// Which dynamic model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynamicKind {
+    /// The paper's reduced state-space model, eq. 14 (`reduced`).
+    Reduced,
+    /// The Rapier rigid-body model (`rigid`).
+    Rigid,
+}
+
+impl FromStr for CouplingKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "fem-fit" => Ok(CouplingKind::FemFit),
+            "reluctance" => Ok(CouplingKind::Reluctance),
+            _ => Err(format!(
+                "unknown coupling `{s}` (expected fem-fit or reluctance)"
+            )),
+        }
+    }
+}
+
+impl FromStr for DynamicKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        match s {
+            "reduced" => Ok(DynamicKind::Reduced),
+            "rigid" => Ok(DynamicKind::Rigid),
+            _ => Err(format!("unknown model `{s}` (expected reduced or rigid)")),
+        }
+    }
+}
+
+/// Numerical options of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DynamicOptions {
+    /// Fixed step [s]: RK4 step of the reduced model (adaptive Dormand–Prince when `None`),
+    /// time step of the rigid-body model (its default when `None`).
+    pub dt_s: Option<f64>,
+    /// Rigid-body model: bushing radial-load friction on (default) or off.
+    pub bushing_load_friction: Option<bool>,
+}
+
+/// The coupling law of `design` for `kind`.
 pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
-        CouplingKind::Reluctance => Err(Error::NotAvailable {
-            model: "reluctance".into(),
-        }),
-    }
-}
-
-/// Magnet health of `design` at `alpha_rad`: `Ok(None)` for couplings that do not model flux.
-pub fn magnet_health(
-    _design: &Design,
-    kind: CouplingKind,
-    _alpha_rad: f64,
-) -> Result<Option<MagnetHealth>, Error> {
-    match kind {
-        CouplingKind::FemFit => Ok(None),
-        CouplingKind::Reluctance => Err(Error::NotAvailable {
-            model: "reluctance".into(),
-        }),
-    }
-}
-
-/// Runs `scenario` with the dynamic model `kind` and the given coupling.
-pub fn run_dynamic(
-    _design: &Design,
-    kind: DynamicKind,
-    _coupling: &dyn CouplingLaw,
-    scenario: &Scenario,
-) -> Result<TimeSeries, Error> {
-    scenario
-        .validate()
-        .map_err(|e| Error::Model(format!("scenario: {e}")))?;
-    match kind {
-        DynamicKind::None => Err(Error::Model(
-            "dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"".into(),
+        CouplingKind::Reluctance => Err(Error::Unavailable(
+            "the reluctance network is not in this build".into(),
         )),
-        DynamicKind::Reduced => Err(Error::NotAvailable {
-            model: "reduced".into(),
-        }),
-        DynamicKind::Rigid => Err(Error::NotAvailable {
-            model: "rigid".into(),
-        }),
     }
 }
 
-/// Runs a model through the [`rmct_core::Simulator`] trait, mapping its error.
+/// Runs `scenario` on the dynamic model `kind`.
+pub fn run_dynamic(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+) -> Result<TimeSeries, Error> {
+    match kind {
+        DynamicKind::Reduced => {
+            let opts = match options.dt_s {
+                Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
+                None => rmct_reduced::ReducedOptions::default(),
+            };
+            let model =
+                rmct_reduced::ReducedModel::new(design, opts).map_err(model_error("reduced"))?;
+            simulate_with(&model, "reduced", coupling, scenario)
+        }
+        DynamicKind::Rigid => Err(Error::Unavailable(
+            "the rigid-body model is not in this build".into(),
+        )),
+    }
+}
+
 #[allow(dead_code)]
-pub(crate) fn simulate_with<S: rmct_core::Simulator>(
+fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
+    move |e| Error::Model {
+        model: model.to_string(),
+        message: e.to_string(),
+    }
+}
+
+#[allow(dead_code)]
+fn simulate_with<S: Simulator>(
     sim: &S,
+    model: &str,
     coupling: &dyn CouplingLaw,
     scenario: &Scenario,
 ) -> Result<TimeSeries, Error> {
-    sim.simulate(coupling, scenario)
-        .map_err(|e| Error::Model(e.to_string()))
+    sim.simulate(coupling, scenario).map_err(model_error(model))
 }

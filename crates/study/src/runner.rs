@@ -177,7 +177,7 @@ impl<'a> Runner<'a> {
         let pool = rayon::ThreadPoolBuilder::new()
             .num_threads(self.jobs)
             .build()
-            .map_err(|e| Error::Model(format!("thread pool: {e}")))?;
+            .map_err(|e| Error::Point(format!("thread pool: {e}")))?;
         let next = AtomicUsize::new(0);
         let (tx, rx) = mpsc::channel::<(usize, PointResult)>();
         let (study, stop, jobs) = (self.study, &self.stop, self.jobs);

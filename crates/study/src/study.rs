@@ -6,9 +6,8 @@
 
 use crate::error::Error;
 use crate::metrics::{Metric, StaticOptions};
-use crate::study_file::{
-    error_at, find_base_design, CouplingKind, DynamicKind, ModelsSection, StudyFile,
-};
+use crate::models::CouplingKind;
+use crate::study_file::{error_at, find_base_design, DynamicChoice, ModelsSection, StudyFile};
 use crate::sweep::{ParamSpec, Sweep};
 use rmct_core::{Design, ErrorKind};
 use serde::Serialize;
@@ -114,7 +113,7 @@ impl Study {
             .map_err(|e| Error::io(&base_design_path, e))?;
         let base_design = Design::from_toml_str(&base_source).map_err(|e| Error::Design {
             path: base_design_path.clone(),
-            source: e,
+            error: e,
         })?;
         let sweep = Sweep::parse(&file.sweep, &source, path)?;
         for p in &sweep.params {
@@ -159,7 +158,8 @@ impl Study {
                 "theta_h_steps must be >= 4 and twist_steps >= 8".into(),
             ));
         }
-        let dynamic_possible = file.models.dynamic != DynamicKind::None || swept("models.dynamic");
+        let dynamic_possible =
+            file.models.dynamic != DynamicChoice::None || swept("models.dynamic");
         let metrics: Vec<Metric> = match &m.compute {
             Some(list) => {
                 if list.is_empty() {
@@ -266,12 +266,16 @@ impl Study {
                 "operating.voltage_v" => inputs.voltage_v = x,
                 "operating.load_torque_nm" => inputs.load_torque_nm = x,
                 "models.coupling" => {
-                    inputs.coupling =
-                        CouplingKind::parse(v.as_str().unwrap_or("")).unwrap_or_default()
+                    inputs.coupling = v
+                        .as_str()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(inputs.coupling)
                 }
                 "models.dynamic" => {
-                    inputs.dynamic =
-                        DynamicKind::parse(v.as_str().unwrap_or("")).unwrap_or_default()
+                    inputs.dynamic = v
+                        .as_str()
+                        .and_then(DynamicChoice::parse)
+                        .unwrap_or(inputs.dynamic)
                 }
                 _ => inputs.overrides.push((key.clone(), v.clone())),
             }
@@ -294,7 +298,7 @@ pub struct PointInputs {
     /// Coupling model.
     pub coupling: CouplingKind,
     /// Dynamic model.
-    pub dynamic: DynamicKind,
+    pub dynamic: DynamicChoice,
 }
 
 /// A TOML number as f64.
@@ -343,8 +347,8 @@ fn check_param(
     }
     if let Some(m) = p.key.strip_prefix("models.") {
         let ok = |s: &str| match m {
-            "coupling" => CouplingKind::parse(s).is_some(),
-            "dynamic" => DynamicKind::parse(s).is_some(),
+            "coupling" => s.parse::<CouplingKind>().is_ok(),
+            "dynamic" => DynamicChoice::parse(s).is_some(),
             _ => false,
         };
         if m != "coupling" && m != "dynamic" {

@@ -5,6 +5,7 @@
 
 use crate::error::Error;
 use crate::metrics::Metric;
+use crate::models::{CouplingKind, DynamicKind};
 use rmct_core::design::{line_of_key, line_of_offset};
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
@@ -31,32 +32,21 @@ pub struct StudyFile {
 }
 
 /// `[models]`.
-#[derive(Debug, Clone, Default, Deserialize, Serialize, PartialEq)]
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
 #[serde(deny_unknown_fields)]
 pub struct ModelsSection {
     /// Coupling-torque model (default `fem-fit`).
-    #[serde(default)]
+    #[serde(default = "default_coupling")]
     pub coupling: CouplingKind,
     /// Dynamic model for the dynamic metrics (default `none`).
     #[serde(default)]
-    pub dynamic: DynamicKind,
-}
-
-/// Which coupling-torque law a design point uses.
-#[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
-#[serde(rename_all = "kebab-case")]
-pub enum CouplingKind {
-    /// The paper's eq. 15 with the design's `[fem_fit]` parameters.
-    #[default]
-    FemFit,
-    /// The reluctance network of rmct-magnet (a tabulated torque map).
-    Reluctance,
+    pub dynamic: DynamicChoice,
 }
 
 /// Which dynamic model gives the dynamic metrics.
 #[derive(Debug, Clone, Copy, Default, Deserialize, Serialize, PartialEq, Eq)]
 #[serde(rename_all = "kebab-case")]
-pub enum DynamicKind {
+pub enum DynamicChoice {
     /// No dynamic simulation: dynamic metrics are not available.
     #[default]
     None,
@@ -66,36 +56,46 @@ pub enum DynamicKind {
     Rigid,
 }
 
-impl CouplingKind {
-    /// Name as written in files.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            CouplingKind::FemFit => "fem-fit",
-            CouplingKind::Reluctance => "reluctance",
+fn default_coupling() -> CouplingKind {
+    CouplingKind::FemFit
+}
+
+impl Default for ModelsSection {
+    fn default() -> Self {
+        Self {
+            coupling: CouplingKind::FemFit,
+            dynamic: DynamicChoice::None,
         }
-    }
-    /// Parses a file name of the kind.
-    pub fn parse(s: &str) -> Option<Self> {
-        [CouplingKind::FemFit, CouplingKind::Reluctance]
-            .into_iter()
-            .find(|k| k.as_str() == s)
     }
 }
 
-impl DynamicKind {
+impl DynamicChoice {
+    /// The dynamic model, if any.
+    pub fn model(&self) -> Option<DynamicKind> {
+        match self {
+            DynamicChoice::None => None,
+            DynamicChoice::Reduced => Some(DynamicKind::Reduced),
+            DynamicChoice::Rigid => Some(DynamicKind::Rigid),
+        }
+    }
+
     /// Name as written in files.
     pub fn as_str(&self) -> &'static str {
         match self {
-            DynamicKind::None => "none",
-            DynamicKind::Reduced => "reduced",
-            DynamicKind::Rigid => "rigid",
+            DynamicChoice::None => "none",
+            DynamicChoice::Reduced => "reduced",
+            DynamicChoice::Rigid => "rigid",
         }
     }
     /// Parses a file name of the kind.
     pub fn parse(s: &str) -> Option<Self> {
-        [DynamicKind::None, DynamicKind::Reduced, DynamicKind::Rigid]
-            .into_iter()
-            .find(|k| k.as_str() == s)
+        [
+            DynamicChoice::None,
+            DynamicChoice::Reduced,
+            DynamicChoice::Rigid,
+        ]
+        .into_iter()
+        .find(|k| k.as_str() == s)
     }
 }
 

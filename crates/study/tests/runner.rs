@@ -249,7 +249,7 @@ fn unavailable_models_fail_per_row_not_the_run() {
     assert_eq!(s.failed, 2);
     let csv = std::fs::read_to_string(tmp.path().join("o/results.csv")).unwrap();
     assert!(
-        csv.contains("model `reluctance` is not available in this build"),
+        csv.contains("reluctance network is not in this build"),
         "{csv}"
     );
 }

@@ -11,11 +11,10 @@ fn prototype_loads_and_carries_sources() {
         .sources()
         .iter()
         .any(|(k, _, s)| k == "propeller.inertia_z_kg_m2" && s.contains("eq. 19")));
-    // I_z3 from eq. 19: f_n = sqrt(K/I)/2pi = 32.9 Hz with K = A*N^2/2 = 0.92 (slope of the fit)
-    let f = (d.fem_fit_law().stiffness_at_alignment_nm_per_rad()
-        / d.propeller.inertia_z_kg_m2.value)
-        .sqrt()
-        / (2.0 * std::f64::consts::PI);
+    // I_z3 from eq. 19 with the small-signal stiffness of the FEM fit: f_n = sqrt(K/I)/2pi = 32.9 Hz
+    let k =
+        crate::CouplingLaw::stiffness_nm_per_rad(&d.fem_fit_law(), &crate::AngleState::default());
+    let f = (k / d.propeller.inertia_z_kg_m2.value).sqrt() / (2.0 * std::f64::consts::PI);
     assert!((f - 32.9).abs() < 0.01, "{f}");
 }
 
@@ -46,9 +45,11 @@ fn syntax_error_names_line() {
 
 #[test]
 fn negative_inertia_and_nan_are_rejected_with_key_and_line() {
-    let src = PROTO.replace(
-        "inertia_kg_m2 = { value = 8.7064e-4",
-        "inertia_kg_m2 = { value = -8.7064e-4",
+    // negate the motor inertia, whatever its identified value
+    let src = PROTO.replacen(
+        "\ninertia_kg_m2 = { value = ",
+        "\ninertia_kg_m2 = { value = -",
+        1,
     );
     let e = Design::from_toml_str(&src).unwrap_err();
     assert!(e.to_string().contains("motor.inertia_kg_m2"), "{e}");

@@ -25,10 +25,6 @@ impl FemFitDesign {
     pub fn validate(&self) -> Result<(), Error> {
         positive("fem_fit.amplitude_nm", &self.amplitude_nm)?;
         non_negative("fem_fit.alpha_exponent", &self.alpha_exponent)?;
-        positive(
-            "fem_fit.documented_stiffness_nm_per_rad",
-            &self.documented_stiffness_nm_per_rad,
-        )?;
         validate_pole_count("fem_fit.pole_count", self.pole_count)
     }
 }

@@ -11,10 +11,10 @@ fn prototype_loads_and_carries_sources() {
         .sources()
         .iter()
         .any(|(k, _, s)| k == "propeller.inertia_z_kg_m2" && s.contains("eq. 19")));
-    // I_z3 documents eq. 19: f_n = sqrt(K/I)/2pi = 32.9 Hz with K = 0.987
-    let f = (d.fem_fit.documented_stiffness_nm_per_rad.value / d.propeller.inertia_z_kg_m2.value)
-        .sqrt()
-        / (2.0 * std::f64::consts::PI);
+    // I_z3 from eq. 19 with the small-signal stiffness of the FEM fit: f_n = sqrt(K/I)/2pi = 32.9 Hz
+    let k =
+        crate::CouplingLaw::stiffness_nm_per_rad(&d.fem_fit_law(), &crate::AngleState::default());
+    let f = (k / d.propeller.inertia_z_kg_m2.value).sqrt() / (2.0 * std::f64::consts::PI);
     assert!((f - 32.9).abs() < 0.01, "{f}");
 }
 

@@ -1,16 +1,300 @@
 //! `[magnetics]`: magnet, pole-piece and limb geometry for the reluctance network (issue 3).
+//!
+//! Topology (paper §II, Figs. 2–3): N magnets, magnetised tangentially and alternately, sit
+//! between N trapezoidal steel pole pieces on the outer carrier (flux-concentrating: every pole
+//! piece collects the flux of its two neighbours, so the poles alternate N/S). The spherical inner
+//! rotor carries N steel limbs; each limb tip is a patch of the sphere of radius
+//! `sphere_radius_mm`, `limb_span_deg` wide and `limb_height_mm` high along the propeller axis,
+//! standing `sphere_radius_mm − core_radius_mm` proud of the core. The pole faces are a band of
+//! the sphere of radius `sphere_radius_mm + air_gap_mm`, `pole_height_mm` high along the motor
+//! axis (the carrier's "circular edge" of §II), so the gap does not change with α.
+//!
+//! Lengths are in mm and angles in degrees at the file edge (named `_mm`, `_deg`); the network
+//! converts them to SI.
 
+use super::{check, positive, validate_pole_count, Param};
 use crate::error::Error;
 use serde::{Deserialize, Serialize};
 
-/// Magnetic geometry of the coupling. Filled in by the reluctance-network work.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+/// Magnetic geometry and materials of the coupling.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-pub struct MagneticsDesign {}
+pub struct MagneticsDesign {
+    /// Number of magnets = pole pieces = limbs N (even, 2–24).
+    pub pole_count: u32,
+    /// Radius of the limb tips (the sphere) R_s [mm].
+    pub sphere_radius_mm: Param,
+    /// Radius of the rotor core the limbs stand on [mm] (< sphere radius).
+    pub core_radius_mm: Param,
+    /// Angular width of a limb tip, about the propeller axis [deg] (< pitch 360/N).
+    pub limb_span_deg: Param,
+    /// Height of a limb along the propeller axis [mm].
+    pub limb_height_mm: Param,
+    /// Radial air gap between limb tips and pole faces, wall included [mm] (> 0).
+    pub air_gap_mm: Param,
+    /// Radial length of the pole pieces, from the pole face outwards [mm].
+    pub pole_radial_length_mm: Param,
+    /// Height of the pole pieces (and carrier) along the motor axis [mm].
+    pub pole_height_mm: Param,
+    /// Magnet thickness along the (tangential) magnetisation [mm].
+    pub magnet_thickness_mm: Param,
+    /// Magnet length in the radial direction [mm] (≤ pole radial length).
+    pub magnet_radial_length_mm: Param,
+    /// Magnet height along the motor axis [mm].
+    pub magnet_height_mm: Param,
+    /// Remanence B_r at the reference temperature [T].
+    pub remanence_t: Param,
+    /// Recoil relative permeability μ_rec (NdFeB ≈ 1.05).
+    pub recoil_permeability: Param,
+    /// Temperature coefficient of B_r [%/K] (NdFeB −0.10 to −0.12).
+    pub remanence_temp_coeff_pct_per_k: Param,
+    /// Temperature at which B_r is given [°C].
+    #[serde(default = "default_reference_temperature")]
+    pub reference_temperature_c: Param,
+    /// Operating temperature of the magnets [°C].
+    #[serde(default = "default_reference_temperature")]
+    pub temperature_c: Param,
+    /// Factor on the magnets' flux source (1 = none) lumping the 3-D leakage the network does not
+    /// model; the one scalar calibrated on the FEM fit's 0.23 N·m peak.
+    #[serde(default = "one")]
+    pub flux_leakage_factor: Param,
+    /// Steel of the pole pieces and the inner rotor.
+    #[serde(default)]
+    pub steel: SteelDesign,
+}
+
+/// How the steel's relative permeability is modelled.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "kebab-case")]
+pub enum SteelModel {
+    /// Constant μr (linear steel).
+    Constant,
+    /// Roschke fit μr(B) = 1 + (μi − 1 + c_a·b)/(1 + c_b·b + bⁿ), b = |B|/B_μmax.
+    #[default]
+    Roschke,
+}
+
+/// Steel permeability; defaults are AISI 430 / X6Cr17 (Roschke fit, REFERENCE §2).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct SteelDesign {
+    /// `constant` or `roschke` (default).
+    #[serde(default)]
+    pub model: SteelModel,
+    /// μr of the `constant` model (default 1000).
+    #[serde(default = "default_mu_r")]
+    pub relative_permeability: Param,
+    /// Roschke μ_i (AISI 430: 274).
+    #[serde(default = "default_mu_i")]
+    pub initial_permeability: Param,
+    /// Roschke B_μmax [T] (AISI 430: 1.1).
+    #[serde(default = "default_b_mu_max")]
+    pub b_mu_max_t: Param,
+    /// Roschke c_a (AISI 430: 970).
+    #[serde(default = "default_c_a")]
+    pub c_a: Param,
+    /// Roschke c_b (AISI 430: 1.2).
+    #[serde(default = "default_c_b")]
+    pub c_b: Param,
+    /// Roschke exponent n (AISI 430: 8.3).
+    #[serde(default = "default_n")]
+    pub n: Param,
+}
+
+fn aisi(v: f64) -> Param {
+    Param::sourced(
+        v,
+        "AISI 430 Roschke fit (REFERENCE §2, Modelica material library)",
+    )
+}
+fn default_mu_r() -> Param {
+    Param::new(1000.0)
+}
+fn default_mu_i() -> Param {
+    aisi(274.0)
+}
+fn default_b_mu_max() -> Param {
+    aisi(1.1)
+}
+fn default_c_a() -> Param {
+    aisi(970.0)
+}
+fn default_c_b() -> Param {
+    aisi(1.2)
+}
+fn default_n() -> Param {
+    aisi(8.3)
+}
+fn default_reference_temperature() -> Param {
+    Param::new(20.0)
+}
+fn one() -> Param {
+    Param::new(1.0)
+}
+
+impl Default for SteelDesign {
+    fn default() -> Self {
+        Self {
+            model: SteelModel::Roschke,
+            relative_permeability: default_mu_r(),
+            initial_permeability: default_mu_i(),
+            b_mu_max_t: default_b_mu_max(),
+            c_a: default_c_a(),
+            c_b: default_c_b(),
+            n: default_n(),
+        }
+    }
+}
+
+impl SteelDesign {
+    /// Checks the material constants.
+    pub fn validate(&self) -> Result<(), Error> {
+        let k = |f: &str| format!("magnetics.steel.{f}");
+        check(
+            &k("relative_permeability"),
+            &self.relative_permeability,
+            |v| v >= 1.0,
+            ">= 1",
+        )?;
+        check(
+            &k("initial_permeability"),
+            &self.initial_permeability,
+            |v| v >= 1.0,
+            ">= 1",
+        )?;
+        positive(&k("b_mu_max_t"), &self.b_mu_max_t)?;
+        check(&k("c_a"), &self.c_a, |v| v >= 0.0, ">= 0")?;
+        check(&k("c_b"), &self.c_b, |v| v >= 0.0, ">= 0")?;
+        check(&k("n"), &self.n, |v| v > 1.0, "> 1")
+    }
+}
 
 impl MagneticsDesign {
-    /// Checks the geometry.
+    /// Pitch 2π/N [rad].
+    pub fn pitch_rad(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.pole_count as f64
+    }
+
+    /// Angular width of a pole face at the pole-face radius [rad]: the pitch minus the angle the
+    /// magnet's thickness subtends there, 2·asin(t/(2·R_i)).
+    pub fn pole_face_span_rad(&self) -> f64 {
+        let ri = self.sphere_radius_mm.value + self.air_gap_mm.value;
+        let x = (self.magnet_thickness_mm.value / (2.0 * ri)).min(1.0);
+        self.pitch_rad() - 2.0 * x.asin()
+    }
+
+    /// Checks the geometry; the error names the key at fault.
     pub fn validate(&self) -> Result<(), Error> {
-        Ok(())
+        validate_pole_count("magnetics.pole_count", self.pole_count)?;
+        let m = "magnetics.";
+        for (key, p) in [
+            ("sphere_radius_mm", &self.sphere_radius_mm),
+            ("core_radius_mm", &self.core_radius_mm),
+            ("limb_span_deg", &self.limb_span_deg),
+            ("limb_height_mm", &self.limb_height_mm),
+            ("air_gap_mm", &self.air_gap_mm),
+            ("pole_radial_length_mm", &self.pole_radial_length_mm),
+            ("pole_height_mm", &self.pole_height_mm),
+            ("magnet_thickness_mm", &self.magnet_thickness_mm),
+            ("magnet_radial_length_mm", &self.magnet_radial_length_mm),
+            ("magnet_height_mm", &self.magnet_height_mm),
+            ("remanence_t", &self.remanence_t),
+            ("flux_leakage_factor", &self.flux_leakage_factor),
+        ] {
+            positive(&format!("{m}{key}"), p)?;
+        }
+        check(
+            "magnetics.recoil_permeability",
+            &self.recoil_permeability,
+            |v| v >= 1.0,
+            ">= 1",
+        )?;
+        for (key, p) in [
+            (
+                "remanence_temp_coeff_pct_per_k",
+                &self.remanence_temp_coeff_pct_per_k,
+            ),
+            ("reference_temperature_c", &self.reference_temperature_c),
+            ("temperature_c", &self.temperature_c),
+        ] {
+            check(&format!("{m}{key}"), p, |_| true, "finite")?;
+        }
+        let rs = self.sphere_radius_mm.value;
+        let ri = rs + self.air_gap_mm.value;
+        if self.core_radius_mm.value >= rs {
+            return Err(Error::invalid(
+                "magnetics.core_radius_mm",
+                format!(
+                    "must be smaller than sphere_radius_mm = {rs} (the limbs stand on the core)"
+                ),
+            ));
+        }
+        let pitch_deg = 360.0 / self.pole_count as f64;
+        if self.limb_span_deg.value >= pitch_deg {
+            return Err(Error::invalid(
+                "magnetics.limb_span_deg",
+                format!(
+                    "limbs wider than the pitch: {} deg >= 360/N = {pitch_deg} deg",
+                    self.limb_span_deg.value
+                ),
+            ));
+        }
+        if self.limb_height_mm.value >= 1.6 * rs {
+            return Err(Error::invalid(
+                "magnetics.limb_height_mm",
+                format!("must be < 1.6 x sphere_radius_mm = {} mm", 1.6 * rs),
+            ));
+        }
+        if self.pole_height_mm.value >= 1.6 * ri {
+            return Err(Error::invalid(
+                "magnetics.pole_height_mm",
+                format!(
+                    "must be < 1.6 x pole-face radius (sphere radius + gap) = {} mm",
+                    1.6 * ri
+                ),
+            ));
+        }
+        let chord = 2.0 * ri * (std::f64::consts::PI / self.pole_count as f64).sin();
+        if self.magnet_thickness_mm.value >= 0.9 * chord {
+            return Err(Error::invalid(
+                "magnetics.magnet_thickness_mm",
+                format!(
+                    "magnets overlap: {} mm leaves no pole face between magnets at the pole-face \
+                     radius (pitch chord {chord:.3} mm; at most 90 % of it)",
+                    self.magnet_thickness_mm.value
+                ),
+            ));
+        }
+        if self.magnet_radial_length_mm.value > self.pole_radial_length_mm.value {
+            return Err(Error::invalid(
+                "magnetics.magnet_radial_length_mm",
+                format!(
+                    "must not exceed pole_radial_length_mm = {}",
+                    self.pole_radial_length_mm.value
+                ),
+            ));
+        }
+        if self.magnet_height_mm.value > self.pole_height_mm.value {
+            return Err(Error::invalid(
+                "magnetics.magnet_height_mm",
+                format!(
+                    "must not exceed pole_height_mm = {}",
+                    self.pole_height_mm.value
+                ),
+            ));
+        }
+        if self.remanence_factor() <= 0.0 {
+            return Err(Error::invalid(
+                "magnetics.temperature_c",
+                "the temperature coefficient leaves no remanence at this temperature",
+            ));
+        }
+        self.steel.validate()
+    }
+
+    /// B_r(T)/B_r(T_ref) = 1 + (c/100)·(T − T_ref).
+    pub fn remanence_factor(&self) -> f64 {
+        1.0 + self.remanence_temp_coeff_pct_per_k.value / 100.0
+            * (self.temperature_c.value - self.reference_temperature_c.value)
     }
 }

@@ -1,0 +1,143 @@
+//! Materials: the steel's μr(B) (constant or Roschke fit) and its co-energy density.
+
+use rmct_core::design::magnetics::{SteelDesign, SteelModel};
+
+/// Vacuum permeability μ0 [H/m].
+pub const MU0: f64 = 4.0e-7 * std::f64::consts::PI;
+
+/// Steel permeability law.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Steel {
+    /// Linear steel with constant relative permeability.
+    Constant {
+        /// μr.
+        mu_r: f64,
+    },
+    /// Roschke fit μr = 1 + (μi − 1 + c_a·b)/(1 + c_b·b + bⁿ), b = |B|/B_μmax (REFERENCE §2).
+    Roschke {
+        /// Initial permeability μi.
+        mu_i: f64,
+        /// B_μmax [T].
+        b_mu_max_t: f64,
+        /// c_a.
+        c_a: f64,
+        /// c_b.
+        c_b: f64,
+        /// Exponent n.
+        n: f64,
+    },
+}
+
+/// 8-point Gauss–Legendre nodes and weights on [−1, 1].
+pub(crate) const GAUSS8: [(f64, f64); 8] = [
+    (-0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+    (-0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (-0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (-0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.183_434_642_495_649_8, 0.362_683_783_378_362),
+    (0.525_532_409_916_329, 0.313_706_645_877_887_3),
+    (0.796_666_477_413_626_7, 0.222_381_034_453_374_47),
+    (0.960_289_856_497_536_3, 0.101_228_536_290_376_26),
+];
+
+impl Steel {
+    /// The law of a design's `[magnetics.steel]`.
+    pub fn from_design(d: &SteelDesign) -> Self {
+        match d.model {
+            SteelModel::Constant => Steel::Constant {
+                mu_r: d.relative_permeability.value,
+            },
+            SteelModel::Roschke => Steel::Roschke {
+                mu_i: d.initial_permeability.value,
+                b_mu_max_t: d.b_mu_max_t.value,
+                c_a: d.c_a.value,
+                c_b: d.c_b.value,
+                n: d.n.value,
+            },
+        }
+    }
+
+    /// AISI 430 (X6Cr17, 1.4016) Roschke fit: μi = 274, B_μmax = 1.1 T, c_a = 970, c_b = 1.2,
+    /// n = 8.3.
+    pub fn aisi_430() -> Self {
+        Steel::Roschke {
+            mu_i: 274.0,
+            b_mu_max_t: 1.1,
+            c_a: 970.0,
+            c_b: 1.2,
+            n: 8.3,
+        }
+    }
+
+    /// Whether μr does not depend on B.
+    pub fn is_linear(&self) -> bool {
+        matches!(self, Steel::Constant { .. })
+    }
+
+    /// Relative permeability at flux density `b_t` [T] (the Roschke form tends to 1, slope μ0,
+    /// in deep saturation).
+    pub fn relative_permeability(&self, b_t: f64) -> f64 {
+        match *self {
+            Steel::Constant { mu_r } => mu_r,
+            Steel::Roschke {
+                mu_i,
+                b_mu_max_t,
+                c_a,
+                c_b,
+                n,
+            } => {
+                let b = b_t.abs() / b_mu_max_t;
+                1.0 + (mu_i - 1.0 + c_a * b) / (1.0 + c_b * b + b.powf(n))
+            }
+        }
+    }
+
+    /// Field strength H(B) = B/(μ0·μr(B)) [A/m].
+    pub fn field_a_per_m(&self, b_t: f64) -> f64 {
+        b_t / (MU0 * self.relative_permeability(b_t))
+    }
+
+    /// Co-energy density w'(B) = ∫₀ᴴ B dH = B·H − ∫₀ᴮ H db [J/m³] (8-point Gauss–Legendre for
+    /// the Roschke law; B²/(2μ0μr) for linear steel).
+    pub fn coenergy_density_j_per_m3(&self, b_t: f64) -> f64 {
+        match *self {
+            Steel::Constant { mu_r } => b_t * b_t / (2.0 * MU0 * mu_r),
+            Steel::Roschke { .. } => {
+                let b = b_t.abs();
+                let half = 0.5 * b;
+                let energy: f64 = GAUSS8
+                    .iter()
+                    .map(|&(x, w)| w * half * self.field_a_per_m(half * (1.0 + x)))
+                    .sum();
+                b * self.field_a_per_m(b) - energy
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The AISI 430 fit reproduces the REFERENCE §2 table; co-energy density is ∫B dH.
+    use super::*;
+
+    #[test]
+    fn aisi_430_matches_reference_table() {
+        let s = Steel::aisi_430();
+        for (b, mu) in [(0.5, 463.0), (1.1, 389.0), (1.5, 102.0), (1.9, 21.0)] {
+            let got = s.relative_permeability(b);
+            assert!((got - mu).abs() / mu < 0.02, "B = {b}: {got} vs {mu}");
+        }
+    }
+
+    #[test]
+    fn coenergy_density_is_integral_of_b_dh() {
+        // d w'/dH = B  ⇔  d w'/dB = B·dH/dB; check by finite differences along the curve
+        let s = Steel::aisi_430();
+        for b in [0.3, 1.0, 1.6, 2.2] {
+            let h = 1e-5;
+            let dw = s.coenergy_density_j_per_m3(b + h) - s.coenergy_density_j_per_m3(b - h);
+            let dh = s.field_a_per_m(b + h) - s.field_a_per_m(b - h);
+            assert!((dw / dh - b).abs() < 1e-4 * b, "B = {b}: {}", dw / dh);
+        }
+    }
+}

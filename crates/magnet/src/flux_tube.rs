@@ -9,17 +9,23 @@
 //! corners (azimuth ±β_l/2, height ±h_l/2 in the propeller frame R3) are rotated by R1ᵀ·R3 and
 //! mapped, giving a convex quadrilateral Q. So α, θm and θh enter through the 3-D rotation only.
 //!
-//! Permeance (Roters' flux tubes, REFERENCE §2): straight tubes over the overlap, μ0·A₀/g, plus
-//! fringe tubes whose length grows with the edge-to-edge distance s, a straight part g and a
-//! quarter circle: dG = μ0·dA/(g + π·s/2), integrated over
-//! - limb-tip points at distance s outside the pole face (to the pole's flank, s ≤ t_m/2), and
-//! - pole-face points at distance s outside the limb tip (to the limb's flank, s ≤ R_s − r_c),
-//!
-//! with distances in the L∞ sense (faces dilated by squares). Writing A(s) for the area within s,
-//! G_f = ∫₀^s_max A′(s)/(g + πs/2) ds = A(s_max)/y_max − A₀/g + ∫ A dz with y = g + πs/2,
-//! z = 1/y, the last integral by 4-point Gauss–Legendre in z. The fringes make the stiffness
-//! near alignment even when the overlap does not change (pole face wider than limb tip).
-//! Overlap areas are computed with parry3d's convex-polygon intersection.
+//! Permeance (Roters' flux tubes, REFERENCE §2): straight tubes over the overlap, μ0·A₀/g
+//! (A₀ by parry3d's convex-polygon intersection), plus fringe tubes whose length grows with the
+//! edge-to-edge distance s: a straight part g and a quarter circle, dG = μ0·dA/(g + π·s/2). The
+//! fringe region of each face edge is the strip swept by the edge moved outwards by s, clipped to
+//! the other face; with L(s) the clipped length,
+//! G_edge = μ0·∫₀^s_max L(s)/(g + π·s/2) ds,
+//! integrated exactly: L is piecewise linear in s between the breakpoints where the moved edge
+//! meets a vertex of the other face or its ends cross the other face's sides (it is sampled
+//! inside each interval, since it may jump at a breakpoint), and
+//! ∫ (L₀ + k(s − s₀))/(g + πs/2) ds = (2/π)·(L₀ − k(s₀ + 2g/π))·ln(y₁/y₀) + (2/π)·k·(s₁ − s₀),
+//! y = g + πs/2. Limb-tip edges sweep over the pole face up to the limb's flank height
+//! (s_max = R_s − r_c); pole-face edges sweep over the limb tip up to half the magnet thickness
+//! (beyond it the neighbouring pole is nearer). For a straight edge fully inside the other face
+//! this is Roters' quarter hollow cylinder (2μ0·l/π)·ln(1 + π·s_max/(2g)). The corners between
+//! strips are left out. The fringes make the stiffness near alignment even when the overlap does
+//! not change (pole face wider than limb tip): G then depends on the edge-to-edge distances
+//! through the logarithms. G is continuous and piecewise smooth in the angles.
 
 use crate::geometry::Geometry;
 use crate::material::MU0;
@@ -28,22 +34,11 @@ use parry3d_f64::math::Vector2;
 use parry3d_f64::transformation::convex_polygons_intersection_points;
 use rmct_core::units::wrap_pi;
 
-/// 4-point Gauss–Legendre on [−1, 1].
-const GAUSS4: [(f64, f64); 4] = [
-    (-0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
-    (-0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
-    (0.339_981_043_584_856_3, 0.652_145_154_862_546_1),
-    (0.861_136_311_594_052_6, 0.347_854_845_137_453_85),
-];
-
-/// Permeance of one pole–limb air-gap element and its derivative with respect to θm.
+/// Permeance of one pole–limb air-gap element.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct TubePermeance {
     /// Permeance [Wb/A].
     pub permeance: f64,
-    /// ∂G/∂θm [Wb/A/rad], exact for the chart geometry (moving the pole rectangle along u:
-    /// dA/du = chord at its right edge − chord at its left edge).
-    pub d_dtheta_m: f64,
     /// Overlap area A₀ of the faces [m²].
     pub overlap_m2: f64,
 }
@@ -74,19 +69,97 @@ fn area(poly: &[Vector2]) -> f64 {
     0.5 * s.abs()
 }
 
-/// Length of the part of the vertical line u = c, lo ≤ v ≤ hi, inside the convex polygon.
-fn chord(poly: &[Vector2], c: f64, lo: f64, hi: f64) -> f64 {
-    let (mut vmin, mut vmax) = (f64::INFINITY, f64::NEG_INFINITY);
+/// Length of the segment p0→p1 inside the convex counter-clockwise polygon `poly`
+/// (Cyrus–Beck clipping).
+fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
+    let d = p1 - p0;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
     let n = poly.len();
-    for i in 0..n {
-        let (p, q) = (poly[i], poly[(i + 1) % n]);
-        if (p.x - c) * (q.x - c) <= 0.0 && p.x != q.x {
-            let v = p.y + (c - p.x) / (q.x - p.x) * (q.y - p.y);
-            vmin = vmin.min(v);
-            vmax = vmax.max(v);
+    for k in 0..n {
+        let (v, w) = (poly[k], poly[(k + 1) % n]);
+        let e = w - v;
+        // inside: cross(e, x − v) ≥ 0
+        let f0 = e.x * (p0.y - v.y) - e.y * (p0.x - v.x);
+        let fd = e.x * d.y - e.y * d.x;
+        if fd.abs() < 1e-300 {
+            if f0 < 0.0 {
+                return 0.0;
+            }
+            continue;
+        }
+        let t = -f0 / fd;
+        if fd > 0.0 {
+            t0 = t0.max(t);
+        } else {
+            t1 = t1.min(t);
+        }
+        if t0 >= t1 {
+            return 0.0;
         }
     }
-    (vmax.min(hi) - vmin.max(lo)).max(0.0)
+    (t1 - t0) * d.length()
+}
+
+/// ∫ L(s)/(g + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc).
+fn linear_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, g: f64) -> f64 {
+    use std::f64::consts::PI;
+    if s1 <= s0 {
+        return 0.0;
+    }
+    let k = (l1 - l0) / (s1 - s0);
+    let (y0, y1) = (g + 0.5 * PI * s0, g + 0.5 * PI * s1);
+    (2.0 / PI) * ((l0 - k * (s0 + 2.0 * g / PI)) * (y1 / y0).ln() + k * (s1 - s0))
+}
+
+/// Fringe integral of the edge p0→p1 of a counter-clockwise polygon, moved outwards by s ∈
+/// (0, s_max) and clipped to the convex polygon `other`: ∫ L(s)/(g + πs/2) ds, exact.
+fn edge_fringe(p0: Vector2, p1: Vector2, other: &[Vector2], s_max: f64, g: f64) -> f64 {
+    let e = p1 - p0;
+    let len = e.length();
+    if len <= 0.0 || s_max <= 0.0 {
+        return 0.0;
+    }
+    let n = Vector2::new(e.y, -e.x) / len;
+    let mut breaks: [f64; 16] = [0.0; 16];
+    let mut nb = 0;
+    let push = |s: f64, breaks: &mut [f64; 16], nb: &mut usize| {
+        if s > 0.0 && s < s_max && *nb < 16 {
+            breaks[*nb] = s;
+            *nb += 1;
+        }
+    };
+    let m = other.len();
+    for k in 0..m {
+        let v = other[k];
+        push(n.dot(v - p0), &mut breaks, &mut nb);
+        let w = other[(k + 1) % m];
+        let ev = w - v;
+        let nv = Vector2::new(ev.y, -ev.x);
+        let den = nv.dot(n);
+        if den.abs() > 1e-12 * nv.length() {
+            for p in [p0, p1] {
+                push(nv.dot(v - p) / den, &mut breaks, &mut nb);
+            }
+        }
+    }
+    let br = &mut breaks[..nb];
+    br.sort_by(|a, b| a.total_cmp(b));
+    let length_at = |s: f64| inside_length(p0 + n * s, p1 + n * s, other);
+    // L is linear inside each interval but may jump at a breakpoint (an edge parallel to one of
+    // the other face's leaves it all at once): sample at 1/4 and 3/4 and extrapolate the line.
+    let mut total = 0.0;
+    let mut s_prev = 0.0;
+    for &s in br.iter().chain(std::iter::once(&s_max)) {
+        if s - s_prev <= 1e-12 * s_max {
+            continue;
+        }
+        let w = s - s_prev;
+        let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
+        let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
+        total += linear_over_tube(s_prev, s, l0, l1, g);
+        s_prev = s;
+    }
+    total
 }
 
 fn rect(a: f64, b: f64) -> [Vector2; 4] {
@@ -96,26 +169,6 @@ fn rect(a: f64, b: f64) -> [Vector2; 4] {
         Vector2::new(a, b),
         Vector2::new(-a, b),
     ]
-}
-
-/// The convex quadrilateral `q` (counter-clockwise) with every edge moved outwards by `s`.
-fn offset_quad(q: &[Vector2; 4], s: f64) -> [Vector2; 4] {
-    let mut normal = [Vector2::ZERO; 4];
-    let mut c = [0.0; 4];
-    for k in 0..4 {
-        let e = q[(k + 1) % 4] - q[k];
-        let n = Vector2::new(e.y, -e.x) / e.length();
-        normal[k] = n;
-        c[k] = n.dot(q[k]) + s;
-    }
-    let mut out = [Vector2::ZERO; 4];
-    for k in 0..4 {
-        let (n0, n1) = (normal[(k + 3) % 4], normal[k]);
-        let (c0, c1) = (c[(k + 3) % 4], c[k]);
-        let det = n0.x * n1.y - n0.y * n1.x;
-        out[k] = Vector2::new((c0 * n1.y - c1 * n0.y) / det, (n0.x * c1 - n1.x * c0) / det);
-    }
-    out
 }
 
 impl GapModel {
@@ -182,7 +235,7 @@ impl GapModel {
 
     /// Permeance of the element for a limb quad already in the pole chart.
     pub fn quad_permeance(&self, q: &[Vector2; 4], buf: &mut Vec<Vector2>) -> TubePermeance {
-        let (a, b, g, rg) = (self.a, self.b, self.gap, self.rg);
+        let (a, b, g) = (self.a, self.b, self.gap);
         let reach = self.s_max_limb.max(self.s_max_pole);
         let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for p in q {
@@ -194,60 +247,18 @@ impl GapModel {
         if umin > a + reach || umax < -a - reach || vmin > b + reach || vmax < -b - reach {
             return TubePermeance::default();
         }
-        let mut clip = |p: &[Vector2], q: &[Vector2]| {
-            buf.clear();
-            convex_polygons_intersection_points(p, q, buf);
-            area(buf)
-        };
-        // overlap
-        let p0 = rect(a, b);
-        let a0 = clip(&p0, q);
-        let da0 = rg * (chord(q, a, -b, b) - chord(q, -a, -b, b));
-        let mut g_total = a0 / g;
-        let mut dg_total = da0 / g;
-        // family 1: limb points outside the pole face, A1(s) = |dilate(P, s) ∩ Q|
-        // family 2: pole points outside the limb tip, A2(s) = |P ∩ dilate(Q, s)|
-        for family in 0..2 {
-            let s_max = if family == 0 {
-                self.s_max_limb
-            } else {
-                self.s_max_pole
-            };
-            if s_max <= 0.0 {
-                continue;
-            }
-            let mut area_at = |s: f64| -> (f64, f64) {
-                if family == 0 {
-                    let p = rect(a + s, b + s);
-                    let ar = clip(&p, q);
-                    let d = rg * (chord(q, a + s, -b - s, b + s) - chord(q, -a - s, -b - s, b + s));
-                    (ar, d)
-                } else {
-                    let qs = offset_quad(q, s);
-                    let ar = clip(&p0, &qs);
-                    let d = rg * (chord(&qs, a, -b, b) - chord(&qs, -a, -b, b));
-                    (ar, d)
-                }
-            };
-            let y_max = g + 0.5 * std::f64::consts::PI * s_max;
-            let (a_max, da_max) = area_at(s_max);
-            let mut f = a_max / y_max - a0 / g;
-            let mut df = da_max / y_max - da0 / g;
-            let (z_lo, z_hi) = (1.0 / y_max, 1.0 / g);
-            let (zc, zh) = (0.5 * (z_lo + z_hi), 0.5 * (z_hi - z_lo));
-            for &(x, w) in &GAUSS4 {
-                let z = zc + zh * x;
-                let s = (1.0 / z - g) * 2.0 / std::f64::consts::PI;
-                let (ar, d) = area_at(s);
-                f += zh * w * ar;
-                df += zh * w * d;
-            }
-            g_total += f;
-            dg_total += df;
+        let p = rect(a, b);
+        buf.clear();
+        convex_polygons_intersection_points(&p, q, buf);
+        let a0 = area(buf);
+        let mut fringe = 0.0;
+        for k in 0..4 {
+            // limb-tip edges over the pole face, pole-face edges over the limb tip
+            fringe += edge_fringe(q[k], q[(k + 1) % 4], &p, self.s_max_pole, g);
+            fringe += edge_fringe(p[k], p[(k + 1) % 4], q, self.s_max_limb, g);
         }
         TubePermeance {
-            permeance: MU0 * g_total,
-            d_dtheta_m: MU0 * dg_total,
+            permeance: MU0 * (a0 / g + fringe),
             overlap_m2: a0,
         }
     }
@@ -255,8 +266,8 @@ impl GapModel {
 
 #[cfg(test)]
 mod tests {
-    //! Chart geometry: exact overlap for aligned rectangles, fringing gives stiffness where the
-    //! overlap is flat, ∂G/∂θm equals the finite difference of G.
+    //! Chart geometry: exact overlap for aligned rectangles; a straight edge inside the other face
+    //! gives Roters' quarter hollow cylinder; fringing gives stiffness where the overlap is flat.
     use super::*;
     use rmct_core::design::Design;
 
@@ -283,51 +294,46 @@ mod tests {
             "{} {expect}",
             t.overlap_m2
         );
-        assert!(t.d_dtheta_m.abs() < 1e-15, "symmetric: {}", t.d_dtheta_m);
+    }
+
+    #[test]
+    fn edge_inside_other_face_is_quarter_hollow_cylinder() {
+        // edge of length l = 1 from (0,0) to (1,0) (outward normal −y), other face far larger
+        let (l, g, s) = (1.0, 0.1, 0.3);
+        let big = rect(10.0, 10.0);
+        let got = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &big, s, g);
+        let roters =
+            2.0 * l / std::f64::consts::PI * (1.0 + std::f64::consts::PI * s / (2.0 * g)).ln();
+        assert!((got - roters).abs() < 1e-12, "{got} vs {roters}");
+        // edge ending inside a face: the clipped length falls linearly; compare with quadrature
+        let tri = [
+            Vector2::new(-5.0, -5.0),
+            Vector2::new(0.5, -5.0),
+            Vector2::new(0.5, 0.0),
+        ];
+        let tri_ccw = [tri[0], tri[1], tri[2]];
+        let exact = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &tri_ccw, s, g);
+        let n = 200_000;
+        let mut q = 0.0;
+        for i in 0..n {
+            let si = (i as f64 + 0.5) * s / n as f64;
+            let li = inside_length(Vector2::new(0.0, -si), Vector2::new(l, -si), &tri_ccw);
+            q += li / (g + std::f64::consts::PI * si / 2.0) * s / n as f64;
+        }
+        assert!((exact - q).abs() < 1e-8, "{exact} vs {q}");
     }
 
     #[test]
     fn fringing_changes_permeance_where_overlap_is_flat() {
         let m = model();
         let mut buf = Vec::new();
-        let d = 5f64.to_radians();
         let t0 = m.permeance(&rel(0.0, 0.0, 0.0), 0.0, 0.0, &mut buf);
-        let t1 = m.permeance(&rel(d, 0.0, 0.0), 0.0, 0.0, &mut buf);
-        assert!((t1.overlap_m2 - t0.overlap_m2).abs() < 1e-12 * t0.overlap_m2);
-        assert!(t1.permeance < t0.permeance * (1.0 - 1e-4));
-        assert!(t1.d_dtheta_m < 0.0);
-    }
-
-    #[test]
-    fn analytic_derivative_matches_finite_difference() {
-        let m = model();
-        let mut buf = Vec::new();
-        for &(tm, th, al) in &[
-            (0.1, 0.0, 0.0),
-            (0.3, 0.2, 0.4),
-            (-0.5, 1.0, 0.5),
-            (0.7, 0.3, 0.2),
-        ] {
-            let h = 1e-6;
-            for (pole, limb) in [
-                (0.0, 0.0),
-                (std::f64::consts::FRAC_PI_2, 0.0),
-                (0.0, -std::f64::consts::FRAC_PI_2),
-            ] {
-                let t = m.permeance(&rel(tm, th, al), pole, limb, &mut buf);
-                let gp = m
-                    .permeance(&rel(tm + h, th, al), pole, limb, &mut buf)
-                    .permeance;
-                let gm = m
-                    .permeance(&rel(tm - h, th, al), pole, limb, &mut buf)
-                    .permeance;
-                let fd = (gp - gm) / (2.0 * h);
-                assert!(
-                    (fd - t.d_dtheta_m).abs() <= 1e-6 * t.permeance.max(1e-12),
-                    "{tm} {th} {al} {pole} {limb}: fd {fd} vs {}",
-                    t.d_dtheta_m
-                );
-            }
+        let mut prev = t0.permeance;
+        for deg in [1.0f64, 2.0, 3.0, 4.0, 5.0] {
+            let t1 = m.permeance(&rel(deg.to_radians(), 0.0, 0.0), 0.0, 0.0, &mut buf);
+            assert!((t1.overlap_m2 - t0.overlap_m2).abs() < 1e-12 * t0.overlap_m2);
+            assert!(t1.permeance < prev, "{deg}: {} !< {prev}", t1.permeance);
+            prev = t1.permeance;
         }
     }
 }

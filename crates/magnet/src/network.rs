@@ -1,0 +1,215 @@
+//! Topology of the magnetic equivalent circuit: nodes, branches and their kinds.
+//!
+//! Nodes (magnetic scalar potentials ψ [A]): for every index k < N a pole-piece body (where the
+//! magnets meet it), a pole face, a limb tip and a limb root; one rotor-core hub (reference,
+//! ψ = 0). Branches:
+//! - magnet k between pole bodies k and k+1: Norton source Φ_r = k_l·B_r·A_m into its north-side
+//!   pole (pole k for even k, pole k+1 for odd k: the poles alternate N/S) in parallel with
+//!   1/R_m = μ0·μ_rec·A_m/l_m;
+//! - pole-to-pole leakage k (parallel to magnet k);
+//! - pole steel k (body → face), limb steel k (tip → root), core steel k (root → hub);
+//! - pole-face-to-core leakage k (face → hub), limb-to-limb leakage k (tip k → tip k+1);
+//! - air gaps (face i → tip j) for every pole–limb pair with a non-zero permeance.
+
+use crate::geometry::{Geometry, SteelElement};
+
+/// What a branch models (indices are pole / limb numbers).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum BranchKind {
+    /// Magnet k (between poles k and k+1).
+    Magnet(usize),
+    /// Air leakage between poles k and k+1, around magnet k.
+    PoleLeakage(usize),
+    /// Steel of pole piece k.
+    Pole(usize),
+    /// Steel of limb k.
+    Limb(usize),
+    /// Rotor-core steel under limb k.
+    Core(usize),
+    /// Leakage from pole face k to the rotor core between the limbs (axial end leakage).
+    PoleCoreLeakage(usize),
+    /// Leakage between limbs k and k+1.
+    LimbLeakage(usize),
+    /// Air gap between a pole face and a limb tip.
+    Gap {
+        /// Pole number.
+        pole: usize,
+        /// Limb number.
+        limb: usize,
+    },
+}
+
+/// Node numbering of an N-pole network.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Nodes {
+    /// N.
+    pub n: usize,
+}
+
+impl Nodes {
+    /// Pole-piece body k.
+    pub fn body(&self, k: usize) -> usize {
+        k % self.n
+    }
+    /// Pole face k.
+    pub fn face(&self, k: usize) -> usize {
+        self.n + k % self.n
+    }
+    /// Limb tip k.
+    pub fn tip(&self, k: usize) -> usize {
+        2 * self.n + k % self.n
+    }
+    /// Limb root k.
+    pub fn root(&self, k: usize) -> usize {
+        3 * self.n + k % self.n
+    }
+    /// Core hub (reference node, ψ = 0; last index).
+    pub fn hub(&self) -> usize {
+        4 * self.n
+    }
+    /// Number of nodes including the hub.
+    pub fn count(&self) -> usize {
+        4 * self.n + 1
+    }
+    /// North-side pole body of magnet k (alternate magnetisation).
+    pub fn magnet_north(&self, k: usize) -> usize {
+        if k.is_multiple_of(2) {
+            self.body(k)
+        } else {
+            self.body(k + 1)
+        }
+    }
+    /// South-side pole body of magnet k.
+    pub fn magnet_south(&self, k: usize) -> usize {
+        if k.is_multiple_of(2) {
+            self.body(k + 1)
+        } else {
+            self.body(k)
+        }
+    }
+}
+
+/// A branch with a constant permeance.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct LinearBranch {
+    /// Kind.
+    pub kind: BranchKind,
+    /// From node.
+    pub from: usize,
+    /// To node.
+    pub to: usize,
+    /// Permeance [Wb/A].
+    pub permeance: f64,
+    /// Section used to report B [m²].
+    pub area_m2: f64,
+}
+
+/// A steel branch (permeance from μr(B)).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SteelBranch {
+    /// Kind.
+    pub kind: BranchKind,
+    /// From node.
+    pub from: usize,
+    /// To node.
+    pub to: usize,
+    /// Section and length.
+    pub element: SteelElement,
+}
+
+/// The angle-independent part of the network of one geometry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct FixedNetwork {
+    /// Node numbering.
+    pub nodes: Nodes,
+    /// Leakage branches.
+    pub linear: Vec<LinearBranch>,
+    /// Steel branches.
+    pub steel: Vec<SteelBranch>,
+    /// Magnet source Φ_r [Wb] and permeance [Wb/A].
+    pub magnet_source_wb: f64,
+    /// Magnet internal permeance 1/R_m [Wb/A].
+    pub magnet_permeance: f64,
+    /// Magnet area [m²].
+    pub magnet_area_m2: f64,
+}
+
+impl FixedNetwork {
+    /// Builds the fixed branches of a geometry.
+    pub fn new(geo: &Geometry) -> Self {
+        let nodes = Nodes { n: geo.pole_count };
+        let n = geo.pole_count;
+        let mut linear = Vec::new();
+        let mut steel = Vec::new();
+        let (g_pp, g_pc, g_ll) = (
+            geo.pole_to_pole_leakage(),
+            geo.pole_to_core_leakage(),
+            geo.limb_to_limb_leakage(),
+        );
+        let face_area = geo.pole_element().area_m2;
+        for k in 0..n {
+            linear.push(LinearBranch {
+                kind: BranchKind::PoleLeakage(k),
+                from: nodes.body(k),
+                to: nodes.body(k + 1),
+                permeance: g_pp,
+                area_m2: geo.magnet_area_m2(),
+            });
+            linear.push(LinearBranch {
+                kind: BranchKind::PoleCoreLeakage(k),
+                from: nodes.face(k),
+                to: nodes.hub(),
+                permeance: g_pc,
+                area_m2: face_area,
+            });
+            linear.push(LinearBranch {
+                kind: BranchKind::LimbLeakage(k),
+                from: nodes.tip(k),
+                to: nodes.tip(k + 1),
+                permeance: g_ll,
+                area_m2: geo.limb_flank_m() * geo.limb_height_m,
+            });
+            steel.push(SteelBranch {
+                kind: BranchKind::Pole(k),
+                from: nodes.body(k),
+                to: nodes.face(k),
+                element: geo.pole_element(),
+            });
+            steel.push(SteelBranch {
+                kind: BranchKind::Limb(k),
+                from: nodes.tip(k),
+                to: nodes.root(k),
+                element: geo.limb_element(),
+            });
+            steel.push(SteelBranch {
+                kind: BranchKind::Core(k),
+                from: nodes.root(k),
+                to: nodes.hub(),
+                element: geo.core_element(),
+            });
+        }
+        Self {
+            nodes,
+            linear,
+            steel,
+            magnet_source_wb: geo.magnet_flux_source_wb(),
+            magnet_permeance: geo.magnet_permeance(),
+            magnet_area_m2: geo.magnet_area_m2(),
+        }
+    }
+
+    /// Node flux injections of the magnets' Norton sources [Wb].
+    pub fn injections(&self) -> Vec<f64> {
+        let mut inj = vec![0.0; self.nodes.count()];
+        for k in 0..self.nodes.n {
+            inj[self.nodes.magnet_north(k)] += self.magnet_source_wb;
+            inj[self.nodes.magnet_south(k)] -= self.magnet_source_wb;
+        }
+        inj
+    }
+
+    /// The magnets as permeance branches (north → south), for assembly.
+    pub fn magnet_branches(&self) -> impl Iterator<Item = (usize, usize)> + '_ {
+        (0..self.nodes.n).map(|k| (self.nodes.magnet_north(k), self.nodes.magnet_south(k)))
+    }
+}

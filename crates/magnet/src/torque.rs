@@ -1,0 +1,272 @@
+//! The reluctance network of one coupling evaluated at (θm, θh, α): fluxes, co-energy, torques.
+//!
+//! Torque from co-energy. With the magnets as fixed sources the co-energy is
+//! W′ = Σ_air ½·G·u² + Σ_magnets ½·G_m·(F_c − Δψ)² + Σ_steel V·w′(B), u the MMF across a branch,
+//! F_c = Φ_r/G_m. Its derivative with respect to a body's angle at fixed sources involves only
+//! the elements whose permeance depends on that angle (the node potentials are stationary,
+//! Tellegen), the air gaps: T_m = ∂W′/∂θm = ½·Σ u²·∂G/∂θm and T_h = ∂W′/∂θh = ½·Σ u²·∂G/∂θh,
+//! valid with saturating steel too. ∂G/∂θm and ∂G/∂θh are central differences (step 1e-6 rad)
+//! of the geometric permeance of [`crate::flux_tube`] — of the flux-tube geometry, not of the
+//! network. Tests check the torques against the central difference of W′ itself.
+//!
+//! Sign convention (rmct-core): δ = θm − θh; the aligned position δ = 0 maximises the gap
+//! permeances, so for δ > 0 ∂G/∂θm < 0 and the motor torque is negative, the propeller's
+//! positive. The energy of [`rmct_core::CouplingLaw::energy_j`] is U = −W′.
+
+use crate::error::Error;
+use crate::flux_tube::GapModel;
+use crate::geometry::Geometry;
+use crate::material::MU0;
+use crate::network::{BranchKind, FixedNetwork};
+use crate::solve::{solve_network, SolveOptions};
+use nalgebra::Rotation3;
+use rmct_core::design::{Design, MagneticsDesign};
+use rmct_core::frames::{motor_rotation, propeller_rotation};
+use rmct_core::{AngleState, CouplingTorques};
+
+/// Flux and flux density of one branch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BranchFlux {
+    /// Which branch.
+    pub kind: BranchKind,
+    /// Flux from its first to its second node [Wb] (magnets: through the magnet, S → N inside).
+    pub flux_wb: f64,
+    /// Flux density [T] (air gaps: μ0·u/g; others: flux over the element's section).
+    pub flux_density_t: f64,
+}
+
+/// The solved network at one state.
+#[derive(Debug, Clone, PartialEq)]
+pub struct NetworkSolution {
+    /// Torques on the motor (about z1) and the propeller (about z3) [N·m].
+    pub torques: CouplingTorques,
+    /// Co-energy W′ [J].
+    pub coenergy_j: f64,
+    /// Lowest flux density in any magnet [T] (demagnetisation margin).
+    pub magnet_min_b_t: f64,
+    /// Highest flux density in any steel element [T] (saturation).
+    pub steel_max_b_t: f64,
+    /// Every branch's flux.
+    pub branches: Vec<BranchFlux>,
+    /// Largest flux imbalance at any node [Wb] (Kirchhoff check).
+    pub max_node_flux_residual_wb: f64,
+    /// Total magnet source flux Σ Φ_r [Wb], the scale of the residual.
+    pub source_flux_wb: f64,
+    /// Linear solves used by the saturation iteration.
+    pub iterations: usize,
+}
+
+/// A reluctance network built from a geometry, evaluated by [`ReluctanceNetwork::evaluate`].
+#[derive(Debug, Clone)]
+pub struct ReluctanceNetwork {
+    geometry: Geometry,
+    gap: GapModel,
+    fixed: FixedNetwork,
+    /// Saturation-iteration options.
+    pub options: SolveOptions,
+}
+
+/// One air-gap element at a state.
+#[derive(Debug, Clone, Copy)]
+struct GapElement {
+    pole: usize,
+    limb: usize,
+    g: f64,
+    dg_m: f64,
+    dg_h: f64,
+}
+
+const H_THETA: f64 = 1e-6;
+
+fn relative(tm: f64, th: f64, al: f64) -> Rotation3<f64> {
+    motor_rotation(tm).inverse() * propeller_rotation(th, al)
+}
+
+impl ReluctanceNetwork {
+    /// Network of a `[magnetics]` section (validated).
+    pub fn new(m: &MagneticsDesign) -> Result<Self, Error> {
+        Ok(Self::from_geometry(Geometry::from_design(m)?))
+    }
+
+    /// Network of a design; [`Error::NoMagnetics`] without a `[magnetics]` section.
+    pub fn from_design(d: &Design) -> Result<Self, Error> {
+        Self::new(d.magnetics.as_ref().ok_or(Error::NoMagnetics)?)
+    }
+
+    /// Network of an SI geometry (not re-validated).
+    pub fn from_geometry(geometry: Geometry) -> Self {
+        Self {
+            gap: GapModel::new(&geometry),
+            fixed: FixedNetwork::new(&geometry),
+            geometry,
+            options: SolveOptions::default(),
+        }
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// Number of poles N.
+    pub fn pole_count(&self) -> usize {
+        self.geometry.pole_count
+    }
+
+    fn gap_elements(&self, s: &AngleState) -> Vec<GapElement> {
+        let n = self.geometry.pole_count;
+        let p = self.geometry.pitch_rad;
+        let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
+        let rels = [
+            relative(tm, th, al),
+            relative(tm + H_THETA, th, al),
+            relative(tm - H_THETA, th, al),
+            relative(tm, th + H_THETA, al),
+            relative(tm, th - H_THETA, al),
+        ];
+        let mut buf = Vec::with_capacity(16);
+        let mut out = Vec::with_capacity(3 * n);
+        for pole in 0..n {
+            for limb in 0..n {
+                let (pa, la) = (pole as f64 * p, limb as f64 * p);
+                let mut g = [0.0; 5];
+                for (gi, rel) in g.iter_mut().zip(&rels) {
+                    *gi = self.gap.permeance(rel, pa, la, &mut buf).permeance;
+                }
+                if g.iter().any(|&x| x > 0.0) {
+                    out.push(GapElement {
+                        pole,
+                        limb,
+                        g: g[0],
+                        dg_m: (g[1] - g[2]) / (2.0 * H_THETA),
+                        dg_h: (g[3] - g[4]) / (2.0 * H_THETA),
+                    });
+                }
+            }
+        }
+        out
+    }
+
+    /// Solves the network at `s`: torques, co-energy, fluxes. Errors (never NaN) for a singular
+    /// network or a saturation iteration that does not converge.
+    pub fn evaluate(&self, s: &AngleState) -> Result<NetworkSolution, Error> {
+        if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "angle state".into(),
+            });
+        }
+        let fixed = &self.fixed;
+        let nodes = fixed.nodes;
+        let gaps = self.gap_elements(s);
+        let mut linear: Vec<(usize, usize, f64)> =
+            Vec::with_capacity(fixed.linear.len() + gaps.len() + nodes.n);
+        linear.extend(fixed.linear.iter().map(|b| (b.from, b.to, b.permeance)));
+        linear.extend(
+            fixed
+                .magnet_branches()
+                .map(|(a, b)| (a, b, fixed.magnet_permeance)),
+        );
+        linear.extend(
+            gaps.iter()
+                .map(|e| (nodes.face(e.pole), nodes.tip(e.limb), e.g)),
+        );
+        let inj = fixed.injections();
+        let sol = solve_network(
+            nodes.count(),
+            &linear,
+            &fixed.steel,
+            &self.geometry.steel,
+            &inj,
+            &self.options,
+            None,
+        )?;
+        let psi = &sol.psi;
+        let steel = &self.geometry.steel;
+        let mut branches = Vec::with_capacity(linear.len() + fixed.steel.len());
+        let mut node_flux = vec![0.0; nodes.count()];
+        let mut coenergy = 0.0;
+        let flow = |a: usize, b: usize, f: f64, node_flux: &mut Vec<f64>| {
+            node_flux[a] -= f;
+            node_flux[b] += f;
+        };
+        for b in &fixed.linear {
+            let u = psi[b.from] - psi[b.to];
+            let f = b.permeance * u;
+            coenergy += 0.5 * b.permeance * u * u;
+            flow(b.from, b.to, f, &mut node_flux);
+            branches.push(BranchFlux {
+                kind: b.kind,
+                flux_wb: f,
+                flux_density_t: f / b.area_m2,
+            });
+        }
+        let mut magnet_min_b_t = f64::INFINITY;
+        let f_c = fixed.magnet_source_wb / fixed.magnet_permeance;
+        for (k, (north, south)) in fixed.magnet_branches().enumerate() {
+            let dpsi = psi[north] - psi[south];
+            let through = fixed.magnet_source_wb - fixed.magnet_permeance * dpsi;
+            coenergy += 0.5 * fixed.magnet_permeance * (f_c - dpsi).powi(2);
+            // flux leaves the magnet's north face into the north pole
+            flow(south, north, through, &mut node_flux);
+            let b = through / fixed.magnet_area_m2;
+            magnet_min_b_t = magnet_min_b_t.min(b);
+            branches.push(BranchFlux {
+                kind: BranchKind::Magnet(k),
+                flux_wb: through,
+                flux_density_t: b,
+            });
+        }
+        let mut steel_max_b_t = 0.0f64;
+        for (b, mu) in fixed.steel.iter().zip(&sol.mu_r) {
+            let u = psi[b.from] - psi[b.to];
+            let f = b.element.permeance(*mu) * u;
+            let bt = f / b.element.area_m2;
+            coenergy +=
+                b.element.area_m2 * b.element.length_m * steel.coenergy_density_j_per_m3(bt);
+            flow(b.from, b.to, f, &mut node_flux);
+            steel_max_b_t = steel_max_b_t.max(bt.abs());
+            branches.push(BranchFlux {
+                kind: b.kind,
+                flux_wb: f,
+                flux_density_t: bt,
+            });
+        }
+        let (mut tm, mut th) = (0.0, 0.0);
+        for e in &gaps {
+            let u = psi[nodes.face(e.pole)] - psi[nodes.tip(e.limb)];
+            let f = e.g * u;
+            coenergy += 0.5 * e.g * u * u;
+            tm += 0.5 * u * u * e.dg_m;
+            th += 0.5 * u * u * e.dg_h;
+            flow(nodes.face(e.pole), nodes.tip(e.limb), f, &mut node_flux);
+            branches.push(BranchFlux {
+                kind: BranchKind::Gap {
+                    pole: e.pole,
+                    limb: e.limb,
+                },
+                flux_wb: f,
+                flux_density_t: MU0 * u / self.geometry.air_gap_m,
+            });
+        }
+        // the hub is the reference: its balance is implied, but checked too
+        let max_res = node_flux.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(tm.is_finite() && th.is_finite() && coenergy.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "torque or co-energy".into(),
+            });
+        }
+        Ok(NetworkSolution {
+            torques: CouplingTorques {
+                motor_nm: tm,
+                propeller_nm: th,
+            },
+            coenergy_j: coenergy,
+            magnet_min_b_t,
+            steel_max_b_t,
+            branches,
+            max_node_flux_residual_wb: max_res,
+            source_flux_wb: fixed.magnet_source_wb * nodes.n as f64,
+            iterations: sol.iterations,
+        })
+    }
+}

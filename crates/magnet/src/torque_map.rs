@@ -1,0 +1,220 @@
+//! [`TorqueMap`]: the reluctance network tabulated over (twist δ, θh, α) and interpolated, as a
+//! [`CouplingLaw`] fast enough for the dynamic models.
+//!
+//! Symmetries used to keep the table small (all exact for the network):
+//! - δ → δ + 2π/N at fixed θh (poles move one pitch; polarities flip, co-energy ∝ F² does not);
+//! - θh → θh + 2π/N at fixed δ (both rotors move one pitch);
+//! - α → −α (mirror images through the planes y = 0 and x = 0 combined), so only |α| is tabulated;
+//! - at α = 0 nothing depends on θh: one θh column is evaluated and copied.
+//!
+//! Interpolation: tensor-product cubic convolution (Catmull–Rom), periodic in δ and θh, in α with
+//! the even reflection at α = 0 and a quadratic extrapolation node beyond α_max. α is clamped to
+//! [−α_max, α_max]. Torques and energy are interpolated separately, so T = −∇U holds to the
+//! interpolation error. The default grid (36 × 8 × 10 nodes over one pitch × one pitch × 0–45°)
+//! keeps the interpolation error below 2 % of the peak torque (tested against direct
+//! evaluation).
+
+use crate::error::Error;
+use crate::torque::ReluctanceNetwork;
+use rmct_core::{AngleState, CouplingLaw, CouplingTorques, Design};
+
+/// Grid of a [`TorqueMap`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TorqueMapOptions {
+    /// Twist nodes per pitch 2π/N (≥ 4).
+    pub twist_points: usize,
+    /// θh nodes per pitch (≥ 4).
+    pub theta_h_points: usize,
+    /// α nodes from 0 to `alpha_max_rad` (≥ 3).
+    pub alpha_points: usize,
+    /// Largest |α| tabulated [rad] (< π/2).
+    pub alpha_max_rad: f64,
+}
+
+impl Default for TorqueMapOptions {
+    /// 36 twist × 8 θh × 10 α nodes, α up to 45°.
+    fn default() -> Self {
+        Self {
+            twist_points: 36,
+            theta_h_points: 8,
+            alpha_points: 10,
+            alpha_max_rad: 45f64.to_radians(),
+        }
+    }
+}
+
+/// The tabulated network (see the module doc).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TorqueMap {
+    pole_count: u32,
+    pitch_rad: f64,
+    options: TorqueMapOptions,
+    motor: Vec<f64>,
+    propeller: Vec<f64>,
+    energy: Vec<f64>,
+}
+
+/// Catmull–Rom weights for t ∈ [0, 1] between nodes 1 and 2 of four.
+fn weights(t: f64) -> [f64; 4] {
+    let (t2, t3) = (t * t, t * t * t);
+    [
+        0.5 * (-t3 + 2.0 * t2 - t),
+        0.5 * (3.0 * t3 - 5.0 * t2 + 2.0),
+        0.5 * (-3.0 * t3 + 4.0 * t2 + t),
+        0.5 * (t3 - t2),
+    ]
+}
+
+/// Reluctance coupling of a design with the default map grid.
+pub fn reluctance_coupling(design: &Design) -> Result<TorqueMap, Error> {
+    TorqueMap::build(
+        &ReluctanceNetwork::from_design(design)?,
+        &TorqueMapOptions::default(),
+    )
+}
+
+impl TorqueMap {
+    /// Evaluates `net` on the grid of `opts` (errors of any evaluation are returned).
+    pub fn build(net: &ReluctanceNetwork, opts: &TorqueMapOptions) -> Result<Self, Error> {
+        let bad = |key: &str, message: &str| {
+            Err(Error::InvalidOption {
+                key: key.into(),
+                message: message.into(),
+            })
+        };
+        if opts.twist_points < 4 {
+            return bad("twist_points", "must be >= 4");
+        }
+        if opts.theta_h_points < 4 {
+            return bad("theta_h_points", "must be >= 4");
+        }
+        if opts.alpha_points < 3 {
+            return bad("alpha_points", "must be >= 3");
+        }
+        if !(opts.alpha_max_rad > 0.0 && opts.alpha_max_rad < 0.5 * std::f64::consts::PI) {
+            return bad("alpha_max_rad", "must be in (0, pi/2)");
+        }
+        let n = net.pole_count();
+        let pitch = 2.0 * std::f64::consts::PI / n as f64;
+        let (nd, nh, na) = (opts.twist_points, opts.theta_h_points, opts.alpha_points);
+        let size = nd * nh * na;
+        let (mut motor, mut propeller, mut energy) =
+            (vec![0.0; size], vec![0.0; size], vec![0.0; size]);
+        let reference = net.evaluate(&AngleState::default())?.coenergy_j;
+        for m in 0..na {
+            let alpha = opts.alpha_max_rad * m as f64 / (na - 1) as f64;
+            for k in 0..nh {
+                let th = pitch * k as f64 / nh as f64;
+                for i in 0..nd {
+                    let idx = (m * nh + k) * nd + i;
+                    if m == 0 && k > 0 {
+                        let src = i;
+                        motor[idx] = motor[src];
+                        propeller[idx] = propeller[src];
+                        energy[idx] = energy[src];
+                        continue;
+                    }
+                    let d = pitch * i as f64 / nd as f64;
+                    let s = net.evaluate(&AngleState::from_twist(d, th, alpha))?;
+                    motor[idx] = s.torques.motor_nm;
+                    propeller[idx] = s.torques.propeller_nm;
+                    energy[idx] = -(s.coenergy_j - reference);
+                }
+            }
+        }
+        Ok(Self {
+            pole_count: n as u32,
+            pitch_rad: pitch,
+            options: *opts,
+            motor,
+            propeller,
+            energy,
+        })
+    }
+
+    /// The grid.
+    pub fn options(&self) -> &TorqueMapOptions {
+        &self.options
+    }
+
+    /// Largest |α| covered [rad]; beyond it α is clamped.
+    pub fn alpha_max_rad(&self) -> f64 {
+        self.options.alpha_max_rad
+    }
+
+    /// Interpolated (motor, propeller, energy) at `s`.
+    fn interpolate(&self, s: &AngleState) -> [f64; 3] {
+        let (nd, nh, na) = (
+            self.options.twist_points,
+            self.options.theta_h_points,
+            self.options.alpha_points,
+        );
+        let locate = |x: f64, n: usize| {
+            let u = (x / self.pitch_rad).rem_euclid(1.0) * n as f64;
+            let i = (u.floor() as usize).min(n - 1);
+            (i, u - i as f64)
+        };
+        let (id, td) = locate(s.twist_rad(), nd);
+        let (ih, thh) = locate(s.theta_h_rad, nh);
+        let a = s.alpha_rad.abs().min(self.options.alpha_max_rad);
+        let ua = a / self.options.alpha_max_rad * (na - 1) as f64;
+        let ia = (ua.floor() as usize).min(na - 2);
+        let ta = ua - ia as f64;
+        let (wd, wh, wa) = (weights(td), weights(thh), weights(ta));
+        let mut out = [0.0; 3];
+        for (ja, wa_j) in wa.iter().enumerate() {
+            // α node index ia − 1 + ja: reflect below 0, extrapolate above the last
+            let node = ia as isize - 1 + ja as isize;
+            let mut acc = [0.0; 3];
+            let add = |m: usize, w: f64, acc: &mut [f64; 3]| {
+                for (jh, wh_j) in wh.iter().enumerate() {
+                    let k = (ih + nh + jh - 1) % nh;
+                    for (jd, wd_j) in wd.iter().enumerate() {
+                        let i = (id + nd + jd - 1) % nd;
+                        let idx = (m * nh + k) * nd + i;
+                        let w3 = w * wh_j * wd_j;
+                        acc[0] += w3 * self.motor[idx];
+                        acc[1] += w3 * self.propeller[idx];
+                        acc[2] += w3 * self.energy[idx];
+                    }
+                }
+            };
+            if node < 0 {
+                add((-node) as usize, 1.0, &mut acc);
+            } else if node as usize >= na {
+                // quadratic extrapolation: f_n = 3 f_{n-1} − 3 f_{n-2} + f_{n-3}
+                add(na - 1, 3.0, &mut acc);
+                add(na - 2, -3.0, &mut acc);
+                add(na - 3, 1.0, &mut acc);
+            } else {
+                add(node as usize, 1.0, &mut acc);
+            }
+            for c in 0..3 {
+                out[c] += wa_j * acc[c];
+            }
+        }
+        out
+    }
+}
+
+impl CouplingLaw for TorqueMap {
+    fn name(&self) -> &str {
+        "reluctance"
+    }
+
+    fn pole_count(&self) -> u32 {
+        self.pole_count
+    }
+
+    fn torques(&self, s: &AngleState) -> CouplingTorques {
+        let [m, p, _] = self.interpolate(s);
+        CouplingTorques {
+            motor_nm: m,
+            propeller_nm: p,
+        }
+    }
+
+    fn energy_j(&self, s: &AngleState) -> f64 {
+        self.interpolate(s)[2]
+    }
+}

@@ -1,0 +1,339 @@
+//! Air-gap flux tubes between one pole face and one limb tip, from their 3-D shapes.
+//!
+//! Both faces lie on concentric spheres (pole faces at R_i = R_s + g, limb tips at R_s), so the
+//! radial gap is g at every α; what changes with (θm, θh, α) is how the faces overlap when seen
+//! radially, and how far their edges are apart. Each face is mapped to a chart of the mid-gap
+//! sphere (radius R_g), the Lambert equal-area projection in the carrier frame R1:
+//! u = R_g·(azimuth − pole azimuth), v = R_g·n_z (areas on the sphere are kept exactly). The pole
+//! face is the rectangle |u| ≤ a = R_g·β_p/2, |v| ≤ b = R_g·h_p/(2R_i); the limb tip's four
+//! corners (azimuth ±β_l/2, height ±h_l/2 in the propeller frame R3) are rotated by R1ᵀ·R3 and
+//! mapped, giving a convex quadrilateral Q. So α, θm and θh enter through the 3-D rotation only.
+//!
+//! Permeance (Roters' flux tubes, REFERENCE §2): straight tubes over the overlap, μ0·A₀/g
+//! (A₀ by parry3d's convex-polygon intersection), plus fringe tubes whose length grows with the
+//! edge-to-edge distance s: a straight part g and a quarter circle, dG = μ0·dA/(g + π·s/2). The
+//! fringe region of each face edge is the strip swept by the edge moved outwards by s, clipped to
+//! the other face; with L(s) the clipped length,
+//! G_edge = μ0·∫₀^s_max L(s)/(g + π·s/2) ds,
+//! integrated exactly: L is piecewise linear in s between the breakpoints where the moved edge
+//! meets a vertex of the other face or its ends cross the other face's sides (it is sampled
+//! inside each interval, since it may jump at a breakpoint), and
+//! ∫ (L₀ + k(s − s₀))/(g + πs/2) ds = (2/π)·(L₀ − k(s₀ + 2g/π))·ln(y₁/y₀) + (2/π)·k·(s₁ − s₀),
+//! y = g + πs/2. Limb-tip edges sweep over the pole face up to the limb's flank height
+//! (s_max = R_s − r_c); pole-face edges sweep over the limb tip up to half the magnet thickness
+//! (beyond it the neighbouring pole is nearer). For a straight edge fully inside the other face
+//! this is Roters' quarter hollow cylinder (2μ0·l/π)·ln(1 + π·s_max/(2g)). The corners between
+//! strips are left out. The fringes make the stiffness near alignment even when the overlap does
+//! not change (pole face wider than limb tip): G then depends on the edge-to-edge distances
+//! through the logarithms. G is continuous and piecewise smooth in the angles.
+
+use crate::geometry::Geometry;
+use crate::material::MU0;
+use nalgebra::{Rotation3, Vector3};
+use parry3d_f64::math::Vector2;
+use parry3d_f64::transformation::convex_polygons_intersection_points;
+use rmct_core::units::wrap_pi;
+
+/// Permeance of one pole–limb air-gap element.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TubePermeance {
+    /// Permeance [Wb/A].
+    pub permeance: f64,
+    /// Overlap area A₀ of the faces [m²].
+    pub overlap_m2: f64,
+}
+
+/// The air-gap model of one geometry.
+#[derive(Debug, Clone)]
+pub struct GapModel {
+    rg: f64,
+    gap: f64,
+    a: f64,
+    b: f64,
+    limb_half_span: f64,
+    limb_nz: f64,
+    s_max_limb: f64,
+    s_max_pole: f64,
+}
+
+fn area(poly: &[Vector2]) -> f64 {
+    let n = poly.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let mut s = 0.0;
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        s += p.x * q.y - q.x * p.y;
+    }
+    0.5 * s.abs()
+}
+
+/// Length of the segment p0→p1 inside the convex counter-clockwise polygon `poly`
+/// (Cyrus–Beck clipping).
+fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
+    let d = p1 - p0;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let n = poly.len();
+    for k in 0..n {
+        let (v, w) = (poly[k], poly[(k + 1) % n]);
+        let e = w - v;
+        // inside: cross(e, x − v) ≥ 0
+        let f0 = e.x * (p0.y - v.y) - e.y * (p0.x - v.x);
+        let fd = e.x * d.y - e.y * d.x;
+        if fd.abs() < 1e-300 {
+            if f0 < 0.0 {
+                return 0.0;
+            }
+            continue;
+        }
+        let t = -f0 / fd;
+        if fd > 0.0 {
+            t0 = t0.max(t);
+        } else {
+            t1 = t1.min(t);
+        }
+        if t0 >= t1 {
+            return 0.0;
+        }
+    }
+    (t1 - t0) * d.length()
+}
+
+/// ∫ L(s)/(g + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc).
+fn linear_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, g: f64) -> f64 {
+    use std::f64::consts::PI;
+    if s1 <= s0 {
+        return 0.0;
+    }
+    let k = (l1 - l0) / (s1 - s0);
+    let (y0, y1) = (g + 0.5 * PI * s0, g + 0.5 * PI * s1);
+    (2.0 / PI) * ((l0 - k * (s0 + 2.0 * g / PI)) * (y1 / y0).ln() + k * (s1 - s0))
+}
+
+/// Fringe integral of the edge p0→p1 of a counter-clockwise polygon, moved outwards by s ∈
+/// (0, s_max) and clipped to the convex polygon `other`: ∫ L(s)/(g + πs/2) ds, exact.
+fn edge_fringe(p0: Vector2, p1: Vector2, other: &[Vector2], s_max: f64, g: f64) -> f64 {
+    let e = p1 - p0;
+    let len = e.length();
+    if len <= 0.0 || s_max <= 0.0 {
+        return 0.0;
+    }
+    let n = Vector2::new(e.y, -e.x) / len;
+    let mut breaks: [f64; 16] = [0.0; 16];
+    let mut nb = 0;
+    let push = |s: f64, breaks: &mut [f64; 16], nb: &mut usize| {
+        if s > 0.0 && s < s_max && *nb < 16 {
+            breaks[*nb] = s;
+            *nb += 1;
+        }
+    };
+    let m = other.len();
+    for k in 0..m {
+        let v = other[k];
+        push(n.dot(v - p0), &mut breaks, &mut nb);
+        let w = other[(k + 1) % m];
+        let ev = w - v;
+        let nv = Vector2::new(ev.y, -ev.x);
+        let den = nv.dot(n);
+        if den.abs() > 1e-12 * nv.length() {
+            for p in [p0, p1] {
+                push(nv.dot(v - p) / den, &mut breaks, &mut nb);
+            }
+        }
+    }
+    let br = &mut breaks[..nb];
+    br.sort_by(|a, b| a.total_cmp(b));
+    let length_at = |s: f64| inside_length(p0 + n * s, p1 + n * s, other);
+    // L is linear inside each interval but may jump at a breakpoint (an edge parallel to one of
+    // the other face's leaves it all at once): sample at 1/4 and 3/4 and extrapolate the line.
+    let mut total = 0.0;
+    let mut s_prev = 0.0;
+    for &s in br.iter().chain(std::iter::once(&s_max)) {
+        if s - s_prev <= 1e-12 * s_max {
+            continue;
+        }
+        let w = s - s_prev;
+        let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
+        let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
+        total += linear_over_tube(s_prev, s, l0, l1, g);
+        s_prev = s;
+    }
+    total
+}
+
+fn rect(a: f64, b: f64) -> [Vector2; 4] {
+    [
+        Vector2::new(-a, -b),
+        Vector2::new(a, -b),
+        Vector2::new(a, b),
+        Vector2::new(-a, b),
+    ]
+}
+
+impl GapModel {
+    /// The model of a geometry.
+    pub fn new(geo: &Geometry) -> Self {
+        let rg = geo.gap_mid_radius_m();
+        Self {
+            rg,
+            gap: geo.air_gap_m,
+            a: 0.5 * rg * geo.pole_face_span_rad,
+            b: rg * (0.5 * geo.pole_height_m / geo.pole_face_radius_m).min(1.0),
+            limb_half_span: 0.5 * geo.limb_span_rad,
+            limb_nz: (0.5 * geo.limb_height_m / geo.sphere_radius_m).min(1.0),
+            s_max_limb: 0.5 * geo.magnet_thickness_m,
+            s_max_pole: geo.limb_flank_m(),
+        }
+    }
+
+    /// The limb tip's corners in the chart of the pole at azimuth `pole_rad` (R1), for the limb
+    /// at azimuth `limb_rad` (R3) and the relative rotation `rel` = R1ᵀ·R3; `None` when the limb
+    /// is on the far side of the sphere.
+    pub fn limb_quad(
+        &self,
+        rel: &Rotation3<f64>,
+        pole_rad: f64,
+        limb_rad: f64,
+    ) -> Option<[Vector2; 4]> {
+        let c1 = rel * Vector3::new(limb_rad.cos(), limb_rad.sin(), 0.0);
+        let az_c = c1.y.atan2(c1.x);
+        let d = wrap_pi(az_c - pole_rad);
+        if d.abs() > 0.5 * std::f64::consts::PI + self.limb_half_span {
+            return None;
+        }
+        let nz = self.limb_nz;
+        let cz = (1.0 - nz * nz).sqrt();
+        let corner = |da: f64, z: f64| {
+            let ang = limb_rad + da;
+            let p = rel * Vector3::new(ang.cos() * cz, ang.sin() * cz, z);
+            let u = d + wrap_pi(p.y.atan2(p.x) - az_c);
+            Vector2::new(self.rg * u, self.rg * p.z)
+        };
+        let h = self.limb_half_span;
+        Some([
+            corner(-h, -nz),
+            corner(h, -nz),
+            corner(h, nz),
+            corner(-h, nz),
+        ])
+    }
+
+    /// Permeance of the pole–limb element (module doc) and ∂G/∂θm.
+    pub fn permeance(
+        &self,
+        rel: &Rotation3<f64>,
+        pole_rad: f64,
+        limb_rad: f64,
+        buf: &mut Vec<Vector2>,
+    ) -> TubePermeance {
+        let Some(q) = self.limb_quad(rel, pole_rad, limb_rad) else {
+            return TubePermeance::default();
+        };
+        self.quad_permeance(&q, buf)
+    }
+
+    /// Permeance of the element for a limb quad already in the pole chart.
+    pub fn quad_permeance(&self, q: &[Vector2; 4], buf: &mut Vec<Vector2>) -> TubePermeance {
+        let (a, b, g) = (self.a, self.b, self.gap);
+        let reach = self.s_max_limb.max(self.s_max_pole);
+        let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in q {
+            umin = umin.min(p.x);
+            umax = umax.max(p.x);
+            vmin = vmin.min(p.y);
+            vmax = vmax.max(p.y);
+        }
+        if umin > a + reach || umax < -a - reach || vmin > b + reach || vmax < -b - reach {
+            return TubePermeance::default();
+        }
+        let p = rect(a, b);
+        buf.clear();
+        convex_polygons_intersection_points(&p, q, buf);
+        let a0 = area(buf);
+        let mut fringe = 0.0;
+        for k in 0..4 {
+            // limb-tip edges over the pole face, pole-face edges over the limb tip
+            fringe += edge_fringe(q[k], q[(k + 1) % 4], &p, self.s_max_pole, g);
+            fringe += edge_fringe(p[k], p[(k + 1) % 4], q, self.s_max_limb, g);
+        }
+        TubePermeance {
+            permeance: MU0 * (a0 / g + fringe),
+            overlap_m2: a0,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Chart geometry: exact overlap for aligned rectangles; a straight edge inside the other face
+    //! gives Roters' quarter hollow cylinder; fringing gives stiffness where the overlap is flat.
+    use super::*;
+    use rmct_core::design::Design;
+
+    fn model() -> GapModel {
+        let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
+        GapModel::new(&Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap())
+    }
+
+    fn rel(tm: f64, th: f64, al: f64) -> Rotation3<f64> {
+        rmct_core::frames::motor_rotation(tm).inverse()
+            * rmct_core::frames::propeller_rotation(th, al)
+    }
+
+    #[test]
+    fn aligned_overlap_is_the_limb_tip_area() {
+        let m = model();
+        let mut buf = Vec::new();
+        let t = m.permeance(&rel(0.0, 0.0, 0.0), 0.0, 0.0, &mut buf);
+        // the limb tip (narrower and lower than the pole face) in the equal-area chart:
+        // R_g·β_l × 2·R_g·n_z
+        let expect = m.rg * 2.0 * m.limb_half_span * 2.0 * m.rg * m.limb_nz;
+        assert!(
+            (t.overlap_m2 - expect).abs() < 1e-12 * expect,
+            "{} {expect}",
+            t.overlap_m2
+        );
+    }
+
+    #[test]
+    fn edge_inside_other_face_is_quarter_hollow_cylinder() {
+        // edge of length l = 1 from (0,0) to (1,0) (outward normal −y), other face far larger
+        let (l, g, s) = (1.0, 0.1, 0.3);
+        let big = rect(10.0, 10.0);
+        let got = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &big, s, g);
+        let roters =
+            2.0 * l / std::f64::consts::PI * (1.0 + std::f64::consts::PI * s / (2.0 * g)).ln();
+        assert!((got - roters).abs() < 1e-12, "{got} vs {roters}");
+        // edge ending inside a face: the clipped length falls linearly; compare with quadrature
+        let tri = [
+            Vector2::new(-5.0, -5.0),
+            Vector2::new(0.5, -5.0),
+            Vector2::new(0.5, 0.0),
+        ];
+        let tri_ccw = [tri[0], tri[1], tri[2]];
+        let exact = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &tri_ccw, s, g);
+        let n = 200_000;
+        let mut q = 0.0;
+        for i in 0..n {
+            let si = (i as f64 + 0.5) * s / n as f64;
+            let li = inside_length(Vector2::new(0.0, -si), Vector2::new(l, -si), &tri_ccw);
+            q += li / (g + std::f64::consts::PI * si / 2.0) * s / n as f64;
+        }
+        assert!((exact - q).abs() < 1e-8, "{exact} vs {q}");
+    }
+
+    #[test]
+    fn fringing_changes_permeance_where_overlap_is_flat() {
+        let m = model();
+        let mut buf = Vec::new();
+        let t0 = m.permeance(&rel(0.0, 0.0, 0.0), 0.0, 0.0, &mut buf);
+        let mut prev = t0.permeance;
+        for deg in [1.0f64, 2.0, 3.0, 4.0, 5.0] {
+            let t1 = m.permeance(&rel(deg.to_radians(), 0.0, 0.0), 0.0, 0.0, &mut buf);
+            assert!((t1.overlap_m2 - t0.overlap_m2).abs() < 1e-12 * t0.overlap_m2);
+            assert!(t1.permeance < prev, "{deg}: {} !< {prev}", t1.permeance);
+            prev = t1.permeance;
+        }
+    }
+}

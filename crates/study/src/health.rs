@@ -1,9 +1,16 @@
 //! Magnet health of a coupling (`magnet_min_b_t`, `steel_max_b_t`): only the reluctance
 //! network models flux; other couplings leave the columns empty.
+//!
+//! The network is solved directly (not through the torque map) at the row's α, at the four
+//! states twist δ ∈ {0, P/4} × propeller angle θh ∈ {0, P/2} (P = 2π/N the pitch): no load and
+//! near pull-out (where the gap flux is most unbalanced), limbs on and between the poles.
+//! `magnet_min_b_t` is the lowest magnet flux density over those states (demagnetisation
+//! margin: compare with the knee of the grade), `steel_max_b_t` the highest steel flux density
+//! (saturation: AISI 430 saturates near 1.1–1.5 T).
 
 use crate::error::Error;
 use crate::models::CouplingKind;
-use rmct_core::Design;
+use rmct_core::{AngleState, Design};
 
 /// Magnet-health numbers of a coupling (reluctance network only).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -16,14 +23,31 @@ pub struct MagnetHealth {
 
 /// Magnet health of `design` at `alpha_rad`: `Ok(None)` for couplings that do not model flux.
 pub fn magnet_health(
-    _design: &Design,
+    design: &Design,
     kind: CouplingKind,
-    _alpha_rad: f64,
+    alpha_rad: f64,
 ) -> Result<Option<MagnetHealth>, Error> {
-    match kind {
-        CouplingKind::FemFit => Ok(None),
-        CouplingKind::Reluctance => Err(Error::Unavailable(
-            "the reluctance network is not in this build".into(),
-        )),
+    if kind == CouplingKind::FemFit {
+        return Ok(None);
     }
+    let err = |e: rmct_magnet::Error| Error::Model {
+        model: "reluctance".into(),
+        message: e.to_string(),
+    };
+    let net = rmct_magnet::ReluctanceNetwork::from_design(design).map_err(err)?;
+    let pitch = 2.0 * std::f64::consts::PI / net.pole_count() as f64;
+    let mut h = MagnetHealth {
+        magnet_min_b_t: f64::INFINITY,
+        steel_max_b_t: f64::NEG_INFINITY,
+    };
+    for twist in [0.0, 0.25 * pitch] {
+        for theta_h in [0.0, 0.5 * pitch] {
+            let s = net
+                .evaluate(&AngleState::from_twist(twist, theta_h, alpha_rad))
+                .map_err(err)?;
+            h.magnet_min_b_t = h.magnet_min_b_t.min(s.magnet_min_b_t);
+            h.steel_max_b_t = h.steel_max_b_t.max(s.steel_max_b_t);
+        }
+    }
+    Ok(Some(h))
 }

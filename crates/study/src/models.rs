@@ -63,8 +63,8 @@ pub struct DynamicOptions {
 pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
-        CouplingKind::Reluctance => Err(Error::Unavailable(
-            "the reluctance network is not in this build".into(),
+        CouplingKind::Reluctance => Ok(Arc::new(
+            rmct_magnet::reluctance_coupling(design).map_err(model_error("reluctance"))?,
         )),
     }
 }

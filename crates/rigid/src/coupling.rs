@@ -1,0 +1,182 @@
+//! Applying a coupling law to the rigid bodies: one torque pair, equal and opposite.
+//!
+//! The law gives two scalars at the bodies' actual angles (recovered from their orientations by
+//! `rmct_core::frames::angles_from_orientations`): T_m about the motor axis z1 and T_h about the
+//! propeller axis z3. The magnetic interaction is internal to the pair (motor S1, propeller S3),
+//! so the torque vector on the propeller τ_h and the one on the motor τ_m = −τ_h sum to zero.
+//! τ_h is written in the orthonormal basis (x, y, z3) of the propeller joint, y = fork axis y2
+//! made orthogonal to z3 and x = y × z3 (= x2):
+//!
+//! τ_h = T_h·z3 + b·y + c·x,
+//!
+//! - along z3: the law's propeller torque T_h (it drives the propeller);
+//! - c: fixed by action–reaction on the motor axis, τ_h·z1 = −T_m, so
+//!   c = −(T_m + T_h·(z3·z1) + b·(y·z1)) / (x·z1) (≈ (T_h cos α + T_m)/sin α; 0 at α = 0).
+//!   This component lies across z3 and is carried by the propeller joint (the bushing);
+//! - b about the fork axis: for the **paper projection** (T_h = −T_m cos α) b = 0, and then
+//!   τ_h = −T_m·z0 exactly (c = T_m sin α): the whole torque the motor feels, of which the cos α
+//!   part drives the propeller and the sin α part loads the bushing. For an **energy-consistent**
+//!   law (T = −∇U) b = −∂U/∂α, the generalized torque of the magnetic energy on α, which the
+//!   fork and the servo must carry; with it, the coupling's power is exactly −dU/dt and the
+//!   model conserves energy. Which case applies is detected once per run
+//!   ([`is_energy_consistent`]).
+
+use crate::bodies::{BodyState, DVec3};
+use rmct_core::frames::angles_from_orientations;
+use rmct_core::{AngleState, CouplingLaw, CouplingTorques};
+
+/// Below this |x·z1| (α ≈ 0) the transverse component c is taken as 0.
+const ALIGNED: f64 = 1e-9;
+
+/// The coupling at one instant, ready to be applied.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AppliedCoupling {
+    /// Angles of the bodies (θm, θh wrapped to (−π, π]).
+    pub angles: AngleState,
+    /// The law's scalar torques.
+    pub torques: CouplingTorques,
+    /// Torque vector on the propeller, world axes [N·m] (the motor gets its opposite).
+    pub propeller_torque: DVec3,
+    /// Component c across z3 (along x2) [N·m].
+    pub transverse_nm: f64,
+    /// Component b about the fork axis [N·m] (0 for non-energy laws).
+    pub fork_moment_nm: f64,
+}
+
+/// The torque pair of a law at the actual orientations of motor, fork and propeller.
+pub fn apply_coupling(
+    law: &dyn CouplingLaw,
+    motor: &BodyState,
+    fork: &BodyState,
+    propeller: &BodyState,
+    energy_consistent: bool,
+) -> AppliedCoupling {
+    let (theta_m, theta_h, alpha) =
+        angles_from_orientations(&motor.rotation3(), &propeller.rotation3());
+    let angles = AngleState {
+        theta_m_rad: theta_m,
+        theta_h_rad: theta_h,
+        alpha_rad: alpha,
+    };
+    let torques = law.torques(&angles);
+    let fork_moment_nm = if energy_consistent {
+        -energy_alpha_derivative(law, &angles)
+    } else {
+        0.0
+    };
+    let z3 = propeller.axis(DVec3::Z);
+    let z1 = motor.axis(DVec3::Z);
+    let y2 = fork.axis(DVec3::Y);
+    let y = (y2 - z3 * y2.dot(z3)).normalize();
+    let x = y.cross(z3);
+    let xz = x.dot(z1);
+    let transverse_nm = if xz.abs() < ALIGNED {
+        0.0
+    } else {
+        -(torques.motor_nm + torques.propeller_nm * z3.dot(z1) + fork_moment_nm * y.dot(z1)) / xz
+    };
+    AppliedCoupling {
+        angles,
+        torques,
+        propeller_torque: z3 * torques.propeller_nm + y * fork_moment_nm + x * transverse_nm,
+        transverse_nm,
+        fork_moment_nm,
+    }
+}
+
+/// ∂U/∂α by a central difference (step 1e-6 rad) [N·m].
+fn energy_alpha_derivative(law: &dyn CouplingLaw, s: &AngleState) -> f64 {
+    let h = 1e-6;
+    let at = |a: f64| law.energy_j(&AngleState { alpha_rad: a, ..*s });
+    (at(s.alpha_rad + h) - at(s.alpha_rad - h)) / (2.0 * h)
+}
+
+/// Whether the law's torques are minus the gradient of its energy (T_m = −∂U/∂θm,
+/// T_h = −∂U/∂θh), checked by central differences at a few states with α ∈ {0.2, 0.5} rad, to
+/// 1e-5 of the larger torque.
+pub fn is_energy_consistent(law: &dyn CouplingLaw) -> bool {
+    let h = 1e-6;
+    let probes = [
+        (0.3, 0.1, 0.5),
+        (1.1, 0.7, 0.2),
+        (-0.4, 2.0, 0.5),
+        (2.5, -1.3, 0.2),
+    ];
+    probes.iter().all(|&(tm, th, a)| {
+        let s = AngleState {
+            theta_m_rad: tm,
+            theta_h_rad: th,
+            alpha_rad: a,
+        };
+        let t = law.torques(&s);
+        let u = |m: f64, p: f64| {
+            law.energy_j(&AngleState {
+                theta_m_rad: tm + m,
+                theta_h_rad: th + p,
+                alpha_rad: a,
+            })
+        };
+        let dm = (u(h, 0.0) - u(-h, 0.0)) / (2.0 * h);
+        let dh = (u(0.0, h) - u(0.0, -h)) / (2.0 * h);
+        let scale = t.motor_nm.abs().max(t.propeller_nm.abs()).max(1e-9);
+        (t.motor_nm + dm).abs() < 1e-5 * scale && (t.propeller_nm + dh).abs() < 1e-5 * scale
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    //! Action–reaction: τ_h·z1 = −T_m, τ_h·z3 = T_h; the paper projection gives τ_h = −T_m·z0.
+    use super::*;
+    use crate::bodies::DQuat;
+    use rmct_core::{FemFit, Projection};
+
+    fn states(tm: f64, th: f64, a: f64) -> (BodyState, BodyState, BodyState) {
+        let w = DVec3::ZERO;
+        let fork = DQuat::from_rotation_y(a);
+        (
+            BodyState {
+                rotation: DQuat::from_rotation_z(tm),
+                angvel: w,
+            },
+            BodyState {
+                rotation: fork,
+                angvel: w,
+            },
+            BodyState {
+                rotation: fork * DQuat::from_rotation_z(th),
+                angvel: w,
+            },
+        )
+    }
+
+    #[test]
+    fn paper_projection_is_the_motor_torque_reversed() {
+        let law = FemFit::default();
+        assert!(!is_energy_consistent(&law));
+        let (m, f, p) = states(0.4, 0.25, 0.5);
+        let c = apply_coupling(&law, &m, &f, &p, false);
+        let expect = DVec3::Z * -c.torques.motor_nm;
+        assert!(
+            (c.propeller_torque - expect).length() < 1e-12,
+            "{:?}",
+            c.propeller_torque
+        );
+        assert!((c.transverse_nm - c.torques.motor_nm * 0.5f64.sin()).abs() < 1e-12);
+    }
+
+    #[test]
+    fn energy_projection_balances_on_both_axes() {
+        let law = FemFit {
+            projection: Projection::Energy,
+            ..FemFit::default()
+        };
+        assert!(is_energy_consistent(&law));
+        for (tm, th, a) in [(0.4, 0.25, 0.5), (1.0, 0.9, 0.3), (0.2, 0.1, 1e-12)] {
+            let (m, f, p) = states(tm, th, a);
+            let c = apply_coupling(&law, &m, &f, &p, true);
+            let z3 = p.axis(DVec3::Z);
+            assert!((c.propeller_torque.dot(DVec3::Z) + c.torques.motor_nm).abs() < 1e-10);
+            assert!((c.propeller_torque.dot(z3) - c.torques.propeller_nm).abs() < 1e-12);
+        }
+    }
+}

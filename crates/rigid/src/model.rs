@@ -1,0 +1,332 @@
+//! [`RigidModel`]: the per-step loop tying Rapier, the coupling law, the motor, the frictions,
+//! the bushing and the servo together.
+//!
+//! Each step of `dt_s`: read the bodies' orientations and angular velocities → coupling torque
+//! pair (`coupling`), motor torque λ·I, frictions (eqs. 8–9 and the bushing load term of the
+//! previous step), servo torque (`servo`) → replace every user torque → one Rapier step → the
+//! propeller's joint reaction by Newton–Euler (`bushing`) → the motor current (eq. 10).
+
+use crate::bodies::{BodyState, DVec3, RmctWorld};
+use crate::bushing::{joint_moment, load_friction_nm, radial_load_n, transverse};
+use crate::coupling::{apply_coupling, is_energy_consistent};
+use crate::motor::MotorCircuit;
+use crate::servo::ServoController;
+use crate::Error;
+use rmct_core::drive::{
+    fork_friction_nm, motor_friction_nm, propeller_friction_nm, servo_torque_eq11_nm,
+};
+use rmct_core::units::wrap_pi;
+use rmct_core::{CouplingLaw, Design, Sample, Scenario, Simulator, TimeSeries};
+use std::time::Instant;
+
+/// Options of the rigid-body model. `RigidOptions::default()` gives the values below.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidOptions {
+    /// Rapier time step [s] (default 1e-4; the coupling mode at 33 Hz gets 300 steps a period).
+    /// The output sample interval is rounded to a whole number of steps.
+    pub dt_s: f64,
+    /// Apply the bushing's radial-load Coulomb friction μ·F_radial·r (default `true`). With
+    /// `false` the bushing only has the propeller's own friction of eq. 9, as in the reduced
+    /// model; the radial load is still computed and reported.
+    pub bushing_load_friction: bool,
+    /// Rapier `num_internal_pgs_iterations`: joint-solver iterations per step (default 1; more
+    /// tightens the joints' axes). Substeps stay at 1 (REFERENCE §3: substeps pump energy into
+    /// the user-computed coupling spring).
+    pub internal_pgs_iterations: usize,
+    /// Open motor terminals: no armature current whatever the voltage (default `false`; used
+    /// for conservative energy checks).
+    pub motor_open_circuit: bool,
+    /// Measure the wall time spent in Rapier's step and in this crate's per-step code
+    /// (default `false`; two clock reads per step).
+    pub profile: bool,
+}
+
+impl Default for RigidOptions {
+    fn default() -> Self {
+        Self {
+            dt_s: 1e-4,
+            bushing_load_friction: true,
+            internal_pgs_iterations: 1,
+            motor_open_circuit: false,
+            profile: false,
+        }
+    }
+}
+
+/// Per-sample quantities that are not in [`Sample`].
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Diagnostics {
+    /// Time [s].
+    pub t_s: f64,
+    /// Fork rate α̇ [rad/s].
+    pub alpha_rate_rad_per_s: f64,
+    /// Fork acceleration α̈ over the step following the sample [rad/s²].
+    pub alpha_accel_rad_per_s2: f64,
+    /// Kinetic energy of motor, fork and propeller [J].
+    pub kinetic_energy_j: f64,
+    /// Magnetic energy of the coupling law U(θm, θh, α) [J].
+    pub magnetic_energy_j: f64,
+    /// Joint moment on the propeller across z3 (Newton–Euler), world axes [N·m].
+    pub transverse_moment_nm: [f64; 3],
+    /// The coupling's component across z3 (c in `coupling`) [N·m].
+    pub coupling_transverse_nm: f64,
+    /// The coupling's moment about the fork axis (b in `coupling`) [N·m].
+    pub coupling_fork_moment_nm: f64,
+    /// Eq. 11 evaluated on this run's trajectory (α̈, α̇, ω_h) [N·m].
+    pub servo_eq11_nm: f64,
+}
+
+/// Wall-time split of a run (zero unless [`RigidOptions::profile`]).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct StepTiming {
+    /// Number of Rapier steps.
+    pub steps: usize,
+    /// Time in `PhysicsPipeline::step` [s].
+    pub rapier_s: f64,
+    /// Time in this crate's per-step code (state readback, torques, bushing, motor) [s].
+    pub model_s: f64,
+}
+
+/// A rigid-body run: the common time series plus the rigid model's own diagnostics.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct RigidRun {
+    /// Samples (same columns as the reduced model, with the bushing fields filled).
+    pub series: TimeSeries,
+    /// One entry per sample.
+    pub diagnostics: Vec<Diagnostics>,
+    /// Wall-time split.
+    pub timing: StepTiming,
+}
+
+/// The RMCT as a Rapier rigid-body model (see the crate doc).
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidModel {
+    design: Design,
+    options: RigidOptions,
+}
+
+impl RigidModel {
+    /// Model of `design` with `options`; checks both.
+    pub fn new(design: &Design, options: RigidOptions) -> Result<Self, Error> {
+        design.validate()?;
+        if !(options.dt_s.is_finite() && options.dt_s > 0.0 && options.dt_s <= 1e-2) {
+            return Err(Error::InvalidOption {
+                name: "dt_s",
+                value: options.dt_s,
+                reason: "must be in (0, 1e-2] s",
+            });
+        }
+        if options.internal_pgs_iterations == 0 || options.internal_pgs_iterations > 100 {
+            return Err(Error::InvalidOption {
+                name: "internal_pgs_iterations",
+                value: options.internal_pgs_iterations as f64,
+                reason: "must be between 1 and 100",
+            });
+        }
+        Ok(Self {
+            design: design.clone(),
+            options,
+        })
+    }
+
+    /// The design simulated.
+    pub fn design(&self) -> &Design {
+        &self.design
+    }
+
+    /// The options.
+    pub fn options(&self) -> &RigidOptions {
+        &self.options
+    }
+
+    /// Runs `scenario` and returns samples, diagnostics and timing.
+    pub fn simulate_detailed(
+        &self,
+        law: &dyn CouplingLaw,
+        scenario: &Scenario,
+    ) -> Result<RigidRun, Error> {
+        scenario.validate().map_err(Error::Scenario)?;
+        let d = &self.design;
+        let o = &self.options;
+        let dt = o.dt_s;
+        let n_steps = (scenario.duration_s / dt).round() as usize;
+        let every = ((scenario.sample_interval_s / dt).round() as usize).max(1);
+        let energy_law = is_energy_consistent(law);
+        let a0 = scenario.alpha.at(0.0);
+        let init = &scenario.initial;
+        let mut w = RmctWorld::new(
+            d,
+            init,
+            a0.alpha_rad,
+            a0.rate_rad_per_s,
+            dt,
+            o.internal_pgs_iterations,
+        );
+        let mut servo = ServoController::new(d);
+        let mut motor = MotorCircuit {
+            current_a: init.current_a,
+            open: o.motor_open_circuit,
+        };
+        let inertia_h = DVec3::new(
+            d.propeller.inertia_x_kg_m2.value,
+            d.propeller.inertia_x_kg_m2.value,
+            d.propeller.inertia_z_kg_m2.value,
+        );
+        let (mu, r_b, lever) = (
+            d.bushing.friction_coefficient.value,
+            d.bushing.radius_m.value,
+            d.bushing.lever_arm_m.value,
+        );
+        let w_eps = d.friction.velocity_scale_rad_per_s.value;
+
+        let mut run = RigidRun::default();
+        run.series.samples.reserve(n_steps / every + 1);
+        run.diagnostics.reserve(n_steps / every + 1);
+        let mut unwrap = Unwrapper::new(init.theta_h_rad + init.twist_rad, init.theta_h_rad);
+        let mut radial_n = 0.0;
+        let mut alpha_accel = 0.0;
+        let mut clock = o.profile.then(Instant::now);
+
+        for n in 0..=n_steps {
+            let t = n as f64 * dt;
+            let (s1, s2, s3) = (w.state(w.motor), w.state(w.fork), w.state(w.propeller));
+            let (z1, y2, z3) = (s1.axis(DVec3::Z), s2.axis(DVec3::Y), s3.axis(DVec3::Z));
+            let omega_m = s1.angvel.dot(z1);
+            let alpha_rate = s2.angvel.dot(y2);
+            let omega_h = (s3.angvel - s2.angvel).dot(z3);
+            check(t, "omega_m_rad_per_s", omega_m)?;
+            check(t, "omega_h_rad_per_s", omega_h)?;
+            let cpl = apply_coupling(law, &s1, &s2, &s3, energy_law);
+            let (theta_m, theta_h) = unwrap.update(cpl.angles.theta_m_rad, cpl.angles.theta_h_rad);
+            let alpha = cpl.angles.alpha_rad;
+
+            let reference = servo.reference(&scenario.alpha, t);
+            let servo_nm = servo.torque_nm(&reference, alpha, alpha_rate, dt);
+            let f_motor = motor_friction_nm(omega_m, d);
+            let f_fork = fork_friction_nm(alpha_rate, d);
+            let f_prop = propeller_friction_nm(omega_h, d);
+            let f_bush = if o.bushing_load_friction {
+                load_friction_nm(mu, r_b, radial_n, omega_h, w_eps)
+            } else {
+                0.0
+            };
+            let bearing = f_prop + f_bush;
+            let tau_motor = -cpl.propeller_torque + z1 * (motor.torque_nm(d) - f_motor);
+            let tau_prop = cpl.propeller_torque - z3 * (bearing + scenario.load_torque_nm);
+            let tau_fork = y2 * (servo_nm - f_fork) + z3 * bearing;
+
+            let record = n % every == 0;
+            let current_now = motor.current_a;
+            let kinetic_j = if record { w.kinetic_energy_j() } else { 0.0 };
+            let mut transverse_moment = DVec3::ZERO;
+            let radial_used = radial_n;
+            if n < n_steps {
+                w.set_torque(w.motor, tau_motor);
+                w.set_torque(w.fork, tau_fork);
+                w.set_torque(w.propeller, tau_prop);
+                if let Some(c) = clock.as_mut() {
+                    run.timing.model_s += c.elapsed().as_secs_f64();
+                    *c = Instant::now();
+                }
+                w.step();
+                if let Some(c) = clock.as_mut() {
+                    run.timing.rapier_s += c.elapsed().as_secs_f64();
+                    *c = Instant::now();
+                }
+                run.timing.steps += 1;
+                let s3n: BodyState = w.state(w.propeller);
+                let axis = (z3 + s3n.axis(DVec3::Z)).normalize();
+                transverse_moment =
+                    transverse(joint_moment(&s3, &s3n, inertia_h, tau_prop, dt), axis);
+                radial_n = radial_load_n(transverse_moment, lever);
+                let s1n = w.state(w.motor);
+                let s2n = w.state(w.fork);
+                alpha_accel = (s2n.angvel.dot(s2n.axis(DVec3::Y)) - alpha_rate) / dt;
+                motor.advance(
+                    scenario.voltage.at(t + dt),
+                    s1n.angvel.dot(s1n.axis(DVec3::Z)),
+                    dt,
+                    d,
+                );
+            }
+            if record {
+                run.series.samples.push(Sample {
+                    t_s: t,
+                    theta_m_rad: theta_m,
+                    theta_h_rad: theta_h,
+                    omega_m_rad_per_s: omega_m,
+                    omega_h_rad_per_s: omega_h,
+                    current_a: current_now,
+                    alpha_rad: alpha,
+                    motor_coupling_torque_nm: cpl.torques.motor_nm,
+                    propeller_coupling_torque_nm: cpl.torques.propeller_nm,
+                    servo_torque_nm: servo_nm,
+                    bushing_radial_load_n: Some(radial_used),
+                    bushing_friction_nm: Some(f_bush),
+                });
+                run.diagnostics.push(Diagnostics {
+                    t_s: t,
+                    alpha_rate_rad_per_s: alpha_rate,
+                    alpha_accel_rad_per_s2: alpha_accel,
+                    kinetic_energy_j: kinetic_j,
+                    magnetic_energy_j: law.energy_j(&cpl.angles),
+                    transverse_moment_nm: transverse_moment.to_array(),
+                    coupling_transverse_nm: cpl.transverse_nm,
+                    coupling_fork_moment_nm: cpl.fork_moment_nm,
+                    servo_eq11_nm: servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h, d),
+                });
+            }
+        }
+        Ok(run)
+    }
+}
+
+/// Unwraps the (−π, π] angles read from orientations into continuous angles.
+struct Unwrapper {
+    theta_m: f64,
+    theta_h: f64,
+    last: Option<(f64, f64)>,
+}
+
+impl Unwrapper {
+    fn new(theta_m0: f64, theta_h0: f64) -> Self {
+        Self {
+            theta_m: theta_m0,
+            theta_h: theta_h0,
+            last: None,
+        }
+    }
+
+    fn update(&mut self, wrapped_m: f64, wrapped_h: f64) -> (f64, f64) {
+        if let Some((pm, ph)) = self.last {
+            self.theta_m += wrap_pi(wrapped_m - pm);
+            self.theta_h += wrap_pi(wrapped_h - ph);
+        }
+        self.last = Some((wrapped_m, wrapped_h));
+        (self.theta_m, self.theta_h)
+    }
+}
+
+fn check(t_s: f64, quantity: &'static str, value: f64) -> Result<(), Error> {
+    if value.is_finite() && value.abs() < 1e5 {
+        Ok(())
+    } else {
+        Err(Error::Diverged {
+            t_s,
+            quantity,
+            value,
+        })
+    }
+}
+
+impl Simulator for RigidModel {
+    type Error = Error;
+
+    fn simulate(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+    ) -> Result<TimeSeries, Error> {
+        Ok(self.simulate_detailed(coupling, scenario)?.series)
+    }
+}

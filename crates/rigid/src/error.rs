@@ -31,5 +31,5 @@ pub enum Error {
     },
     /// The reduced model failed during a cross-validation.
     #[error("reduced model: {0}")]
-    Reduced(String),
+    Reduced(#[from] rmct_reduced::Error),
 }

@@ -168,7 +168,9 @@ pub struct BushingDesign {
     pub radius_m: Param,
     /// Distance from O to the bushing along z3: F_radial = |M_transverse| / lever arm [m].
     pub lever_arm_m: Param,
-    /// Coulomb friction coefficient μ of the bushing [-].
+    /// Coulomb friction coefficient μ of the bushing [-], in [0, 20]. An *effective* value when
+    /// identified from a speed loss: it then lumps radial loads the models lack (magnetic pull,
+    /// edge loading), and may exceed a dry-contact coefficient (0.1–0.4).
     pub friction_coefficient: Param,
 }
 
@@ -180,8 +182,8 @@ impl BushingDesign {
         check(
             "bushing.friction_coefficient",
             &self.friction_coefficient,
-            |v| (0.0..=2.0).contains(&v),
-            "in [0, 2]",
+            |v| (0.0..=20.0).contains(&v),
+            "in [0, 20]",
         )
     }
 }

@@ -34,6 +34,8 @@ pub struct RmctWorld {
     pub fork: RigidBodyHandle,
     /// Propeller + inner rotor S3.
     pub propeller: RigidBodyHandle,
+    /// Principal inertias (body axes) of motor, fork and propeller [kg·m²].
+    pub inertias: [DVec3; 3],
 }
 
 /// Orientation and world angular velocity of one body.
@@ -115,6 +117,11 @@ impl RmctWorld {
             motor,
             fork,
             propeller,
+            inertias: [
+                DVec3::splat(i_m),
+                DVec3::splat(i_fork),
+                DVec3::new(i_x3, i_x3, i_z3),
+            ],
         }
     }
 
@@ -134,11 +141,17 @@ impl RmctWorld {
         b.add_torque(torque, false);
     }
 
-    /// Kinetic energy of the three moving bodies [J].
+    /// Kinetic energy ½·ω·I·ω of the three moving bodies [J], from the design inertias (Rapier
+    /// fills its own mass properties only at the first step).
     pub fn kinetic_energy_j(&self) -> f64 {
         [self.motor, self.fork, self.propeller]
             .iter()
-            .map(|&h| self.world.bodies[h].kinetic_energy())
+            .zip(self.inertias)
+            .map(|(&h, inertia)| {
+                let s = self.state(h);
+                let local = s.rotation.inverse() * s.angvel;
+                0.5 * local.dot(local * inertia)
+            })
             .sum()
     }
 

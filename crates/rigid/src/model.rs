@@ -74,6 +74,8 @@ pub struct Diagnostics {
     pub coupling_fork_moment_nm: f64,
     /// Eq. 11 evaluated on this run's trajectory (α̈, α̇, ω_h) [N·m].
     pub servo_eq11_nm: f64,
+    /// Work done by the servo on the fork since t = 0, Σ τ_s·α̇(t + dt)·dt [J].
+    pub servo_work_j: f64,
 }
 
 /// Wall-time split of a run (zero unless [`RigidOptions::profile`]).
@@ -185,6 +187,7 @@ impl RigidModel {
         let mut unwrap = Unwrapper::new(init.theta_h_rad + init.twist_rad, init.theta_h_rad);
         let mut radial_n = 0.0;
         let mut alpha_accel = 0.0;
+        let mut servo_work_j = 0.0;
         let mut clock = o.profile.then(Instant::now);
 
         for n in 0..=n_steps {
@@ -220,6 +223,7 @@ impl RigidModel {
             let kinetic_j = if record { w.kinetic_energy_j() } else { 0.0 };
             let mut transverse_moment = DVec3::ZERO;
             let radial_used = radial_n;
+            let mut rate_next = alpha_rate;
             if n < n_steps {
                 w.set_torque(w.motor, tau_motor);
                 w.set_torque(w.fork, tau_fork);
@@ -241,7 +245,8 @@ impl RigidModel {
                 radial_n = radial_load_n(transverse_moment, lever);
                 let s1n = w.state(w.motor);
                 let s2n = w.state(w.fork);
-                alpha_accel = (s2n.angvel.dot(s2n.axis(DVec3::Y)) - alpha_rate) / dt;
+                rate_next = s2n.angvel.dot(s2n.axis(DVec3::Y));
+                alpha_accel = (rate_next - alpha_rate) / dt;
                 motor.advance(
                     scenario.voltage.at(t + dt),
                     s1n.angvel.dot(s1n.axis(DVec3::Z)),
@@ -274,7 +279,11 @@ impl RigidModel {
                     coupling_transverse_nm: cpl.transverse_nm,
                     coupling_fork_moment_nm: cpl.fork_moment_nm,
                     servo_eq11_nm: servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h, d),
+                    servo_work_j,
                 });
+            }
+            if n < n_steps {
+                servo_work_j += servo_nm * rate_next * dt;
             }
         }
         Ok(run)

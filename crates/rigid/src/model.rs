@@ -66,7 +66,8 @@ pub struct Diagnostics {
     pub kinetic_energy_j: f64,
     /// Magnetic energy of the coupling law U(θm, θh, α) [J].
     pub magnetic_energy_j: f64,
-    /// Joint moment on the propeller across z3 (Newton–Euler), world axes [N·m].
+    /// Joint moment on the propeller across z3 (Newton–Euler over the step following the
+    /// sample; the last sample repeats the last step's), world axes [N·m].
     pub transverse_moment_nm: [f64; 3],
     /// The coupling's component across z3 (c in `coupling`) [N·m].
     pub coupling_transverse_nm: f64,
@@ -188,6 +189,7 @@ impl RigidModel {
         let mut radial_n = 0.0;
         let mut alpha_accel = 0.0;
         let mut servo_work_j = 0.0;
+        let mut transverse_moment = DVec3::ZERO;
         let mut clock = o.profile.then(Instant::now);
 
         for n in 0..=n_steps {
@@ -221,7 +223,6 @@ impl RigidModel {
             let record = n % every == 0;
             let current_now = motor.current_a;
             let kinetic_j = if record { w.kinetic_energy_j() } else { 0.0 };
-            let mut transverse_moment = DVec3::ZERO;
             let radial_used = radial_n;
             let mut rate_next = alpha_rate;
             if n < n_steps {

@@ -1,0 +1,109 @@
+//! The bushing's radial load from Newton–Euler on the propeller against the analytic joint
+//! moment M_⊥ = I_z3·ω_h·α̇·x2 + I_x3·α̈·y2 − (c·x2 + b·y2), with c, b the coupling's components
+//! across z3 (gyroscopic and tilting terms only while α moves); and the load-friction switch.
+mod common;
+
+use common::{design, from_steady};
+use rmct_core::AlphaProfile;
+use rmct_rigid::bodies::DVec3;
+use rmct_rigid::{RigidModel, RigidOptions, RigidRun};
+
+fn run(alpha: AlphaProfile, duration_s: f64, load_friction: bool) -> RigidRun {
+    let d = design();
+    let mut sc = from_steady(0.0, duration_s);
+    sc.alpha = alpha;
+    sc.sample_interval_s = 1e-4;
+    RigidModel::new(
+        &d,
+        RigidOptions {
+            bushing_load_friction: load_friction,
+            ..RigidOptions::default()
+        },
+    )
+    .unwrap()
+    .simulate_detailed(&d.fem_fit_law(), &sc)
+    .unwrap()
+}
+
+/// Largest |M_⊥(Newton–Euler) − M_⊥(analytic)| relative to the largest |M_⊥|.
+fn worst_moment_error(run: &RigidRun, d: &rmct_core::Design) -> f64 {
+    let (ix, iz) = (
+        d.propeller.inertia_x_kg_m2.value,
+        d.propeller.inertia_z_kg_m2.value,
+    );
+    let (mut worst, mut peak): (f64, f64) = (0.0, 0.0);
+    for (s, g) in run.series.samples.iter().zip(&run.diagnostics).skip(1) {
+        let a = s.alpha_rad;
+        let x2 = DVec3::new(a.cos(), 0.0, -a.sin());
+        let expect = x2
+            * (iz * s.omega_h_rad_per_s * g.alpha_rate_rad_per_s - g.coupling_transverse_nm)
+            + DVec3::Y * (ix * g.alpha_accel_rad_per_s2 - g.coupling_fork_moment_nm);
+        let got = DVec3::from_array(g.transverse_moment_nm);
+        worst = worst.max((got - expect).length());
+        peak = peak.max(expect.length());
+    }
+    worst / peak
+}
+
+#[test]
+fn newton_euler_load_matches_coupling_and_gyroscopic_moments() {
+    let d = design();
+    // constant 30 deg: the joint carries the coupling's transverse component only
+    let steady = run(
+        AlphaProfile::Constant {
+            alpha_rad: 30f64.to_radians(),
+        },
+        0.2,
+        true,
+    );
+    let e = worst_moment_error(&steady, &d);
+    assert!(e < 0.01, "{e}");
+    let g = steady.diagnostics.last().unwrap();
+    let s = steady.series.last().unwrap();
+    let f = g.coupling_transverse_nm.abs() / d.bushing.lever_arm_m.value;
+    assert!((s.bushing_radial_load_n.unwrap() - f).abs() < 0.01 * f);
+    // a servo move at full speed with the propeller spinning adds I_z3.w_h.alpha_rate
+    let mv = run(
+        AlphaProfile::Move {
+            from_rad: 0.0,
+            to_rad: 30f64.to_radians(),
+            start_s: 0.02,
+            max_rate_rad_per_s: d.servo.max_speed_deg_per_s.value.to_radians(),
+            max_accel_rad_per_s2: d.servo.max_accel_deg_per_s2.value.to_radians(),
+        },
+        0.15,
+        true,
+    );
+    assert!(
+        worst_moment_error(&mv, &d) < 0.02,
+        "{}",
+        worst_moment_error(&mv, &d)
+    );
+}
+
+#[test]
+fn load_friction_switch_and_alpha_zero() {
+    let d = design();
+    let alpha = AlphaProfile::Constant {
+        alpha_rad: 30f64.to_radians(),
+    };
+    let off = run(alpha.clone(), 0.05, false);
+    let on = run(alpha, 0.05, true);
+    let (so, sn) = (off.series.last().unwrap(), on.series.last().unwrap());
+    assert_eq!(so.bushing_friction_nm, Some(0.0));
+    assert!(so.bushing_radial_load_n.unwrap() > 0.1);
+    let expect = d.bushing.friction_coefficient.value
+        * d.bushing.radius_m.value
+        * sn.bushing_radial_load_n.unwrap()
+        * (sn.omega_h_rad_per_s / d.friction.velocity_scale_rad_per_s.value).tanh();
+    assert!((sn.bushing_friction_nm.unwrap() - expect).abs() < 1e-12);
+    // at alpha = 0 the coupling torque lies along z3: no radial load
+    let zero = run(AlphaProfile::Constant { alpha_rad: 0.0 }, 0.05, true);
+    let max_load = zero
+        .series
+        .samples
+        .iter()
+        .map(|s| s.bushing_radial_load_n.unwrap())
+        .fold(0.0, f64::max);
+    assert!(max_load < 1e-6, "{max_load}");
+}

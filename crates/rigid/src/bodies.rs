@@ -9,9 +9,13 @@
 //! - **propeller + spherical inner rotor** S3: principal inertia (I_x3, I_x3, I_z3)
 //!   (`propeller.inertia_x_kg_m2`, `propeller.inertia_z_kg_m2`), revolute about the fork's z2.
 //!
-//! Inertias come from the design file, not from shapes. Joints are impulse joints (cheapest
-//! step; the joint axes drift by < 1e-3 rad, and the angles are recovered from the actual
-//! orientations, so the drift does not accumulate in θ). Rapier parameters follow the pitfalls
+//! Inertias come from the design file, not from shapes. The fork–propeller joint is an impulse
+//! revolute joint (its axis drifts by < 1e-3 rad under load; the angles are recovered from the
+//! actual orientations, so the drift does not accumulate in θ). The two joints to the fixed
+//! body are, by [`GroundJoints`], either impulse revolute joints or exact locked axes (the
+//! default: the motor and the fork have isotropic inertia and their centre of mass at O, so
+//! locking translations and two world rotation axes *is* a perfect revolute joint to the
+//! ground, without drift and at a lower cost). Rapier parameters follow the pitfalls
 //! of REFERENCE §3: one substep (`num_solver_iterations = 1`, more substeps pump energy into the
 //! coupling spring), no gravity, no sleeping, fast rotation allowed, gyroscopic forces on.
 
@@ -23,6 +27,16 @@ use rmct_core::Design;
 
 /// Mass given to each moving body [kg]: irrelevant (centres of mass at O), but Rapier needs one.
 const BODY_MASS_KG: f64 = 0.1;
+
+/// How the motor shaft and the fork are jointed to the fixed thruster body.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum GroundJoints {
+    /// Locked translations and world rotation axes (x, y for the motor; x, z for the fork).
+    #[default]
+    LockedAxes,
+    /// Rapier impulse revolute joints to a fixed body.
+    Impulse,
+}
 
 /// The Rapier world and the handles of the three moving bodies.
 pub struct RmctWorld {
@@ -69,6 +83,7 @@ impl RmctWorld {
         alpha_rate0: f64,
         dt_s: f64,
         internal_pgs_iterations: usize,
+        ground_joints: GroundJoints,
     ) -> Self {
         let mut world = PhysicsWorld::new();
         world.gravity = DVec3::ZERO;
@@ -98,19 +113,38 @@ impl RmctWorld {
                 .can_sleep(false)
                 .allow_fast_rotation(true)
         };
-        let motor = world.insert_body(body(
-            q_motor,
-            DVec3::Z * initial.omega_m_rad_per_s,
-            DVec3::splat(i_m),
-        ));
-        let fork = world.insert_body(body(q_fork, y0 * alpha_rate0, DVec3::splat(i_fork)));
+        let locked = ground_joints == GroundJoints::LockedAxes;
+        let lock = |axes: LockedAxes| {
+            if locked {
+                LockedAxes::TRANSLATION_LOCKED | axes
+            } else {
+                LockedAxes::empty()
+            }
+        };
+        let motor = world.insert_body(
+            body(
+                q_motor,
+                DVec3::Z * initial.omega_m_rad_per_s,
+                DVec3::splat(i_m),
+            )
+            .locked_axes(lock(
+                LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
+            )),
+        );
+        let fork = world.insert_body(
+            body(q_fork, y0 * alpha_rate0, DVec3::splat(i_fork)).locked_axes(lock(
+                LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Z,
+            )),
+        );
         let propeller = world.insert_body(body(
             q_prop,
             y0 * alpha_rate0 + z3 * initial.omega_h_rad_per_s,
             DVec3::new(i_x3, i_x3, i_z3),
         ));
-        world.insert_impulse_joint(ground, motor, RevoluteJointBuilder::new(DVec3::Z).build());
-        world.insert_impulse_joint(ground, fork, RevoluteJointBuilder::new(DVec3::Y).build());
+        if !locked {
+            world.insert_impulse_joint(ground, motor, RevoluteJointBuilder::new(DVec3::Z).build());
+            world.insert_impulse_joint(ground, fork, RevoluteJointBuilder::new(DVec3::Y).build());
+        }
         world.insert_impulse_joint(fork, propeller, RevoluteJointBuilder::new(DVec3::Z).build());
         Self {
             world,

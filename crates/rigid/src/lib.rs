@@ -23,6 +23,7 @@ pub mod model;
 pub mod motor;
 pub mod servo;
 
+pub use bodies::GroundJoints;
 pub use cross_validation::{cross_validate, CrossValidationRow};
 pub use error::Error;
 pub use identify::{identify_bushing_friction, BushingIdentification};

@@ -6,7 +6,7 @@
 //! previous step), servo torque (`servo`) → replace every user torque → one Rapier step → the
 //! propeller's joint reaction by Newton–Euler (`bushing`) → the motor current (eq. 10).
 
-use crate::bodies::{BodyState, DVec3, RmctWorld};
+use crate::bodies::{BodyState, DVec3, GroundJoints, RmctWorld};
 use crate::bushing::{joint_moment, load_friction_nm, radial_load_n, transverse};
 use crate::coupling::{apply_coupling, is_energy_consistent};
 use crate::motor::MotorCircuit;
@@ -33,6 +33,9 @@ pub struct RigidOptions {
     /// tightens the joints' axes). Substeps stay at 1 (REFERENCE §3: substeps pump energy into
     /// the user-computed coupling spring).
     pub internal_pgs_iterations: usize,
+    /// Joints of the motor shaft and the fork to the thruster body (default
+    /// [`GroundJoints::LockedAxes`], exact; [`GroundJoints::Impulse`] for Rapier joints).
+    pub ground_joints: GroundJoints,
     /// Open motor terminals: no armature current whatever the voltage (default `false`; used
     /// for conservative energy checks).
     pub motor_open_circuit: bool,
@@ -47,6 +50,7 @@ impl Default for RigidOptions {
             dt_s: 1e-4,
             bushing_load_friction: true,
             internal_pgs_iterations: 1,
+            ground_joints: GroundJoints::LockedAxes,
             motor_open_circuit: false,
             profile: false,
         }
@@ -164,6 +168,7 @@ impl RigidModel {
             a0.rate_rad_per_s,
             dt,
             o.internal_pgs_iterations,
+            o.ground_joints,
         );
         let mut servo = ServoController::new(d);
         let mut motor = MotorCircuit {

@@ -19,11 +19,16 @@ use rmct_core::units::wrap_pi;
 use rmct_core::{CouplingLaw, Design, Sample, Scenario, Simulator, TimeSeries};
 use std::time::Instant;
 
-/// Options of the rigid-body model. `RigidOptions::default()` gives the values below.
+/// Options of the rigid-body model.
+///
+/// `RigidOptions::default()`: `dt_s` 1e-4, `bushing_load_friction` true,
+/// `internal_pgs_iterations` 1, `ground_joints` [`GroundJoints::LockedAxes`],
+/// `motor_open_circuit` false, `profile` false.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct RigidOptions {
     /// Rapier time step [s] (default 1e-4; the coupling mode at 33 Hz gets 300 steps a period).
-    /// The output sample interval is rounded to a whole number of steps.
+    /// The scenario's sample interval must be a whole number of steps; the duration is rounded
+    /// to one.
     pub dt_s: f64,
     /// Apply the bushing's radial-load Coulomb friction μ·F_radial·r (default `true`). With
     /// `false` the bushing only has the propeller's own friction of eq. 9, as in the reduced
@@ -157,7 +162,15 @@ impl RigidModel {
         let o = &self.options;
         let dt = o.dt_s;
         let n_steps = (scenario.duration_s / dt).round() as usize;
-        let every = ((scenario.sample_interval_s / dt).round() as usize).max(1);
+        let ratio = scenario.sample_interval_s / dt;
+        if ratio.round() < 1.0 || (ratio - ratio.round()).abs() > 1e-6 * ratio {
+            return Err(Error::InvalidOption {
+                name: "dt_s",
+                value: dt,
+                reason: "the scenario's sample interval must be a whole number of steps",
+            });
+        }
+        let every = ratio.round() as usize;
         let energy_law = is_energy_consistent(law);
         let a0 = scenario.alpha.at(0.0);
         let init = &scenario.initial;

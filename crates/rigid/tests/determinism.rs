@@ -57,3 +57,39 @@ fn two_runs_are_bitwise_identical() {
         assert_eq!(bits(x), bits(y), "t = {}", x.t_s);
     }
 }
+
+#[test]
+fn bad_options_and_sampling_are_typed_errors() {
+    use rmct_rigid::Error;
+    let d = design();
+    let bad = RigidModel::new(
+        &d,
+        RigidOptions {
+            dt_s: -1.0,
+            ..RigidOptions::default()
+        },
+    );
+    assert!(matches!(
+        bad,
+        Err(Error::InvalidOption { name: "dt_s", .. })
+    ));
+    let m = RigidModel::new(
+        &d,
+        RigidOptions {
+            dt_s: 3e-4,
+            ..RigidOptions::default()
+        },
+    )
+    .unwrap();
+    let r = m.simulate(&d.fem_fit_law(), &from_steady(0.0, 0.01));
+    assert!(
+        matches!(r, Err(Error::InvalidOption { name: "dt_s", .. })),
+        "{r:?}"
+    );
+    let mut sc = from_steady(0.0, 0.01);
+    sc.duration_s = f64::NAN;
+    assert!(matches!(
+        m.simulate(&d.fem_fit_law(), &sc),
+        Err(Error::Scenario(_))
+    ));
+}

@@ -1,0 +1,75 @@
+//! Numbers for the issue report (ignored: prints tables; run with
+//! `cargo test -p rmct-rigid --test report -- --ignored --nocapture`). About 1 minute.
+mod common;
+
+use common::{design, from_steady, RPM};
+use rmct_core::AlphaProfile;
+use rmct_rigid::{cross_validate, RigidModel, RigidOptions};
+
+#[test]
+#[ignore]
+fn cross_validation_table() {
+    let d = design();
+    let alphas: Vec<f64> = [0.0, 10.0, 20.0, 30.0]
+        .iter()
+        .map(|a: &f64| a.to_radians())
+        .collect();
+    for load in [false, true] {
+        let rows = cross_validate(
+            &d,
+            &d.fem_fit_law(),
+            &alphas,
+            &[4.0, 6.44, 9.0],
+            4.0,
+            RigidOptions {
+                bushing_load_friction: load,
+                ..RigidOptions::default()
+            },
+        )
+        .unwrap();
+        println!("bushing load friction {load}");
+        println!("alpha_deg U_V  w_rigid_rpm w_red_rpm dw_rel  t63_rig t63_red dt_rel  I_rig I_red dI_rel  loss_rig_rpm loss_red_rpm  ripple_rig ripple_red dr_rel  F_N  Tb_mNm");
+        for r in rows {
+            println!(
+                "{:5.1} {:5.2} {:9.2} {:9.2} {:+.2e} {:.4} {:.4} {:+.2e} {:.4} {:.4} {:+.2e} {:7.2} {:7.2} {:.4} {:.4} {:+.3} {:.3} {:.3}",
+                r.alpha_rad.to_degrees(), r.voltage_v, r.rigid_final_speed_rad_per_s * RPM, r.reduced_final_speed_rad_per_s * RPM,
+                r.final_speed_rel, r.rigid_rise_time_s, r.reduced_rise_time_s, r.rise_time_rel, r.rigid_current_a, r.reduced_current_a,
+                r.current_rel, r.rigid_speed_loss_rad_per_s * RPM, r.reduced_speed_loss_rad_per_s * RPM, r.rigid_ripple_rad_per_s,
+                r.reduced_ripple_rad_per_s, r.ripple_rel, r.rigid_radial_load_n, r.rigid_bushing_friction_nm * 1e3
+            );
+        }
+    }
+}
+
+#[test]
+#[ignore]
+fn servo_step_numbers() {
+    let d = design();
+    let mut sc = from_steady(0.0, 0.25);
+    sc.alpha = AlphaProfile::Move {
+        from_rad: 0.0,
+        to_rad: 30f64.to_radians(),
+        start_s: 0.1,
+        max_rate_rad_per_s: d.servo.max_speed_deg_per_s.value.to_radians(),
+        max_accel_rad_per_s2: d.servo.max_accel_deg_per_s2.value.to_radians(),
+    };
+    sc.sample_interval_s = 1e-4;
+    let run = RigidModel::new(&d, RigidOptions::default())
+        .unwrap()
+        .simulate_detailed(&d.fem_fit_law(), &sc)
+        .unwrap();
+    let peak = |f: &dyn Fn(usize) -> f64| {
+        (0..run.diagnostics.len())
+            .map(f)
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
+    };
+    let rig = peak(&|k| run.series.samples[k].servo_torque_nm);
+    let e11 = peak(&|k| run.diagnostics[k].servo_eq11_nm);
+    let f = peak(&|k| run.series.samples[k].bushing_radial_load_n.unwrap());
+    let tb = peak(&|k| run.series.samples[k].bushing_friction_nm.unwrap());
+    let wmin = (900..run.series.samples.len())
+        .map(|k| run.series.samples[k].omega_h_rad_per_s)
+        .fold(f64::MAX, f64::min);
+    println!("servo peak rigid {rig:.5} N.m, eq.11 on same trajectory {e11:.5} N.m, rel {:+.3}; S3003 {:.2} N.m; peak radial load {f:.3} N, peak bushing friction {tb:.4} N.m, min propeller speed {:.1} r/min; final alpha {:.3} deg",
+        (rig - e11) / e11, d.servo.max_torque_nm.value, wmin * RPM, run.series.last().unwrap().alpha_rad.to_degrees());
+}

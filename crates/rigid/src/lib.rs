@@ -11,6 +11,11 @@
 //! - [`model`]: [`RigidModel`], [`RigidOptions`] and the per-step loop;
 //! - [`identify`]: the bushing friction coefficient from a speed loss;
 //! - [`cross_validation`]: rigid vs reduced over a grid of α and voltage.
+//!
+//! Findings (numbers in the crate README): where the reduced model's assumptions hold (α = 0,
+//! or no bushing load friction) the two models agree to < 1e-6 in speed and current and ≈ 1 %
+//! in ripple; eq. 11's gyroscopic term acts about x2, not on the servo; the paper's ≈ 100 r/min
+//! loss at α = 30° needs an effective bushing μ·r/L ≈ 1.1.
 #![warn(missing_docs)]
 
 pub mod bodies;

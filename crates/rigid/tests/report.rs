@@ -73,3 +73,39 @@ fn servo_step_numbers() {
     println!("servo peak rigid {rig:.5} N.m, eq.11 on same trajectory {e11:.5} N.m, rel {:+.3}; S3003 {:.2} N.m; peak radial load {f:.3} N, peak bushing friction {tb:.4} N.m, min propeller speed {:.1} r/min; final alpha {:.3} deg",
         (rig - e11) / e11, d.servo.max_torque_nm.value, wmin * RPM, run.series.last().unwrap().alpha_rad.to_degrees());
 }
+
+#[test]
+#[ignore]
+fn ripple_after_ring_down_numbers() {
+    use rmct_core::Simulator;
+    use rmct_reduced::{ReducedModel, ReducedOptions};
+    let d = design();
+    let law = d.fem_fit_law();
+    let rigid = RigidModel::new(
+        &d,
+        RigidOptions {
+            bushing_load_friction: false,
+            ..RigidOptions::default()
+        },
+    )
+    .unwrap();
+    let reduced = ReducedModel::new(&d, ReducedOptions::default()).unwrap();
+    for a in [10.0, 20.0, 30.0] {
+        let sc = from_steady(a, 4.0);
+        let (x, y) = (
+            rigid.simulate(&law, &sc).unwrap(),
+            reduced.simulate(&law, &sc).unwrap(),
+        );
+        let m = |t: &rmct_core::TimeSeries| t.mean(3.0, 4.0, |s| s.omega_m_rad_per_s);
+        let r = |t: &rmct_core::TimeSeries| t.peak_to_peak(3.0, 4.0, |s| s.omega_h_rad_per_s);
+        println!(
+            "alpha {a}: mean {:.4} vs {:.4} r/min ({:+.1e}); ripple {:.4} vs {:.4} rad/s ({:+.3})",
+            m(&x) * RPM,
+            m(&y) * RPM,
+            (m(&x) - m(&y)) / m(&y),
+            r(&x),
+            r(&y),
+            (r(&x) - r(&y)) / r(&y)
+        );
+    }
+}

@@ -1,1 +1,35 @@
-//! placeholder
+//! The RMCT as a 3-D rigid-body model in Rapier (rapier3d-f64), with bushing radial-load friction.
+//!
+//! The same [`Scenario`](rmct_core::Scenario) and [`TimeSeries`](rmct_core::TimeSeries) as the
+//! reduced model, through [`rmct_core::Simulator`]; the bushing columns are filled.
+//!
+//! - [`bodies`]: the Rapier world (thruster body, motor shaft, fork, propeller; revolute joints);
+//! - [`coupling`]: any [`rmct_core::CouplingLaw`] applied as one equal-and-opposite torque pair;
+//! - [`motor`]: eq. 10 integrated alongside the Rapier step;
+//! - [`bushing`]: the propeller's joint reaction by Newton–Euler, radial load, load friction;
+//! - [`servo`]: the position controller that drives the fork;
+//! - [`model`]: [`RigidModel`], [`RigidOptions`] and the per-step loop;
+//! - [`identify`]: the bushing friction coefficient from a speed loss;
+//! - [`cross_validation`]: rigid vs reduced over a grid of α and voltage.
+//!
+//! Findings (numbers in the crate README): where the reduced model's assumptions hold (α = 0,
+//! or no bushing load friction) the two models agree to < 1e-6 in speed and current and ≈ 1 %
+//! in ripple; eq. 11's gyroscopic term acts about x2, not on the servo; the paper's ≈ 100 r/min
+//! loss at α = 30° needs an effective bushing μ·r/L ≈ 1.1.
+#![warn(missing_docs)]
+
+pub mod bodies;
+pub mod bushing;
+pub mod coupling;
+pub mod cross_validation;
+pub mod error;
+pub mod identify;
+pub mod model;
+pub mod motor;
+pub mod servo;
+
+pub use bodies::GroundJoints;
+pub use cross_validation::{cross_validate, CrossValidationRow};
+pub use error::Error;
+pub use identify::{identify_bushing_friction, BushingIdentification};
+pub use model::{Diagnostics, RigidModel, RigidOptions, RigidRun, StepTiming};

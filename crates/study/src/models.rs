@@ -87,9 +87,17 @@ pub fn run_dynamic(
                 rmct_reduced::ReducedModel::new(design, opts).map_err(model_error("reduced"))?;
             simulate_with(&model, "reduced", coupling, scenario)
         }
-        DynamicKind::Rigid => Err(Error::Unavailable(
-            "the rigid-body model is not in this build".into(),
-        )),
+        DynamicKind::Rigid => {
+            let mut opts = rmct_rigid::RigidOptions::default();
+            if let Some(dt) = options.dt_s {
+                opts.dt_s = dt;
+            }
+            if let Some(b) = options.bushing_load_friction {
+                opts.bushing_load_friction = b;
+            }
+            let model = rmct_rigid::RigidModel::new(design, opts).map_err(model_error("rigid"))?;
+            simulate_with(&model, "rigid", coupling, scenario)
+        }
     }
 }
 

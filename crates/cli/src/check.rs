@@ -12,6 +12,12 @@ pub struct CheckArgs {
 }
 
 pub fn execute(a: &CheckArgs) -> anyhow::Result<ExitCode> {
+    if rmct_study::study_file::looks_like_study(&a.file) {
+        let study = rmct_study::Study::load(&a.file)?;
+        print!("{}", study.describe());
+        eprintln!("{}: valid study `{}`", a.file.display(), study.name);
+        return Ok(ExitCode::SUCCESS);
+    }
     let loaded = load_design(&a.file, &[])?;
     print!("{}", describe(&loaded.design));
     eprintln!(

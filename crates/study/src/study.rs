@@ -244,6 +244,52 @@ impl Study {
             .finalize())
     }
 
+    /// A human-readable account of the resolved study (for `studies check`).
+    pub fn describe(&self) -> String {
+        use crate::export::fmt_value;
+        let mut s = format!("study `{}`: {}\n", self.name, self.description);
+        s.push_str(&format!(
+            "base design: {} (`{}`)\n",
+            self.base_design_path.display(),
+            self.base_design.name
+        ));
+        s.push_str(&format!(
+            "models: coupling = {}, dynamic = {}\n",
+            coupling_name(self.models.coupling),
+            self.models.dynamic.as_str()
+        ));
+        s.push_str(&format!(
+            "sweep: {:?}, {} design points\n",
+            self.sweep.mode,
+            self.points.len()
+        ));
+        for p in &self.sweep.params {
+            let vals = match &p.spec {
+                ParamSpec::List(v) => v.iter().map(fmt_value).collect::<Vec<_>>().join(", "),
+                ParamSpec::Uniform { min, max, integer } => format!(
+                    "uniform [{min}, {max}]{}",
+                    if *integer { " integers" } else { "" }
+                ),
+            };
+            s.push_str(&format!("  {} = [{vals}]\n", p.key));
+        }
+        s.push_str(&format!("columns: point, {}\n", self.columns.join(", ")));
+        s.push_str(&format!(
+            "metrics: {}\n",
+            self.metrics
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        let o = &self.operating;
+        s.push_str(&format!(
+            "operating: alpha_deg = {:?}, voltage_v = {}, load_torque_nm = {}, duration_s = {}, window_s = {}\n",
+            o.alpha_deg, o.voltage_v, o.load_torque_nm, o.duration_s, o.window_s
+        ));
+        s
+    }
+
     /// The default output directory `out/<name>/`.
     pub fn default_out_dir(&self) -> PathBuf {
         Path::new("out").join(&self.name)
@@ -299,6 +345,14 @@ pub struct PointInputs {
     pub coupling: CouplingKind,
     /// Dynamic model.
     pub dynamic: DynamicChoice,
+}
+
+/// File name of a coupling kind (`fem-fit`, `reluctance`).
+pub fn coupling_name(k: CouplingKind) -> &'static str {
+    match k {
+        CouplingKind::FemFit => "fem-fit",
+        CouplingKind::Reluctance => "reluctance",
+    }
 }
 
 /// A TOML number as f64.

@@ -269,3 +269,11 @@ pub fn find_base_design(study_path: &Path, base: &str) -> Option<PathBuf> {
     ];
     candidates.into_iter().find(|c| c.is_file())
 }
+
+/// Whether a TOML file is a study (it has a top-level `base_design` key) rather than a design.
+pub fn looks_like_study(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
+        .is_some_and(|t| t.contains_key("base_design"))
+}

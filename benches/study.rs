@@ -1,11 +1,56 @@
-//! Criterion benches of the study crate (placeholder until its issue lands).
+//! Study runner benches: a 1000-point sweep with the static metrics (stiffness, pull-out,
+//! ripple, natural frequency) through the full runner (evaluation, ordered writer, CSV/JSONL,
+//! summary, plots) at 1 and 2 threads; the 2-thread speedup is the ratio of the two.
+//!
+//! - `fem_fit_1000`: FEM-fit law, 1000 points (10 × 10 × 10 grid over amplitude, exponent, I_z3).
+//! - `reluctance_4`: the reluctance network (torque map built per point + magnet health), 4 gaps.
 use criterion::{criterion_group, criterion_main, Criterion};
+use rmct_study::{Runner, Study};
+use std::path::PathBuf;
 
-fn placeholder(c: &mut Criterion) {
-    c.bench_function("study_placeholder", |b| {
-        b.iter(|| std::hint::black_box(1.0_f64).sqrt())
-    });
+fn study(dir: &std::path::Path, name: &str, body: &str) -> Study {
+    let geometry = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("geometry/chocron2014.toml");
+    let text = format!("name = \"{name}\"\nbase_design = \"{}\"\n{body}", geometry.display());
+    let p = dir.join(format!("{name}.toml"));
+    std::fs::write(&p, text).unwrap();
+    Study::load(&p).unwrap()
 }
 
-criterion_group!(benches, placeholder);
+fn bench(c: &mut Criterion) {
+    let tmp = tempfile::tempdir().unwrap();
+    let fem = study(
+        tmp.path(),
+        "bench_fem",
+        "[sweep]\n\"fem_fit.amplitude_nm\" = { start = 0.09, stop = 0.14, steps = 10 }\n\"fem_fit.alpha_exponent\" = { start = 0.3, stop = 0.7, steps = 10 }\n\"propeller.inertia_z_kg_m2\" = { start = 1.5e-5, stop = 3.0e-5, steps = 10 }\n[metrics]\nalpha_deg = [30]\ncompute = [\"stiffness_nm_per_rad\", \"slip_torque_nm\", \"pullout_twist_deg\", \"torque_ripple_pct\", \"natural_freq_hz\"]\n",
+    );
+    assert_eq!(fem.points.len(), 1000);
+    let rel = study(
+        tmp.path(),
+        "bench_rel",
+        "[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.0, 1.5, 2.0, 2.5]\n[metrics]\nalpha_deg = [30]\n",
+    );
+    let mut g = c.benchmark_group("study");
+    g.sample_size(10);
+    for jobs in [1, 2] {
+        let out = tmp.path().join(format!("fem{jobs}"));
+        g.bench_function(format!("fem_fit_1000_jobs{jobs}"), |b| {
+            b.iter(|| {
+                let s = Runner::new(&fem, &out).jobs(jobs).run().unwrap();
+                assert!(s.complete() && s.failed == 0);
+            })
+        });
+    }
+    for jobs in [1, 2] {
+        let out = tmp.path().join(format!("rel{jobs}"));
+        g.bench_function(format!("reluctance_4_jobs{jobs}"), |b| {
+            b.iter(|| {
+                let s = Runner::new(&rel, &out).jobs(jobs).run().unwrap();
+                assert!(s.complete() && s.failed == 0);
+            })
+        });
+    }
+    g.finish();
+}
+
+criterion_group!(benches, bench);
 criterion_main!(benches);

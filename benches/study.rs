@@ -10,7 +10,10 @@ use std::path::PathBuf;
 
 fn study(dir: &std::path::Path, name: &str, body: &str) -> Study {
     let geometry = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("geometry/chocron2014.toml");
-    let text = format!("name = \"{name}\"\nbase_design = \"{}\"\n{body}", geometry.display());
+    let text = format!(
+        "name = \"{name}\"\nbase_design = \"{}\"\n{body}",
+        geometry.display()
+    );
     let p = dir.join(format!("{name}.toml"));
     std::fs::write(&p, text).unwrap();
     Study::load(&p).unwrap()

@@ -149,6 +149,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         ));
     }
     std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let _ = std::fs::remove_dir_all(out.join(files::PLOTS_DIR));
     let csv_text: String = header
         .into_iter()
         .chain(csv_rows.into_values().map(|v| v.0))

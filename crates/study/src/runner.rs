@@ -140,6 +140,9 @@ impl<'a> Runner<'a> {
                 }
             }
         }
+        // reports describe a complete table only: drop stale ones before rows change
+        let _ = std::fs::remove_file(dir.join(files::SUMMARY_MD));
+        let _ = std::fs::remove_dir_all(dir.join(files::PLOTS_DIR));
         write_file(&sj_path, &sj)?;
         if let Some(s) = self.shard {
             let text = serde_json::to_string_pretty(

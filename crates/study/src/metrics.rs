@@ -156,12 +156,10 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
         k_sum += law.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
         pull.push(pullout(law, th, alpha_rad, o.twist_steps.max(4)));
     }
-    let (jmin, &(slip, twist)) = pull
+    let &(slip, twist) = pull
         .iter()
-        .enumerate()
-        .min_by(|a, b| a.1 .0.total_cmp(&b.1 .0))
+        .min_by(|a, b| a.0.total_cmp(&b.0))
         .expect("at least one sample");
-    let _ = jmin;
     let hi = pull.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
     let mean = pull.iter().map(|p| p.0).sum::<f64>() / m as f64;
     StaticMetrics {

@@ -101,7 +101,6 @@ pub fn run_dynamic(
     }
 }
 
-#[allow(dead_code)]
 fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
     move |e| Error::Model {
         model: model.to_string(),
@@ -109,7 +108,6 @@ fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
     }
 }
 
-#[allow(dead_code)]
 fn simulate_with<S: Simulator>(
     sim: &S,
     model: &str,

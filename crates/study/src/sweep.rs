@@ -9,6 +9,7 @@
 //!   strata, each stratum used exactly once, strata paired by seeded permutations.
 
 use crate::error::Error;
+use crate::rng::SplitMix64;
 use crate::study_file::error_at;
 use rmct_core::design::line_of_key;
 use std::path::Path;
@@ -378,39 +379,6 @@ fn spec_of(
             })
             .collect(),
     ))
-}
-
-/// SplitMix64 (Steele, Lea & Flood 2014): a small, fully specified generator, so that a seed
-/// gives the same points on every platform and version.
-#[derive(Debug, Clone)]
-pub struct SplitMix64(u64);
-
-impl SplitMix64 {
-    /// Generator from a seed.
-    pub fn new(seed: u64) -> Self {
-        Self(seed)
-    }
-    /// Next 64 random bits.
-    pub fn next_u64(&mut self) -> u64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^ (z >> 31)
-    }
-    /// Uniform in [0, 1) with 53 random bits.
-    pub fn next_f64(&mut self) -> f64 {
-        (self.next_u64() >> 11) as f64 * (1.0 / (1u64 << 53) as f64)
-    }
-    /// A uniformly random permutation of 0..n (Fisher–Yates).
-    pub fn permutation(&mut self, n: usize) -> Vec<usize> {
-        let mut p: Vec<usize> = (0..n).collect();
-        for i in (1..n).rev() {
-            let j = (self.next_u64() % (i as u64 + 1)) as usize;
-            p.swap(i, j);
-        }
-        p
-    }
 }
 
 #[cfg(test)]

@@ -84,7 +84,7 @@ fn jobs_shards_and_resume_give_the_same_bytes() {
         assert!(s.complete());
     }
     let merged = tmp.path().join("merged");
-    let m = merge(&[shards.clone()], &merged).unwrap();
+    let m = merge(std::slice::from_ref(&shards), &merged).unwrap();
     assert_eq!((m.inputs.len(), m.points), (3, 64));
     assert_eq!(snapshot(&merged), reference, "merged shards differ");
 
@@ -142,7 +142,7 @@ fn merge_rejects_missing_and_duplicated_points() {
             .run()
             .unwrap();
     }
-    let e = merge(&[shards.clone()], &tmp.path().join("m"))
+    let e = merge(std::slice::from_ref(&shards), &tmp.path().join("m"))
         .unwrap_err()
         .to_string();
     assert!(e.contains("2 of 6 design points missing (2, 5"), "{e}");
@@ -219,6 +219,7 @@ fn bad_study_files_name_line_and_key() {
     // steps = 0
     let t = good.replace("[2, 4]", "{ start = 0.1, stop = 0.2, steps = 0 }");
     let (line, key, m) = study_error(&t);
+    assert!(m.contains("steps"), "{m}");
     assert_eq!(
         (line, key.as_deref()),
         (
@@ -237,19 +238,27 @@ fn bad_study_files_name_line_and_key() {
 }
 
 #[test]
-fn unavailable_models_fail_per_row_not_the_run() {
+fn magnet_health_only_for_the_reluctance_network() {
     let tmp = tempfile::tempdir().unwrap();
-    let t = study_text("\"models.coupling\" = [\"fem-fit\", \"reluctance\"]\n");
+    let t = study_text("\"models.coupling\" = [\"fem-fit\", \"reluctance\"]\n")
+        .replace("alpha_deg = [0, 30]", "alpha_deg = [0]");
     let study = load(tmp.path(), &t).unwrap();
     let s = Runner::new(&study, tmp.path().join("o"))
         .jobs(2)
         .run()
         .unwrap();
-    assert!(s.complete());
-    assert_eq!(s.failed, 2);
-    let csv = std::fs::read_to_string(tmp.path().join("o/results.csv")).unwrap();
-    assert!(
-        csv.contains("reluctance network is not in this build"),
-        "{csv}"
+    assert!(s.complete() && s.failed == 0, "{s:?}");
+    let table = rmct_study::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
+    let (b, st) = (
+        table.column("magnet_min_b_t").unwrap(),
+        table.column("steel_max_b_t").unwrap(),
     );
+    assert_eq!(
+        (table.number(0, b), table.number(0, st)),
+        (None, None),
+        "fem-fit has no flux"
+    );
+    // NdFeB magnets work below B_r (1.2 T) and above 0; steel flux density is positive
+    let (bm, bs) = (table.number(1, b).unwrap(), table.number(1, st).unwrap());
+    assert!(bm > 0.0 && bm < 1.2 && bs > 0.0, "{bm} {bs}");
 }

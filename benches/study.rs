@@ -3,7 +3,8 @@
 //! summary, plots) at 1 and 2 threads; the 2-thread speedup is the ratio of the two.
 //!
 //! - `fem_fit_1000`: FEM-fit law, 1000 points (10 × 10 × 10 grid over amplitude, exponent, I_z3).
-//! - `reluctance_4`: the reluctance network (torque map built per point + magnet health), 4 gaps.
+//! - `reluctance_100`: the reluctance network (torque map per point + magnet health), 10 gaps ×
+//!   10 limb spans at α = 30°.
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_study::{Runner, Study};
 use std::path::PathBuf;
@@ -30,8 +31,9 @@ fn bench(c: &mut Criterion) {
     let rel = study(
         tmp.path(),
         "bench_rel",
-        "[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.0, 1.5, 2.0, 2.5]\n[metrics]\nalpha_deg = [30]\n",
+        "[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = { start = 0.8, stop = 2.2, steps = 10 }\n\"magnetics.limb_span_deg\" = { start = 45.0, stop = 63.0, steps = 10 }\n[metrics]\nalpha_deg = [30]\n",
     );
+    assert_eq!(rel.points.len(), 100);
     let mut g = c.benchmark_group("study");
     g.sample_size(10);
     for jobs in [1, 2] {
@@ -45,7 +47,7 @@ fn bench(c: &mut Criterion) {
     }
     for jobs in [1, 2] {
         let out = tmp.path().join(format!("rel{jobs}"));
-        g.bench_function(format!("reluctance_4_jobs{jobs}"), |b| {
+        g.bench_function(format!("reluctance_100_jobs{jobs}"), |b| {
             b.iter(|| {
                 let s = Runner::new(&rel, &out).jobs(jobs).run().unwrap();
                 assert!(s.complete() && s.failed == 0);

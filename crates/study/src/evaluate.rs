@@ -3,7 +3,7 @@
 use crate::dynamic::speed_metrics;
 use crate::error::Error;
 use crate::metrics::{natural_freq_hz, static_metrics, Metric};
-use crate::models::{build_coupling, run_dynamic, DynamicOptions};
+use crate::models::{build_coupling_for_alpha, run_dynamic, DynamicOptions};
 use crate::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
 use rmct_core::units::deg_to_rad;
@@ -80,7 +80,7 @@ pub fn metrics_of(
         )));
     }
     let alpha = deg_to_rad(inp.alpha_deg);
-    let coupling = build_coupling(&design, inp.coupling)?;
+    let coupling = build_coupling_for_alpha(&design, inp.coupling, alpha)?;
     let want = |m: Metric| study.metrics.contains(&m);
     let mut out = BTreeMap::new();
     let needs_static = [

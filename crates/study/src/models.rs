@@ -69,6 +69,33 @@ pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn Cou
     }
 }
 
+/// The coupling law of `design` for `kind`, for a study row that evaluates it only at α = 0 and
+/// at one |α| = `alpha_rad` (static metrics and constant-α runs). For the reluctance network
+/// the torque map's α nodes are then 0, |α|/2 and |α| (|α| at least 1°) instead of the default
+/// ten nodes up to 45°: the map is exact in α at both angles used (the cubic weights are 0, 1, 0, 0
+/// at a node), with the default twist and θh grids, and needs 3.3× fewer network solves.
+pub fn build_coupling_for_alpha(
+    design: &Design,
+    kind: CouplingKind,
+    alpha_rad: f64,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
+    match kind {
+        CouplingKind::FemFit => build_coupling(design, kind),
+        CouplingKind::Reluctance => {
+            let net = rmct_magnet::ReluctanceNetwork::from_design(design)
+                .map_err(model_error("reluctance"))?;
+            let opts = rmct_magnet::TorqueMapOptions {
+                alpha_points: 3,
+                alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
+                ..Default::default()
+            };
+            Ok(Arc::new(
+                rmct_magnet::TorqueMap::build(&net, &opts).map_err(model_error("reluctance"))?,
+            ))
+        }
+    }
+}
+
 /// Runs `scenario` on the dynamic model `kind`.
 pub fn run_dynamic(
     design: &Design,

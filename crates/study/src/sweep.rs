@@ -290,6 +290,12 @@ fn collect(
     Ok(())
 }
 
+/// Rounds to 12 significant digits, so that `{ start = 0.8, stop = 2.2, steps = 8 }` gives 1.2,
+/// not 1.2000000000000002 (far below any physical tolerance; deterministic).
+fn round12(x: f64) -> f64 {
+    format!("{x:.11e}").parse().unwrap_or(x)
+}
+
 fn num(v: Option<&toml::Value>) -> Option<(f64, bool)> {
     match v? {
         toml::Value::Integer(i) => Some((*i as f64, true)),
@@ -363,7 +369,7 @@ fn spec_of(
             if steps == 1 {
                 start
             } else {
-                start + (stop - start) * i as f64 / (steps - 1) as f64
+                round12(start + (stop - start) * i as f64 / (steps - 1) as f64)
             }
         })
         .collect();

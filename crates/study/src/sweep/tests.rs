@@ -37,6 +37,8 @@ fn integer_ranges_stay_integers() {
         .map(|p| p[0].as_integer().unwrap())
         .collect();
     assert_eq!(v, vec![2, 4, 6, 8, 10, 12]);
+    let s = sweep("\"g.x\" = { start = 0.8, stop = 2.2, steps = 8 }\n").unwrap();
+    assert_eq!(s.expand()[2][0], toml::Value::Float(1.2));
     let s = sweep("\"m.n\" = { start = 2, stop = 3, steps = 3 }\n").unwrap();
     assert_eq!(s.expand()[1][0], toml::Value::Float(2.5));
 }

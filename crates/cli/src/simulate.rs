@@ -85,7 +85,12 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     if let Some(path) = &a.plot {
         ensure_parent(path)?;
-        let title = format!("{} ({:?}, {:?})", loaded.design.name, a.model, a.coupling);
+        let title = format!(
+            "{} ({} model, {})",
+            loaded.design.name,
+            a.model.as_str(),
+            a.coupling.as_str()
+        );
         plot::plot_timeseries(path, &title, &ts)?;
     }
     if let Some(last) = ts.last() {

@@ -25,6 +25,26 @@ pub enum DynamicKind {
     Rigid,
 }
 
+impl CouplingKind {
+    /// Name as written in files and on the command line.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CouplingKind::FemFit => "fem-fit",
+            CouplingKind::Reluctance => "reluctance",
+        }
+    }
+}
+
+impl DynamicKind {
+    /// Name as written in files and on the command line.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            DynamicKind::Reduced => "reduced",
+            DynamicKind::Rigid => "rigid",
+        }
+    }
+}
+
 impl FromStr for CouplingKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -77,18 +97,22 @@ pub fn run_dynamic(
     scenario: &Scenario,
     options: &DynamicOptions,
 ) -> Result<TimeSeries, Error> {
-    let _ = (design, coupling, scenario, options);
     match kind {
-        DynamicKind::Reduced => Err(Error::Unavailable(
-            "the reduced model is not in this build".into(),
-        )),
+        DynamicKind::Reduced => {
+            let opts = match options.dt_s {
+                Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
+                None => rmct_reduced::ReducedOptions::default(),
+            };
+            let model = rmct_reduced::ReducedModel::new(design, opts)
+                .map_err(model_error("reduced model"))?;
+            simulate_with(&model, "reduced model", coupling, scenario)
+        }
         DynamicKind::Rigid => Err(Error::Unavailable(
             "the rigid-body model is not in this build".into(),
         )),
     }
 }
 
-#[allow(dead_code)]
 fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
     move |e| Error::Model {
         model: model.to_string(),
@@ -96,7 +120,6 @@ fn model_error<E: std::error::Error>(model: &str) -> impl Fn(E) -> Error + '_ {
     }
 }
 
-#[allow(dead_code)]
 fn simulate_with<S: Simulator>(
     sim: &S,
     model: &str,

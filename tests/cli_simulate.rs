@@ -1,0 +1,127 @@
+//! `studies simulate` through the command line against the paper's Fig. 10 (α = 0, U = 6.44 V step
+//! from rest): ω_m∞ = 885 r/min ± 1 %, I_m∞ = 575 mA ± 2 %, τ0 = 350 ms ± 5 % (time to 63 % of
+//! the final speed), no slip (propeller mean speed = motor's within 0.1 % over the last 0.5 s);
+//! byte-identical CSV on a second run; α = 30° runs stably and the propeller still follows.
+
+use assert_cmd::Command;
+
+const DESIGN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/geometry/chocron2014.toml");
+
+struct Series {
+    header: Vec<String>,
+    rows: Vec<Vec<f64>>,
+}
+
+impl Series {
+    fn col(&self, name: &str) -> Vec<f64> {
+        let i = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("column {name}"));
+        self.rows.iter().map(|r| r[i]).collect()
+    }
+}
+
+fn simulate(args: &[&str]) -> (Series, Vec<u8>) {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("step.csv");
+    Command::cargo_bin("studies")
+        .unwrap()
+        .args(["simulate", DESIGN])
+        .args(args)
+        .arg("--out")
+        .arg(&out)
+        .assert()
+        .success();
+    let bytes = std::fs::read(&out).unwrap();
+    let mut rdr = csv::ReaderBuilder::new().from_reader(bytes.as_slice());
+    let header = rdr.headers().unwrap().iter().map(String::from).collect();
+    let rows = rdr
+        .records()
+        .map(|r| {
+            r.unwrap()
+                .iter()
+                .map(|x| {
+                    if x.is_empty() {
+                        f64::NAN
+                    } else {
+                        x.parse().unwrap()
+                    }
+                })
+                .collect()
+        })
+        .collect();
+    (Series { header, rows }, bytes)
+}
+
+fn mean_over_last(t: &[f64], x: &[f64], window_s: f64) -> f64 {
+    let t_end = *t.last().unwrap();
+    let v: Vec<f64> = t
+        .iter()
+        .zip(x)
+        .filter(|(t, _)| **t >= t_end - window_s)
+        .map(|(_, x)| *x)
+        .collect();
+    v.iter().sum::<f64>() / v.len() as f64
+}
+
+#[test]
+fn fig10_step_response() {
+    let args = ["--voltage", "6.44", "--alpha-deg", "0", "--duration", "3"];
+    let (s, bytes) = simulate(&args);
+    for c in [
+        "t_s",
+        "omega_m_rpm",
+        "omega_h_rpm",
+        "current_a",
+        "alpha_deg",
+        "coupling_torque_nm",
+        "servo_torque_nm",
+    ] {
+        assert!(s.header.iter().any(|h| h == c), "missing column {c}");
+    }
+    let (t, wm, wh, i) = (
+        s.col("t_s"),
+        s.col("omega_m_rpm"),
+        s.col("omega_h_rpm"),
+        s.col("current_a"),
+    );
+    assert!((t[1] - t[0] - 1e-3).abs() < 1e-12, "1 ms sampling");
+    assert!((t.last().unwrap() - 3.0).abs() < 1e-9);
+    // the paper's final values are steady-state values: average over the last 0.5 s (speed ripple)
+    let w_final = mean_over_last(&t, &wm, 0.5);
+    let i_final = mean_over_last(&t, &i, 0.5);
+    assert!(
+        (w_final - 885.0).abs() / 885.0 < 0.01,
+        "final speed {w_final} r/min"
+    );
+    assert!(
+        (i_final - 0.575).abs() / 0.575 < 0.02,
+        "final current {i_final} A"
+    );
+    let target = (1.0 - (-1.0f64).exp()) * w_final;
+    let k = wm.iter().position(|w| *w >= target).unwrap();
+    let t63 = t[k - 1] + (target - wm[k - 1]) / (wm[k] - wm[k - 1]) * (t[k] - t[k - 1]);
+    assert!((t63 - 0.350).abs() / 0.350 < 0.05, "tau0 {t63} s");
+    let wh_final = mean_over_last(&t, &wh, 0.5);
+    assert!(
+        (wh_final - w_final).abs() / w_final < 1e-3,
+        "slip: {wh_final} vs {w_final}"
+    );
+    // deterministic: a second run gives the same bytes
+    assert_eq!(bytes, simulate(&args).1);
+}
+
+#[test]
+fn alpha_30_runs_stably_and_follows() {
+    let (s, _) = simulate(&["--alpha-deg", "30", "--duration", "3"]);
+    let (t, wm, wh) = (s.col("t_s"), s.col("omega_m_rpm"), s.col("omega_h_rpm"));
+    assert!(wm.iter().chain(&wh).all(|w| w.is_finite()));
+    let (m, h) = (mean_over_last(&t, &wm, 1.0), mean_over_last(&t, &wh, 1.0));
+    assert!(
+        m > 700.0 && (m - h).abs() / m < 1e-3,
+        "motor {m}, propeller {h}"
+    );
+    assert!(s.col("alpha_deg").iter().all(|a| (a - 30.0).abs() < 1e-9));
+}

@@ -125,3 +125,30 @@ fn alpha_30_runs_stably_and_follows() {
     );
     assert!(s.col("alpha_deg").iter().all(|a| (a - 30.0).abs() < 1e-9));
 }
+
+#[test]
+fn rigid_model_same_columns_plus_bushing_and_agrees_at_alpha_0() {
+    let args = ["--model", "rigid", "--alpha-deg", "0", "--duration", "3"];
+    let (rigid, bytes) = simulate(&args);
+    let (reduced, _) = simulate(&["--alpha-deg", "0", "--duration", "3"]);
+    assert_eq!(rigid.header, reduced.header);
+    assert!(rigid
+        .col("bushing_radial_load_n")
+        .iter()
+        .all(|x| x.is_finite()));
+    // issue 4: final speeds within 0.5 %, currents within 1 % (same physics at α = 0)
+    let t = rigid.col("t_s");
+    let (wr, wd) = (
+        mean_over_last(&t, &rigid.col("omega_m_rpm"), 0.5),
+        mean_over_last(&t, &reduced.col("omega_m_rpm"), 0.5),
+    );
+    let (ir, id) = (
+        mean_over_last(&t, &rigid.col("current_a"), 0.5),
+        mean_over_last(&t, &reduced.col("current_a"), 0.5),
+    );
+    assert!(
+        (wr - wd).abs() / wd < 5e-3 && (ir - id).abs() / id < 1e-2,
+        "rigid {wr} r/min {ir} A, reduced {wd} r/min {id} A"
+    );
+    assert_eq!(bytes, simulate(&args).1, "rigid model is deterministic");
+}

@@ -107,9 +107,18 @@ pub fn run_dynamic(
                 .map_err(model_error("reduced model"))?;
             simulate_with(&model, "reduced model", coupling, scenario)
         }
-        DynamicKind::Rigid => Err(Error::Unavailable(
-            "the rigid-body model is not in this build".into(),
-        )),
+        DynamicKind::Rigid => {
+            let mut opts = rmct_rigid::RigidOptions::default();
+            if let Some(dt) = options.dt_s {
+                opts.dt_s = dt;
+            }
+            if let Some(on) = options.bushing_load_friction {
+                opts.bushing_load_friction = on;
+            }
+            let model =
+                rmct_rigid::RigidModel::new(design, opts).map_err(model_error("rigid model"))?;
+            simulate_with(&model, "rigid model", coupling, scenario)
+        }
     }
 }
 

@@ -11,21 +11,27 @@
 //!
 //! Permeance (Roters' flux tubes, REFERENCE §2): straight tubes over the overlap, μ0·A₀/g
 //! (A₀ by parry3d's convex-polygon intersection), plus fringe tubes whose length grows with the
-//! edge-to-edge distance s: a straight part g and a quarter circle, dG = μ0·dA/(g + π·s/2). The
-//! fringe region of each face edge is the strip swept by the edge moved outwards by s, clipped to
-//! the other face; with L(s) the clipped length,
-//! G_edge = μ0·∫₀^s_max L(s)/(g + π·s/2) ds,
-//! integrated exactly: L is piecewise linear in s between the breakpoints where the moved edge
-//! meets a vertex of the other face or its ends cross the other face's sides (it is sampled
-//! inside each interval, since it may jump at a breakpoint), and
-//! ∫ (L₀ + k(s − s₀))/(g + πs/2) ds = (2/π)·(L₀ − k(s₀ + 2g/π))·ln(y₁/y₀) + (2/π)·k·(s₁ − s₀),
-//! y = g + πs/2. Limb-tip edges sweep over the pole face up to the limb's flank height
-//! (s_max = R_s − r_c); pole-face edges sweep over the limb tip up to half the magnet thickness
-//! (beyond it the neighbouring pole is nearer). For a straight edge fully inside the other face
-//! this is Roters' quarter hollow cylinder (2μ0·l/π)·ln(1 + π·s_max/(2g)). The corners between
-//! strips are left out. The fringes make the stiffness near alignment even when the overlap does
-//! not change (pole face wider than limb tip): G then depends on the edge-to-edge distances
-//! through the logarithms. G is continuous and piecewise smooth in the angles.
+//! edge-to-edge distance s: dG = μ0·dA/(2g + π·s/2), Roters' quarter hollow cylinder with inner
+//! radius 4g/π. The straight part 2g rather than g makes the torque continuous when an edge
+//! crosses another: the overlap stops changing there (rate h/g → 0) while the two fringes trade
+//! places, and with 2g the permeance changes at h/(2g) from both sides — half the overlap rate, as
+//! the symmetry of two aligned edges requires (with g the torque would jump by ½u²·h/g).
+//! The fringe region of a face is the ring swept by its contour moved outwards by s (edges
+//! offset by s and joined at mitre points: for rectangles the square dilation, corners
+//! included), clipped to the other face; with Λ(s) the clipped contour length,
+//! G_f = μ0·∫₀^s_max Λ(s)/(y₀ + π·s/2) ds, y₀ = 2g,
+//! integrated exactly: edge by edge, Λ is linear in s between the breakpoints where a moved
+//! vertex crosses a side of the other face or a moved edge passes one of its vertices (it is
+//! sampled inside each interval, since it may jump at a breakpoint), and with y = y₀ + πs/2
+//! ∫ (L₀ + k(s − s₀))/y ds = (2/π)·(L₀ − k(s₀ + 2y₀/π))·ln(y₁/y₀) + (2/π)·k·(s₁ − s₀).
+//! Limb-tip edges sweep over the pole face up to the limb's flank height (s_max = R_s − r_c);
+//! pole-face edges sweep over the limb tip up to half the magnet thickness (beyond it the
+//! neighbouring pole is nearer). For a straight edge fully inside the other face this is
+//! (2μ0·l/π)·ln(1 + π·s_max/(2y₀)). With the corners included, the permeance stays C¹ when
+//! parallel edges cross (α = 0), so the torque is continuous. The fringes make
+//! the stiffness near alignment even when the overlap does not change (pole face wider than limb
+//! tip): G then depends on the edge-to-edge distances through the logarithms. G is continuous
+//! and piecewise smooth in the angles, its derivative (the torque) continuous.
 
 use crate::geometry::Geometry;
 use crate::material::MU0;
@@ -100,7 +106,8 @@ fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
     (t1 - t0) * d.length()
 }
 
-/// ∫ L(s)/(g + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc).
+/// ∫ L(s)/(g + πs/2) ds over [s0, s1] for L linear from l0 to l1 (`g` is the tube's straight
+/// length y₀; module doc).
 fn linear_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, g: f64) -> f64 {
     use std::f64::consts::PI;
     if s1 <= s0 {
@@ -111,53 +118,67 @@ fn linear_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, g: f64) -> f64 {
     (2.0 / PI) * ((l0 - k * (s0 + 2.0 * g / PI)) * (y1 / y0).ln() + k * (s1 - s0))
 }
 
-/// Fringe integral of the edge p0→p1 of a counter-clockwise polygon, moved outwards by s ∈
-/// (0, s_max) and clipped to the convex polygon `other`: ∫ L(s)/(g + πs/2) ds, exact.
-fn edge_fringe(p0: Vector2, p1: Vector2, other: &[Vector2], s_max: f64, g: f64) -> f64 {
-    let e = p1 - p0;
-    let len = e.length();
-    if len <= 0.0 || s_max <= 0.0 {
+/// Fringe integral of the convex counter-clockwise polygon `poly` over the convex polygon
+/// `other`: ∫₀^s_max Λ(s)/(y₀ + πs/2) ds, Λ(s) the length inside `other` of the level-s contour
+/// of `poly` (every edge moved outwards by s, joined at mitre points; for rectangles the square
+/// dilation). Edge by edge, Λ is linear between breakpoints (a moved vertex crossing a side line
+/// of `other`, a moved edge line passing a vertex of `other`), sampled at 1/4 and 3/4 of each
+/// interval and integrated exactly.
+fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], s_max: f64, y0: f64) -> f64 {
+    if s_max <= 0.0 {
         return 0.0;
     }
-    let n = Vector2::new(e.y, -e.x) / len;
-    let mut breaks: [f64; 16] = [0.0; 16];
-    let mut nb = 0;
-    let push = |s: f64, breaks: &mut [f64; 16], nb: &mut usize| {
-        if s > 0.0 && s < s_max && *nb < 16 {
-            breaks[*nb] = s;
-            *nb += 1;
-        }
-    };
+    let mut normal = [Vector2::ZERO; 4];
+    for k in 0..4 {
+        let e = poly[(k + 1) % 4] - poly[k];
+        normal[k] = Vector2::new(e.y, -e.x) / e.length();
+    }
+    // mitre directions: vertex k moves by s·m_k
+    let mut mitre = [Vector2::ZERO; 4];
+    for k in 0..4 {
+        let (a, b) = (normal[(k + 3) % 4], normal[k]);
+        mitre[k] = (a + b) / (1.0 + a.dot(b));
+    }
     let m = other.len();
-    for k in 0..m {
-        let v = other[k];
-        push(n.dot(v - p0), &mut breaks, &mut nb);
-        let w = other[(k + 1) % m];
-        let ev = w - v;
-        let nv = Vector2::new(ev.y, -ev.x);
-        let den = nv.dot(n);
-        if den.abs() > 1e-12 * nv.length() {
-            for p in [p0, p1] {
-                push(nv.dot(v - p) / den, &mut breaks, &mut nb);
+    let mut total = 0.0;
+    for k in 0..4 {
+        let (v0, v1) = (poly[k], poly[(k + 1) % 4]);
+        let (m0, m1) = (mitre[k], mitre[(k + 1) % 4]);
+        let n = normal[k];
+        let mut breaks = [0.0f64; 3 * 8];
+        let mut nb = 0;
+        let mut push = |x: f64| {
+            if x > 0.0 && x < s_max && nb < breaks.len() {
+                breaks[nb] = x;
+                nb += 1;
+            }
+        };
+        for j in 0..m {
+            let (p, q) = (other[j], other[(j + 1) % m]);
+            push(n.dot(p - v0));
+            let e = q - p;
+            let nj = Vector2::new(e.y, -e.x);
+            for (v, mv) in [(v0, m0), (v1, m1)] {
+                let den = nj.dot(mv);
+                if den.abs() > 1e-12 * nj.length() * mv.length() {
+                    push(nj.dot(p - v) / den);
+                }
             }
         }
-    }
-    let br = &mut breaks[..nb];
-    br.sort_by(|a, b| a.total_cmp(b));
-    let length_at = |s: f64| inside_length(p0 + n * s, p1 + n * s, other);
-    // L is linear inside each interval but may jump at a breakpoint (an edge parallel to one of
-    // the other face's leaves it all at once): sample at 1/4 and 3/4 and extrapolate the line.
-    let mut total = 0.0;
-    let mut s_prev = 0.0;
-    for &s in br.iter().chain(std::iter::once(&s_max)) {
-        if s - s_prev <= 1e-12 * s_max {
-            continue;
+        let br = &mut breaks[..nb];
+        br.sort_by(|a, b| a.total_cmp(b));
+        let length_at = |x: f64| inside_length(v0 + m0 * x, v1 + m1 * x, other);
+        let mut s_prev = 0.0;
+        for &x in br.iter().chain(std::iter::once(&s_max)) {
+            if x - s_prev <= 1e-12 * s_max {
+                continue;
+            }
+            let w = x - s_prev;
+            let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
+            let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
+            total += linear_over_tube(s_prev, x, l0, l1, y0);
+            s_prev = x;
         }
-        let w = s - s_prev;
-        let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
-        let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
-        total += linear_over_tube(s_prev, s, l0, l1, g);
-        s_prev = s;
     }
     total
 }
@@ -251,12 +272,9 @@ impl GapModel {
         buf.clear();
         convex_polygons_intersection_points(&p, q, buf);
         let a0 = area(buf);
-        let mut fringe = 0.0;
-        for k in 0..4 {
-            // limb-tip edges over the pole face, pole-face edges over the limb tip
-            fringe += edge_fringe(q[k], q[(k + 1) % 4], &p, self.s_max_pole, g);
-            fringe += edge_fringe(p[k], p[(k + 1) % 4], q, self.s_max_limb, g);
-        }
+        // limb-tip contours over the pole face, pole-face contours over the limb tip
+        let fringe = contour_fringe(q, &p, self.s_max_pole, 2.0 * g)
+            + contour_fringe(&p, q, self.s_max_limb, 2.0 * g);
         TubePermeance {
             permeance: MU0 * (a0 / g + fringe),
             overlap_m2: a0,
@@ -298,29 +316,47 @@ mod tests {
 
     #[test]
     fn edge_inside_other_face_is_quarter_hollow_cylinder() {
-        // edge of length l = 1 from (0,0) to (1,0) (outward normal −y), other face far larger
         let (l, g, s) = (1.0, 0.1, 0.3);
         let big = rect(10.0, 10.0);
-        let got = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &big, s, g);
-        let roters =
-            2.0 * l / std::f64::consts::PI * (1.0 + std::f64::consts::PI * s / (2.0 * g)).ln();
-        assert!((got - roters).abs() < 1e-12, "{got} vs {roters}");
-        // edge ending inside a face: the clipped length falls linearly; compare with quadrature
+        // contour of a 1 x 1 square deep inside a big face: 4 edges + square corners,
+        // Λ(s) = 4(1 + 2s); ∫ Λ/(g + πs/2) ds in closed form
+        let sq = rect(0.5 * l, 0.5 * l);
+        let got = contour_fringe(&sq, &big, s, g);
+        let pi = std::f64::consts::PI;
+        let y1 = g + 0.5 * pi * s;
+        let expect =
+            4.0 * ((2.0 / pi) * (l - 2.0 * 2.0 * g / pi) * (y1 / g).ln() + (2.0 / pi) * 2.0 * s);
+        assert!((got - expect).abs() < 1e-12, "{got} vs {expect}");
+        // a square straddling a tilted triangle's side: exact piecewise integration against
+        // a fine midpoint rule of the same contour length
         let tri = [
             Vector2::new(-5.0, -5.0),
-            Vector2::new(0.5, -5.0),
-            Vector2::new(0.5, 0.0),
+            Vector2::new(0.3, -5.0),
+            Vector2::new(0.2, 3.0),
         ];
-        let tri_ccw = [tri[0], tri[1], tri[2]];
-        let exact = edge_fringe(Vector2::new(0.0, 0.0), Vector2::new(l, 0.0), &tri_ccw, s, g);
-        let n = 200_000;
+        let sq = [
+            Vector2::new(-0.2, -0.4),
+            Vector2::new(0.5, -0.4),
+            Vector2::new(0.5, 0.3),
+            Vector2::new(-0.2, 0.3),
+        ];
+        let exact = contour_fringe(&sq, &tri, s, g);
+        let n = 100_000;
         let mut q = 0.0;
         for i in 0..n {
             let si = (i as f64 + 0.5) * s / n as f64;
-            let li = inside_length(Vector2::new(0.0, -si), Vector2::new(l, -si), &tri_ccw);
-            q += li / (g + std::f64::consts::PI * si / 2.0) * s / n as f64;
+            let o = [
+                sq[0] + Vector2::new(-si, -si),
+                sq[1] + Vector2::new(si, -si),
+                sq[2] + Vector2::new(si, si),
+                sq[3] + Vector2::new(-si, si),
+            ];
+            let li: f64 = (0..4)
+                .map(|k| inside_length(o[k], o[(k + 1) % 4], &tri))
+                .sum();
+            q += li / (g + pi * si / 2.0) * s / n as f64;
         }
-        assert!((exact - q).abs() < 1e-8, "{exact} vs {q}");
+        assert!((exact - q).abs() < 1e-6 * q, "{exact} vs {q}");
     }
 
     #[test]

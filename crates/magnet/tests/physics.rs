@@ -1,0 +1,291 @@
+//! Physics of the reluctance network (issue 3 acceptance): symmetries, energy, Kirchhoff,
+//! scaling laws, co-energy derivative, errors instead of NaN.
+use rmct_core::design::{magnetics::SteelModel, Design, MagneticsDesign};
+use rmct_core::AngleState;
+use rmct_magnet::{Error, ReluctanceNetwork};
+use std::f64::consts::PI;
+
+const PROTO: &str = include_str!("../../../geometry/chocron2014.toml");
+
+fn proto() -> MagneticsDesign {
+    Design::from_toml_str(PROTO).unwrap().magnetics.unwrap()
+}
+
+fn linear(mut m: MagneticsDesign, mu_r: f64) -> MagneticsDesign {
+    m.steel.model = SteelModel::Constant;
+    m.steel.relative_permeability.value = mu_r;
+    m
+}
+
+fn net(m: &MagneticsDesign) -> ReluctanceNetwork {
+    ReluctanceNetwork::new(m).unwrap()
+}
+
+fn tm(n: &ReluctanceNetwork, d: f64, th: f64, a: f64) -> f64 {
+    n.evaluate(&AngleState::from_twist(d, th, a))
+        .unwrap()
+        .torques
+        .motor_nm
+}
+
+/// Peak of −T_m over twist in [0, pitch/2] at 0.5° steps.
+fn peak(n: &ReluctanceNetwork, th: f64, a: f64) -> f64 {
+    let half = PI / n.pole_count() as f64;
+    let steps = (half.to_degrees() * 2.0).round() as usize;
+    (0..=steps)
+        .map(|i| -tm(n, half * i as f64 / steps as f64, th, a))
+        .fold(f64::MIN, f64::max)
+}
+
+#[test]
+fn periodic_in_twist_with_period_2pi_over_n() {
+    for m in [proto(), {
+        let mut m = proto();
+        m.pole_count = 6;
+        m.limb_span_deg.value = 35.0;
+        m.magnet_thickness_mm.value = 6.0;
+        m
+    }] {
+        let n = net(&m);
+        let p = 2.0 * PI / m.pole_count as f64;
+        for &(d, th, a) in &[(0.1, 0.0, 0.0), (0.25, 0.3, 0.35), (-0.4, 1.1, 0.2)] {
+            let t0 = n
+                .evaluate(&AngleState::from_twist(d, th, a))
+                .unwrap()
+                .torques;
+            let t1 = n
+                .evaluate(&AngleState::from_twist(d + p, th, a))
+                .unwrap()
+                .torques;
+            assert!((t0.motor_nm - t1.motor_nm).abs() < 1e-6, "{t0:?} {t1:?}");
+            assert!(
+                (t0.propeller_nm - t1.propeller_nm).abs() < 1e-6,
+                "{t0:?} {t1:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn odd_about_alignment_and_zero_at_aligned_and_unaligned() {
+    let n = net(&proto());
+    let p = PI / 2.0;
+    assert!(tm(&n, 0.0, 0.0, 0.0).abs() < 1e-7);
+    assert!(tm(&n, 0.5 * p, 0.0, 0.0).abs() < 1e-7);
+    for deg in [2.0f64, 7.0, 15.0, 19.0, 31.0, 40.0] {
+        let d = deg.to_radians();
+        let (a, b) = (tm(&n, d, 0.4, 0.0), tm(&n, -d, 0.4, 0.0));
+        assert!((a + b).abs() < 1e-7, "{deg}: {a} vs {b}");
+    }
+    // restoring near alignment: motor torque negative for positive twist, propeller positive
+    let t = n
+        .evaluate(&AngleState::from_twist(0.05, 0.0, 0.0))
+        .unwrap()
+        .torques;
+    assert!(t.motor_nm < 0.0 && t.propeller_nm > 0.0, "{t:?}");
+}
+
+#[test]
+fn integral_over_one_period_is_zero() {
+    // ∮ T_m dθm = W′(θm + p) − W′(θm) = 0 at fixed θh (trapezoid rule, 240 intervals)
+    let n = net(&proto());
+    let p = PI / 2.0;
+    for &(th, a) in &[(0.0, 0.0), (0.3, 25f64.to_radians())] {
+        let k = 240;
+        let vals: Vec<f64> = (0..k)
+            .map(|i| tm(&n, p * i as f64 / k as f64, th, a))
+            .collect();
+        let integral: f64 = vals.iter().sum::<f64>() * p / k as f64;
+        let scale = vals.iter().fold(0.0f64, |m, v| m.max(v.abs())) * p;
+        assert!(integral.abs() < 2e-3 * scale, "{integral} vs {scale}");
+    }
+}
+
+#[test]
+fn flux_is_conserved_at_every_node() {
+    let n = net(&proto());
+    for &(d, th, a) in &[(0.0, 0.0, 0.0), (0.3, 0.2, 0.5), (0.7, -1.0, -0.3)] {
+        let s = n.evaluate(&AngleState::from_twist(d, th, a)).unwrap();
+        assert!(
+            s.max_node_flux_residual_wb < 1e-9 * s.source_flux_wb,
+            "{} vs {}",
+            s.max_node_flux_residual_wb,
+            s.source_flux_wb
+        );
+    }
+}
+
+#[test]
+fn torque_scales_as_remanence_squared_with_linear_steel() {
+    let m = linear(proto(), 800.0);
+    let mut m2 = m.clone();
+    m2.remanence_t.value *= 1.3;
+    let (n1, n2) = (net(&m), net(&m2));
+    for &(d, th, a) in &[(0.2, 0.0, 0.0), (0.35, 0.4, 0.45)] {
+        let (t1, t2) = (tm(&n1, d, th, a), tm(&n2, d, th, a));
+        assert!((t2 / t1 - 1.69).abs() < 1e-6, "{}", t2 / t1);
+    }
+}
+
+#[test]
+fn saturation_lowers_the_peak() {
+    // Roschke steel never exceeds its largest μr: the same design with linear steel at that μr
+    // has the higher peak, and the gap widens as the magnets get stronger.
+    let m = proto();
+    let mu_max = (0..400)
+        .map(|i| rmct_magnet::Steel::aisi_430().relative_permeability(i as f64 * 0.005))
+        .fold(0.0f64, f64::max);
+    let mut ratios = Vec::new();
+    for br in [0.6, 1.2, 1.6] {
+        let mut s = m.clone();
+        s.remanence_t.value = br;
+        let sat = peak(&net(&s), 0.0, 0.0);
+        let lin = peak(&net(&linear(s, mu_max)), 0.0, 0.0);
+        ratios.push(sat / lin);
+    }
+    assert!(ratios.iter().all(|&r| r < 1.0), "{ratios:?}");
+    assert!(ratios[0] > ratios[1] && ratios[1] > ratios[2], "{ratios:?}");
+}
+
+#[test]
+fn torque_falls_monotonically_with_the_gap() {
+    let mut prev = f64::INFINITY;
+    // from 1 mm up (below about 0.7 mm the estimated magnets, whose internal permeance is
+    // then well below the gap's, limit the flux and the lumped torque stops rising)
+    for g in [1.0, 1.5, 2.5, 4.0, 6.0] {
+        let mut m = proto();
+        m.air_gap_mm.value = g;
+        let p = peak(&net(&m), 0.0, 0.0);
+        assert!(p < prev, "gap {g} mm: {p} !< {prev}");
+        prev = p;
+    }
+}
+
+#[test]
+fn alpha_zero_results_do_not_depend_on_theta_h() {
+    let n = net(&proto());
+    for d in [0.05, 0.3, 0.6] {
+        let t0 = n.evaluate(&AngleState::from_twist(d, 0.0, 0.0)).unwrap();
+        for th in [0.2, 0.7, 1.3, -2.9] {
+            let t = n.evaluate(&AngleState::from_twist(d, th, 0.0)).unwrap();
+            assert!((t.torques.motor_nm - t0.torques.motor_nm).abs() < 1e-7);
+            assert!((t.torques.propeller_nm - t0.torques.propeller_nm).abs() < 1e-7);
+            assert!((t.coenergy_j - t0.coenergy_j).abs() < 1e-9 * t0.coenergy_j);
+        }
+    }
+}
+
+/// Central difference of the co-energy with respect to θm and θh.
+fn fd_torques(n: &ReluctanceNetwork, s: &AngleState, h: f64) -> (f64, f64) {
+    let w = |s: AngleState| n.evaluate(&s).unwrap().coenergy_j;
+    let dm = (w(AngleState {
+        theta_m_rad: s.theta_m_rad + h,
+        ..*s
+    }) - w(AngleState {
+        theta_m_rad: s.theta_m_rad - h,
+        ..*s
+    })) / (2.0 * h);
+    let dh = (w(AngleState {
+        theta_h_rad: s.theta_h_rad + h,
+        ..*s
+    }) - w(AngleState {
+        theta_h_rad: s.theta_h_rad - h,
+        ..*s
+    })) / (2.0 * h);
+    (dm, dh)
+}
+
+#[test]
+fn analytic_torque_matches_finite_difference_of_coenergy() {
+    for m in [proto(), linear(proto(), 800.0)] {
+        let n = net(&m);
+        let mut checked = 0;
+        for &a in &[0.0, 20f64.to_radians()] {
+            for &deg in &[4.0f64, 11.0, 17.0, 22.0] {
+                let s = AngleState::from_twist(deg.to_radians(), 0.3, a);
+                let t = n.evaluate(&s).unwrap().torques;
+                let (fm, fh) = fd_torques(&n, &s, 1e-5);
+                for (an, fd) in [(t.motor_nm, fm), (t.propeller_nm, fh)] {
+                    if an.abs() > 0.03 {
+                        assert!(
+                            (an - fd).abs() < 0.01 * an.abs(),
+                            "{deg} {a}: {an} vs fd {fd}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked >= 12, "{checked}");
+    }
+}
+
+#[test]
+fn non_convergence_and_bad_states_are_errors_not_nan() {
+    let mut n = net(&proto());
+    n.options.max_iterations = 2;
+    match n.evaluate(&AngleState::from_twist(0.2, 0.0, 0.0)) {
+        Err(Error::NotConverged { iters, residual }) => {
+            assert_eq!(iters, 2);
+            assert!(residual > 0.0 && residual.is_finite());
+        }
+        other => panic!("{other:?}"),
+    }
+    let n = net(&proto());
+    assert!(matches!(
+        n.evaluate(&AngleState::from_twist(f64::NAN, 0.0, 0.0)),
+        Err(Error::NonFinite { .. })
+    ));
+}
+
+#[test]
+fn reports_magnet_and_steel_operating_points() {
+    let n = net(&proto());
+    let s = n.evaluate(&AngleState::from_twist(0.3, 0.0, 0.0)).unwrap();
+    // a magnet's B lies between 0 (short of demagnetisation) and B_r (open circuit at most)
+    assert!(
+        s.magnet_min_b_t > 0.0 && s.magnet_min_b_t < 1.2,
+        "{}",
+        s.magnet_min_b_t
+    );
+    assert!(s.steel_max_b_t > 0.0 && s.steel_max_b_t.is_finite());
+    let m = s
+        .branches
+        .iter()
+        .filter(|b| matches!(b.kind, rmct_magnet::network::BranchKind::Magnet(_)))
+        .count();
+    assert_eq!(m, 4);
+}
+
+#[test]
+fn invalid_geometry_names_the_key() {
+    for (set, key) in [
+        ("magnetics.limb_span_deg=95", "magnetics.limb_span_deg"),
+        ("magnetics.air_gap_mm=0", "magnetics.air_gap_mm"),
+        (
+            "magnetics.magnet_thickness_mm=30",
+            "magnetics.magnet_thickness_mm",
+        ),
+        ("magnetics.core_radius_mm=25", "magnetics.core_radius_mm"),
+        ("magnetics.pole_count=5", "magnetics.pole_count"),
+    ] {
+        let o = rmct_core::design::parse_override(set).unwrap();
+        let e = Design::from_toml_str_with(PROTO, &[o]).unwrap_err();
+        assert!(e.to_string().contains(key), "{set}: {e}");
+    }
+    let mut d = Design::from_toml_str(PROTO).unwrap();
+    d.magnetics = None;
+    assert!(matches!(
+        ReluctanceNetwork::from_design(&d),
+        Err(Error::NoMagnetics)
+    ));
+}
+
+#[test]
+fn evaluation_is_deterministic() {
+    let n = net(&proto());
+    let s = AngleState::from_twist(0.3, 0.7, 0.4);
+    let (a, b) = (n.evaluate(&s).unwrap(), n.evaluate(&s).unwrap());
+    assert_eq!(a.torques.motor_nm.to_bits(), b.torques.motor_nm.to_bits());
+    assert_eq!(a.coenergy_j.to_bits(), b.coenergy_j.to_bits());
+}

@@ -19,15 +19,17 @@
 //! The fringe region of a face is the ring swept by its contour moved outwards by s (edges
 //! offset by s and joined at mitre points: for rectangles the square dilation, corners
 //! included), clipped to the other face; with Λ(s) the clipped contour length,
-//! G_f = μ0·∫₀^s_max Λ(s)/(y₀ + π·s/2) ds, y₀ = 2g,
+//! G_f = μ0·∫₀^s_max Λ(s)·(1 − s/s_max)/(y₀ + π·s/2) ds, y₀ = 2g,
+//! the taper (1 − s/s_max) fading the tubes out towards the end of the flank they land on (a
+//! sharp cut-off would put a kink in G, a step in the torque, whenever an edge distance passes
+//! s_max),
 //! integrated exactly: edge by edge, Λ is linear in s between the breakpoints where a moved
 //! vertex crosses a side of the other face or a moved edge passes one of its vertices (it is
-//! sampled inside each interval, since it may jump at a breakpoint), and with y = y₀ + πs/2
-//! ∫ (L₀ + k(s − s₀))/y ds = (2/π)·(L₀ − k(s₀ + 2y₀/π))·ln(y₁/y₀) + (2/π)·k·(s₁ − s₀).
+//! sampled inside each interval, since it may jump at a breakpoint), in closed form (log and
+//! polynomial terms, see `tapered_over_tube`).
 //! Limb-tip edges sweep over the pole face up to the limb's flank height (s_max = R_s − r_c);
 //! pole-face edges sweep over the limb tip up to half the magnet thickness (beyond it the
-//! neighbouring pole is nearer). For a straight edge fully inside the other face this is
-//! (2μ0·l/π)·ln(1 + π·s_max/(2y₀)). With the corners included, the permeance stays C¹ when
+//! neighbouring pole is nearer). With the corners included, the permeance stays C¹ when
 //! parallel edges cross (α = 0), so the torque is continuous. The fringes make
 //! the stiffness near alignment even when the overlap does not change (pole face wider than limb
 //! tip): G then depends on the edge-to-edge distances through the logarithms. G is continuous
@@ -106,20 +108,27 @@ fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
     (t1 - t0) * d.length()
 }
 
-/// ∫ L(s)/(g + πs/2) ds over [s0, s1] for L linear from l0 to l1 (`g` is the tube's straight
-/// length y₀; module doc).
-fn linear_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, g: f64) -> f64 {
-    use std::f64::consts::PI;
+/// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc):
+/// with β = π/2, y = y₀ + βs and L·(1 − s/S) = c₀ + c₁s + c₂s² written as A/y + B + C·y,
+/// the integral is (1/β)·[A·ln(y₁/y₀′) + B·(y₁ − y₀′) + C·(y₁² − y₀′²)/2].
+fn tapered_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, y0: f64, s_cap: f64) -> f64 {
+    let beta = 0.5 * std::f64::consts::PI;
     if s1 <= s0 {
         return 0.0;
     }
     let k = (l1 - l0) / (s1 - s0);
-    let (y0, y1) = (g + 0.5 * PI * s0, g + 0.5 * PI * s1);
-    (2.0 / PI) * ((l0 - k * (s0 + 2.0 * g / PI)) * (y1 / y0).ln() + k * (s1 - s0))
+    let d = l0 - k * s0;
+    let (c0, c1, c2) = (d, k - d / s_cap, -k / s_cap);
+    let a = c0 - c1 * y0 / beta + c2 * y0 * y0 / (beta * beta);
+    let b = c1 / beta - 2.0 * c2 * y0 / (beta * beta);
+    let c = c2 / (beta * beta);
+    let (ya, yb) = (y0 + beta * s0, y0 + beta * s1);
+    (a * (yb / ya).ln() + b * (yb - ya) + 0.5 * c * (yb * yb - ya * ya)) / beta
 }
 
 /// Fringe integral of the convex counter-clockwise polygon `poly` over the convex polygon
-/// `other`: ∫₀^s_max Λ(s)/(y₀ + πs/2) ds, Λ(s) the length inside `other` of the level-s contour
+/// `other`: ∫₀^s_max Λ(s)·(1 − s/s_max)/(y₀ + πs/2) ds, Λ(s) the length inside `other` of the
+/// level-s contour
 /// of `poly` (every edge moved outwards by s, joined at mitre points; for rectangles the square
 /// dilation). Edge by edge, Λ is linear between breakpoints (a moved vertex crossing a side line
 /// of `other`, a moved edge line passing a vertex of `other`), sampled at 1/4 and 3/4 of each
@@ -176,7 +185,7 @@ fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], s_max: f64, y0: f64) -
             let w = x - s_prev;
             let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
             let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
-            total += linear_over_tube(s_prev, x, l0, l1, y0);
+            total += tapered_over_tube(s_prev, x, l0, l1, y0, s_max);
             s_prev = x;
         }
     }
@@ -318,15 +327,18 @@ mod tests {
     fn edge_inside_other_face_is_quarter_hollow_cylinder() {
         let (l, g, s) = (1.0, 0.1, 0.3);
         let big = rect(10.0, 10.0);
-        // contour of a 1 x 1 square deep inside a big face: 4 edges + square corners,
-        // Λ(s) = 4(1 + 2s); ∫ Λ/(g + πs/2) ds in closed form
+        // a 1 x 1 square deep inside a big face: Λ(s) = 4(l + 2s) (square dilation)
         let sq = rect(0.5 * l, 0.5 * l);
         let got = contour_fringe(&sq, &big, s, g);
         let pi = std::f64::consts::PI;
-        let y1 = g + 0.5 * pi * s;
-        let expect =
-            4.0 * ((2.0 / pi) * (l - 2.0 * 2.0 * g / pi) * (y1 / g).ln() + (2.0 / pi) * 2.0 * s);
-        assert!((got - expect).abs() < 1e-12, "{got} vs {expect}");
+        let n = 100_000;
+        let expect: f64 = (0..n)
+            .map(|i| {
+                let si = (i as f64 + 0.5) * s / n as f64;
+                4.0 * (l + 2.0 * si) * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64
+            })
+            .sum();
+        assert!((got - expect).abs() < 1e-8 * expect, "{got} vs {expect}");
         // a square straddling a tilted triangle's side: exact piecewise integration against
         // a fine midpoint rule of the same contour length
         let tri = [
@@ -354,7 +366,7 @@ mod tests {
             let li: f64 = (0..4)
                 .map(|k| inside_length(o[k], o[(k + 1) % 4], &tri))
                 .sum();
-            q += li / (g + pi * si / 2.0) * s / n as f64;
+            q += li * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64;
         }
         assert!((exact - q).abs() < 1e-6 * q, "{exact} vs {q}");
     }

@@ -87,7 +87,7 @@ pub fn solve_linear(
         res[b] -= f;
     }
     let worst = (0..nf).fold(0.0f64, |m, i| m.max((res[i] - inj[i]).abs()));
-    if !(worst <= 1e-8 * scale) || psi.iter().any(|x| !x.is_finite()) {
+    if worst.is_nan() || worst > 1e-8 * scale || psi.iter().any(|x| !x.is_finite()) {
         return Err(Error::Singular {
             detail: format!("nodal residual {worst:e} Wb for sources of {scale:e} Wb"),
         });

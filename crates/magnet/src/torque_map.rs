@@ -10,9 +10,11 @@
 //! Interpolation: tensor-product cubic convolution (Catmull–Rom), periodic in δ and θh, in α with
 //! the even reflection at α = 0 and a quadratic extrapolation node beyond α_max. α is clamped to
 //! [−α_max, α_max]. Torques and energy are interpolated separately, so T = −∇U holds to the
-//! interpolation error. The default grid (36 × 8 × 10 nodes over one pitch × one pitch × 0–45°)
-//! keeps the interpolation error below 2 % of the peak torque (tested against direct
-//! evaluation).
+//! interpolation error. With the default grid (72 × 8 × 10 nodes over one pitch × one pitch ×
+//! 0–45°) the prototype's interpolation error against direct evaluation at 200 random states is
+//! RMS < 0.5 % and worst < 3 % of the 0.23 N·m peak; the worst points sit at the steep onset of
+//! limb bridging (twist ≈ 28°, where the torque falls by 0.05 N·m per degree). Tested in
+//! `tests/acceptance.rs`.
 
 use crate::error::Error;
 use crate::torque::ReluctanceNetwork;
@@ -32,10 +34,10 @@ pub struct TorqueMapOptions {
 }
 
 impl Default for TorqueMapOptions {
-    /// 36 twist × 8 θh × 10 α nodes, α up to 45°.
+    /// 72 twist × 8 θh × 10 α nodes, α up to 45°.
     fn default() -> Self {
         Self {
-            twist_points: 36,
+            twist_points: 72,
             theta_h_points: 8,
             alpha_points: 10,
             alpha_max_rad: 45f64.to_radians(),

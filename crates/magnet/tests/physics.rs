@@ -130,21 +130,36 @@ fn torque_scales_as_remanence_squared_with_linear_steel() {
 #[test]
 fn saturation_lowers_the_peak() {
     // Roschke steel never exceeds its largest μr: the same design with linear steel at that μr
-    // has the higher peak, and the gap widens as the magnets get stronger.
+    // has the higher peak, and the gap widens as the flux grows (stronger magnets: B_r is scaled
+    // beyond real grades only to drive the steel into saturation).
     let m = proto();
     let mu_max = (0..400)
         .map(|i| rmct_magnet::Steel::aisi_430().relative_permeability(i as f64 * 0.005))
         .fold(0.0f64, f64::max);
     let mut ratios = Vec::new();
-    for br in [0.6, 1.2, 1.6] {
+    let mut steel_b = Vec::new();
+    for br in [1.2, 2.0, 3.0] {
         let mut s = m.clone();
         s.remanence_t.value = br;
-        let sat = peak(&net(&s), 0.0, 0.0);
+        let n = net(&s);
+        let sat = peak(&n, 0.0, 0.0);
+        steel_b.push(
+            n.evaluate(&AngleState::from_twist(0.3, 0.0, 0.0))
+                .unwrap()
+                .steel_max_b_t,
+        );
         let lin = peak(&net(&linear(s, mu_max)), 0.0, 0.0);
         ratios.push(sat / lin);
     }
     assert!(ratios.iter().all(|&r| r < 1.0), "{ratios:?}");
-    assert!(ratios[0] > ratios[1] && ratios[1] > ratios[2], "{ratios:?}");
+    assert!(
+        ratios[0] > ratios[1] && ratios[1] > ratios[2],
+        "{ratios:?} (steel B {steel_b:?})"
+    );
+    assert!(
+        ratios[2] < 0.9,
+        "deep saturation must cost torque: {ratios:?} {steel_b:?}"
+    );
 }
 
 #[test]

@@ -49,6 +49,9 @@ pub struct TubePermeance {
     pub permeance: f64,
     /// Overlap area A₀ of the faces [m²].
     pub overlap_m2: f64,
+    /// The faces are farther apart than the fringe reach plus a margin of 10⁻³·R_g (so a
+    /// rotation by less than 10⁻³ rad leaves the permeance zero).
+    pub far: bool,
 }
 
 /// The air-gap model of one geometry.
@@ -258,7 +261,10 @@ impl GapModel {
         buf: &mut Vec<Vector2>,
     ) -> TubePermeance {
         let Some(q) = self.limb_quad(rel, pole_rad, limb_rad) else {
-            return TubePermeance::default();
+            return TubePermeance {
+                far: true,
+                ..Default::default()
+            };
         };
         self.quad_permeance(&q, buf)
     }
@@ -275,7 +281,11 @@ impl GapModel {
             vmax = vmax.max(p.y);
         }
         if umin > a + reach || umax < -a - reach || vmin > b + reach || vmax < -b - reach {
-            return TubePermeance::default();
+            let r = reach + 1e-3 * self.rg;
+            return TubePermeance {
+                far: umin > a + r || umax < -a - r || vmin > b + r || vmax < -b - r,
+                ..Default::default()
+            };
         }
         let p = rect(a, b);
         buf.clear();
@@ -287,6 +297,7 @@ impl GapModel {
         TubePermeance {
             permeance: MU0 * (a0 / g + fringe),
             overlap_m2: a0,
+            far: false,
         }
     }
 }

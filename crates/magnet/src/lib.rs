@@ -1,11 +1,25 @@
 //! Reluctance-network (magnetic equivalent circuit) coupling torque of an RMCT (issue 3).
 //!
+//! Front doors:
+//! - [`reluctance_coupling`]`(&Design) -> Result<TorqueMap, Error>`: the tabulated network of a
+//!   design (needs its `[magnetics]` section) as a [`rmct_core::CouplingLaw`] named
+//!   `reluctance`, for the dynamic models;
+//! - [`ReluctanceNetwork::from_design`] / [`ReluctanceNetwork::new`] and
+//!   [`ReluctanceNetwork::evaluate`]`(&AngleState) -> Result<NetworkSolution, Error>`: one direct
+//!   solve — torques on both rotors, co-energy, every branch's flux and B, the magnets' lowest B
+//!   (demagnetisation margin) and the steel's highest B (saturation).
+//!
+//! Modules:
 //! - [`geometry`]: the design's `[magnetics]` section in SI, lumped steel and leakage elements;
 //! - [`material`]: steel μr(B) (constant or Roschke AISI 430), co-energy density;
-//! - [`flux_tube`]: 3-D air-gap permeances between pole faces and limb tips (parry3d);
+//! - [`flux_tube`]: 3-D air-gap permeances between pole faces and limb tips (parry3d overlap,
+//!   fringe tubes over the edge-to-edge distances), so α enters through the geometry;
 //! - [`network`], [`solve`]: the circuit and its solution (faer Cholesky, saturation iteration);
-//! - [`torque`]: [`ReluctanceNetwork::evaluate`] — torques from co-energy, fluxes, B margins;
-//! - [`torque_map`]: [`TorqueMap`], the tabulated network as a [`rmct_core::CouplingLaw`].
+//! - [`torque`]: torques from co-energy, ½·Σ u²·∂G/∂θ over the air gaps;
+//! - [`torque_map`]: [`TorqueMap`], the tabulated network with periodic cubic interpolation.
+//!
+//! Sign convention (rmct-core): twist δ = θm − θh, δ = 0 at α = 0 is the aligned, stable
+//! equilibrium; positive twist gives `propeller_nm > 0` and `motor_nm < 0`.
 #![warn(missing_docs)]
 
 pub mod error;

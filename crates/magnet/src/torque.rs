@@ -7,7 +7,7 @@
 //! Tellegen), the air gaps: T_m = ∂W′/∂θm = ½·Σ u²·∂G/∂θm and T_h = ∂W′/∂θh = ½·Σ u²·∂G/∂θh,
 //! valid with saturating steel too. ∂G/∂θm and ∂G/∂θh are central differences (step 1e-6 rad)
 //! of the geometric permeance of [`crate::flux_tube`] — of the flux-tube geometry, not of the
-//! network. Tests check the torques against the central difference of W′ itself.
+//! network (at α = 0, ∂G/∂θh = −∂G/∂θm exactly, since G then depends on θm − θh only). Tests check the torques against the central difference of W′ itself.
 //!
 //! Sign convention (rmct-core): δ = θm − θh; the aligned position δ = 0 maximises the gap
 //! permeances, so for δ > 0 ∂G/∂θm < 0 and the motor torque is negative, the propeller's
@@ -129,9 +129,18 @@ impl ReluctanceNetwork {
         for pole in 0..n {
             for limb in 0..n {
                 let (pa, la) = (pole as f64 * p, limb as f64 * p);
-                let mut g = [0.0; 5];
-                for (gi, rel) in g.iter_mut().zip(&rels) {
+                let centre = self.gap.permeance(&rels[0], pa, la, &mut buf);
+                if centre.far {
+                    continue;
+                }
+                let mut g = [centre.permeance, 0.0, 0.0, 0.0, 0.0];
+                // at α = 0 the permeance depends on θm − θh only: ∂G/∂θh = −∂G/∂θm
+                let used = if al == 0.0 { 3 } else { 5 };
+                for (gi, rel) in g.iter_mut().zip(&rels).take(used).skip(1) {
                     *gi = self.gap.permeance(rel, pa, la, &mut buf).permeance;
+                }
+                if used == 3 {
+                    (g[3], g[4]) = (g[2], g[1]);
                 }
                 if g.iter().any(|&x| x > 0.0) {
                     out.push(GapElement {

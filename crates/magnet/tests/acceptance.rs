@@ -170,3 +170,63 @@ fn calibrate_flux_leakage_factor() {
         geo.flux_leakage_factor *= (0.23 / p).sqrt();
     }
 }
+
+#[test]
+fn prototype_dimensions_are_estimates_and_one_scalar_is_calibrated() {
+    let d = Design::from_toml_str(PROTO).unwrap();
+    let sources: Vec<(String, f64, String)> = d
+        .sources()
+        .into_iter()
+        .filter(|(k, _, _)| k.starts_with("magnetics.") && !k.starts_with("magnetics.steel."))
+        .collect();
+    let calibrated: Vec<&String> = sources
+        .iter()
+        .filter(|(_, _, s)| s.contains("CALIBRATED"))
+        .map(|(k, _, _)| k)
+        .collect();
+    assert_eq!(calibrated, vec!["magnetics.flux_leakage_factor"]);
+    for key in [
+        "sphere_radius_mm",
+        "limb_span_deg",
+        "air_gap_mm",
+        "pole_height_mm",
+        "magnet_thickness_mm",
+    ] {
+        let (_, _, s) = sources
+            .iter()
+            .find(|(k, _, _)| k == &format!("magnetics.{key}"))
+            .unwrap();
+        assert!(s.starts_with("estimated"), "{key}: {s}");
+    }
+}
+
+#[test]
+fn alpha_enters_through_geometry_nonhomokinetic_ripple() {
+    // at α = 30° and zero twist the torque is not zero except at θh = 0 and 45° (the magnetic
+    // angles of the limbs, eq. 3, differ from the twist): the network, which only sees the 3-D
+    // geometry, gives a ripple of the same sign as the FEM fit (built on eq. 3), and none at α = 0
+    let n = network();
+    let fit = FemFit::default();
+    let a = 30f64.to_radians();
+    let t = |th: f64, a: f64| {
+        n.evaluate(&AngleState::from_twist(0.0, th.to_radians(), a))
+            .unwrap()
+            .torques
+            .motor_nm
+    };
+    for th in [0.0, 45.0, 90.0] {
+        assert!(t(th, a).abs() < 1e-6, "theta_h {th}: {}", t(th, a));
+    }
+    for th in [10.0f64, 20.0, 30.0, 55.0, 70.0] {
+        let f = fit
+            .torques(&AngleState::from_twist(0.0, th.to_radians(), a))
+            .motor_nm;
+        let net = t(th, a);
+        eprintln!("theta_h {th}: network {net:.5} N.m, fit {f:.5} N.m");
+        assert!(
+            net * f > 0.0 && net.abs() > 1e-3,
+            "theta_h {th}: network {net} vs fit {f}"
+        );
+        assert!(t(th, 0.0).abs() < 1e-7);
+    }
+}

@@ -304,3 +304,29 @@ fn evaluation_is_deterministic() {
     assert_eq!(a.torques.motor_nm.to_bits(), b.torques.motor_nm.to_bits());
     assert_eq!(a.coenergy_j.to_bits(), b.coenergy_j.to_bits());
 }
+
+#[test]
+fn other_pole_counts_solve_everywhere_without_nan() {
+    // N from 2 to 24 with magnets and limbs scaled to the pitch: every state solves, finite
+    for n in [2u32, 6, 12, 24] {
+        let mut m = proto();
+        m.pole_count = n;
+        let pitch_deg = 360.0 / n as f64;
+        m.limb_span_deg.value = 0.6 * pitch_deg;
+        let chord = 2.0 * 21.5 * (PI / n as f64).sin();
+        m.magnet_thickness_mm.value = (0.35 * chord).min(8.0);
+        let net = ReluctanceNetwork::new(&m).unwrap();
+        for i in 0..40 {
+            let x = i as f64;
+            let s = AngleState::from_twist(0.37 * x, 1.13 * x, (0.07 * x).sin() * 0.7);
+            let r = net.evaluate(&s).unwrap();
+            assert!(r.torques.motor_nm.is_finite() && r.torques.propeller_nm.is_finite());
+            assert!(r.max_node_flux_residual_wb < 1e-9 * r.source_flux_wb);
+        }
+        // restoring at small twist for every N
+        let t = net
+            .evaluate(&AngleState::from_twist(0.1 * PI / n as f64, 0.0, 0.0))
+            .unwrap();
+        assert!(t.torques.propeller_nm > 0.0, "N = {n}: {:?}", t.torques);
+    }
+}

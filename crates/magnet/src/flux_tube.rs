@@ -1,0 +1,398 @@
+//! Air-gap flux tubes between one pole face and one limb tip, from their 3-D shapes.
+//!
+//! Both faces lie on concentric spheres (pole faces at R_i = R_s + g, limb tips at R_s), so the
+//! radial gap is g at every α; what changes with (θm, θh, α) is how the faces overlap when seen
+//! radially, and how far their edges are apart. Each face is mapped to a chart of the mid-gap
+//! sphere (radius R_g), the Lambert equal-area projection in the carrier frame R1:
+//! u = R_g·(azimuth − pole azimuth), v = R_g·n_z (areas on the sphere are kept exactly). The pole
+//! face is the rectangle |u| ≤ a = R_g·β_p/2, |v| ≤ b = R_g·h_p/(2R_i); the limb tip's four
+//! corners (azimuth ±β_l/2, height ±h_l/2 in the propeller frame R3) are rotated by R1ᵀ·R3 and
+//! mapped, giving a convex quadrilateral Q. So α, θm and θh enter through the 3-D rotation only.
+//!
+//! Permeance (Roters' flux tubes, REFERENCE §2): straight tubes over the overlap, μ0·A₀/g
+//! (A₀ by parry3d's convex-polygon intersection), plus fringe tubes whose length grows with the
+//! edge-to-edge distance s: dG = μ0·dA/(2g + π·s/2), Roters' quarter hollow cylinder with inner
+//! radius 4g/π. The straight part 2g rather than g makes the torque continuous when an edge
+//! crosses another: the overlap stops changing there (rate h/g → 0) while the two fringes trade
+//! places, and with 2g the permeance changes at h/(2g) from both sides — half the overlap rate, as
+//! the symmetry of two aligned edges requires (with g the torque would jump by ½u²·h/g).
+//! The fringe region of a face is the ring swept by its contour moved outwards by s (edges
+//! offset by s and joined at mitre points: for rectangles the square dilation, corners
+//! included), clipped to the other face; with Λ(s) the clipped contour length,
+//! G_f = μ0·∫₀^s_max Λ(s)·(1 − s/s_max)/(y₀ + π·s/2) ds, y₀ = 2g,
+//! the taper (1 − s/s_max) fading the tubes out towards the end of the flank they land on (a
+//! sharp cut-off would put a kink in G, a step in the torque, whenever an edge distance passes
+//! s_max),
+//! integrated exactly: edge by edge, Λ is linear in s between the breakpoints where a moved
+//! vertex crosses a side of the other face or a moved edge passes one of its vertices (it is
+//! sampled inside each interval, since it may jump at a breakpoint), in closed form (log and
+//! polynomial terms, see `tapered_over_tube`).
+//! Limb-tip edges sweep over the pole face up to the limb's flank height (s_max = R_s − r_c);
+//! pole-face edges sweep over the limb tip up to half the magnet thickness (beyond it the
+//! neighbouring pole is nearer). With the corners included, the permeance stays C¹ when
+//! parallel edges cross (α = 0), so the torque is continuous. The fringes make
+//! the stiffness near alignment even when the overlap does not change (pole face wider than limb
+//! tip): G then depends on the edge-to-edge distances through the logarithms. G is continuous
+//! and piecewise smooth in the angles, its derivative (the torque) continuous.
+
+use crate::geometry::Geometry;
+use crate::material::MU0;
+use nalgebra::{Rotation3, Vector3};
+use parry3d_f64::math::Vector2;
+use parry3d_f64::transformation::convex_polygons_intersection_points;
+use rmct_core::units::wrap_pi;
+
+/// Permeance of one pole–limb air-gap element.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct TubePermeance {
+    /// Permeance [Wb/A].
+    pub permeance: f64,
+    /// Overlap area A₀ of the faces [m²].
+    pub overlap_m2: f64,
+    /// The faces are farther apart than the fringe reach plus a margin of 10⁻³·R_g (so a
+    /// rotation by less than 10⁻³ rad leaves the permeance zero).
+    pub far: bool,
+}
+
+/// The air-gap model of one geometry.
+#[derive(Debug, Clone)]
+pub struct GapModel {
+    rg: f64,
+    gap: f64,
+    a: f64,
+    b: f64,
+    limb_half_span: f64,
+    limb_nz: f64,
+    s_max_limb: f64,
+    s_max_pole: f64,
+}
+
+fn area(poly: &[Vector2]) -> f64 {
+    let n = poly.len();
+    if n < 3 {
+        return 0.0;
+    }
+    let mut s = 0.0;
+    for i in 0..n {
+        let (p, q) = (poly[i], poly[(i + 1) % n]);
+        s += p.x * q.y - q.x * p.y;
+    }
+    0.5 * s.abs()
+}
+
+/// Length of the segment p0→p1 inside the convex counter-clockwise polygon `poly`
+/// (Cyrus–Beck clipping).
+fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
+    let d = p1 - p0;
+    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let n = poly.len();
+    for k in 0..n {
+        let (v, w) = (poly[k], poly[(k + 1) % n]);
+        let e = w - v;
+        // inside: cross(e, x − v) ≥ 0
+        let f0 = e.x * (p0.y - v.y) - e.y * (p0.x - v.x);
+        let fd = e.x * d.y - e.y * d.x;
+        if fd.abs() < 1e-300 {
+            if f0 < 0.0 {
+                return 0.0;
+            }
+            continue;
+        }
+        let t = -f0 / fd;
+        if fd > 0.0 {
+            t0 = t0.max(t);
+        } else {
+            t1 = t1.min(t);
+        }
+        if t0 >= t1 {
+            return 0.0;
+        }
+    }
+    (t1 - t0) * d.length()
+}
+
+/// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc):
+/// with β = π/2, y = y₀ + βs and L·(1 − s/S) = c₀ + c₁s + c₂s² written as A/y + B + C·y,
+/// the integral is (1/β)·[A·ln(y₁/y₀′) + B·(y₁ − y₀′) + C·(y₁² − y₀′²)/2].
+fn tapered_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, y0: f64, s_cap: f64) -> f64 {
+    let beta = 0.5 * std::f64::consts::PI;
+    if s1 <= s0 {
+        return 0.0;
+    }
+    let k = (l1 - l0) / (s1 - s0);
+    let d = l0 - k * s0;
+    let (c0, c1, c2) = (d, k - d / s_cap, -k / s_cap);
+    let a = c0 - c1 * y0 / beta + c2 * y0 * y0 / (beta * beta);
+    let b = c1 / beta - 2.0 * c2 * y0 / (beta * beta);
+    let c = c2 / (beta * beta);
+    let (ya, yb) = (y0 + beta * s0, y0 + beta * s1);
+    (a * (yb / ya).ln() + b * (yb - ya) + 0.5 * c * (yb * yb - ya * ya)) / beta
+}
+
+/// Fringe integral of the convex counter-clockwise polygon `poly` over the convex polygon
+/// `other`: ∫₀^s_max Λ(s)·(1 − s/s_max)/(y₀ + πs/2) ds, Λ(s) the length inside `other` of the
+/// level-s contour
+/// of `poly` (every edge moved outwards by s, joined at mitre points; for rectangles the square
+/// dilation). Edge by edge, Λ is linear between breakpoints (a moved vertex crossing a side line
+/// of `other`, a moved edge line passing a vertex of `other`), sampled at 1/4 and 3/4 of each
+/// interval and integrated exactly.
+fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], s_max: f64, y0: f64) -> f64 {
+    if s_max <= 0.0 {
+        return 0.0;
+    }
+    let mut normal = [Vector2::ZERO; 4];
+    for k in 0..4 {
+        let e = poly[(k + 1) % 4] - poly[k];
+        normal[k] = Vector2::new(e.y, -e.x) / e.length();
+    }
+    // mitre directions: vertex k moves by s·m_k
+    let mut mitre = [Vector2::ZERO; 4];
+    for k in 0..4 {
+        let (a, b) = (normal[(k + 3) % 4], normal[k]);
+        mitre[k] = (a + b) / (1.0 + a.dot(b));
+    }
+    let m = other.len();
+    let mut total = 0.0;
+    for k in 0..4 {
+        let (v0, v1) = (poly[k], poly[(k + 1) % 4]);
+        let (m0, m1) = (mitre[k], mitre[(k + 1) % 4]);
+        let n = normal[k];
+        let mut breaks = [0.0f64; 3 * 8];
+        let mut nb = 0;
+        let mut push = |x: f64| {
+            if x > 0.0 && x < s_max && nb < breaks.len() {
+                breaks[nb] = x;
+                nb += 1;
+            }
+        };
+        for j in 0..m {
+            let (p, q) = (other[j], other[(j + 1) % m]);
+            push(n.dot(p - v0));
+            let e = q - p;
+            let nj = Vector2::new(e.y, -e.x);
+            for (v, mv) in [(v0, m0), (v1, m1)] {
+                let den = nj.dot(mv);
+                if den.abs() > 1e-12 * nj.length() * mv.length() {
+                    push(nj.dot(p - v) / den);
+                }
+            }
+        }
+        let br = &mut breaks[..nb];
+        br.sort_by(|a, b| a.total_cmp(b));
+        let length_at = |x: f64| inside_length(v0 + m0 * x, v1 + m1 * x, other);
+        let mut s_prev = 0.0;
+        for &x in br.iter().chain(std::iter::once(&s_max)) {
+            if x - s_prev <= 1e-12 * s_max {
+                continue;
+            }
+            let w = x - s_prev;
+            let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
+            let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
+            total += tapered_over_tube(s_prev, x, l0, l1, y0, s_max);
+            s_prev = x;
+        }
+    }
+    total
+}
+
+fn rect(a: f64, b: f64) -> [Vector2; 4] {
+    [
+        Vector2::new(-a, -b),
+        Vector2::new(a, -b),
+        Vector2::new(a, b),
+        Vector2::new(-a, b),
+    ]
+}
+
+impl GapModel {
+    /// The model of a geometry.
+    pub fn new(geo: &Geometry) -> Self {
+        let rg = geo.gap_mid_radius_m();
+        Self {
+            rg,
+            gap: geo.air_gap_m,
+            a: 0.5 * rg * geo.pole_face_span_rad,
+            b: rg * (0.5 * geo.pole_height_m / geo.pole_face_radius_m).min(1.0),
+            limb_half_span: 0.5 * geo.limb_span_rad,
+            limb_nz: (0.5 * geo.limb_height_m / geo.sphere_radius_m).min(1.0),
+            s_max_limb: 0.5 * geo.magnet_thickness_m,
+            s_max_pole: geo.limb_flank_m(),
+        }
+    }
+
+    /// The limb tip's corners in the chart of the pole at azimuth `pole_rad` (R1), for the limb
+    /// at azimuth `limb_rad` (R3) and the relative rotation `rel` = R1ᵀ·R3; `None` when the limb
+    /// is on the far side of the sphere.
+    pub fn limb_quad(
+        &self,
+        rel: &Rotation3<f64>,
+        pole_rad: f64,
+        limb_rad: f64,
+    ) -> Option<[Vector2; 4]> {
+        let c1 = rel * Vector3::new(limb_rad.cos(), limb_rad.sin(), 0.0);
+        let az_c = c1.y.atan2(c1.x);
+        let d = wrap_pi(az_c - pole_rad);
+        if d.abs() > 0.5 * std::f64::consts::PI + self.limb_half_span {
+            return None;
+        }
+        let nz = self.limb_nz;
+        let cz = (1.0 - nz * nz).sqrt();
+        let corner = |da: f64, z: f64| {
+            let ang = limb_rad + da;
+            let p = rel * Vector3::new(ang.cos() * cz, ang.sin() * cz, z);
+            let u = d + wrap_pi(p.y.atan2(p.x) - az_c);
+            Vector2::new(self.rg * u, self.rg * p.z)
+        };
+        let h = self.limb_half_span;
+        Some([
+            corner(-h, -nz),
+            corner(h, -nz),
+            corner(h, nz),
+            corner(-h, nz),
+        ])
+    }
+
+    /// Permeance of the pole–limb element (module doc) and ∂G/∂θm.
+    pub fn permeance(
+        &self,
+        rel: &Rotation3<f64>,
+        pole_rad: f64,
+        limb_rad: f64,
+        buf: &mut Vec<Vector2>,
+    ) -> TubePermeance {
+        let Some(q) = self.limb_quad(rel, pole_rad, limb_rad) else {
+            return TubePermeance {
+                far: true,
+                ..Default::default()
+            };
+        };
+        self.quad_permeance(&q, buf)
+    }
+
+    /// Permeance of the element for a limb quad already in the pole chart.
+    pub fn quad_permeance(&self, q: &[Vector2; 4], buf: &mut Vec<Vector2>) -> TubePermeance {
+        let (a, b, g) = (self.a, self.b, self.gap);
+        let reach = self.s_max_limb.max(self.s_max_pole);
+        let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
+        for p in q {
+            umin = umin.min(p.x);
+            umax = umax.max(p.x);
+            vmin = vmin.min(p.y);
+            vmax = vmax.max(p.y);
+        }
+        if umin > a + reach || umax < -a - reach || vmin > b + reach || vmax < -b - reach {
+            let r = reach + 1e-3 * self.rg;
+            return TubePermeance {
+                far: umin > a + r || umax < -a - r || vmin > b + r || vmax < -b - r,
+                ..Default::default()
+            };
+        }
+        let p = rect(a, b);
+        buf.clear();
+        convex_polygons_intersection_points(&p, q, buf);
+        let a0 = area(buf);
+        // limb-tip contours over the pole face, pole-face contours over the limb tip
+        let fringe = contour_fringe(q, &p, self.s_max_pole, 2.0 * g)
+            + contour_fringe(&p, q, self.s_max_limb, 2.0 * g);
+        TubePermeance {
+            permeance: MU0 * (a0 / g + fringe),
+            overlap_m2: a0,
+            far: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Chart geometry: exact overlap for aligned rectangles; a straight edge inside the other face
+    //! gives Roters' quarter hollow cylinder; fringing gives stiffness where the overlap is flat.
+    use super::*;
+    use rmct_core::design::Design;
+
+    fn model() -> GapModel {
+        let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
+        GapModel::new(&Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap())
+    }
+
+    fn rel(tm: f64, th: f64, al: f64) -> Rotation3<f64> {
+        rmct_core::frames::motor_rotation(tm).inverse()
+            * rmct_core::frames::propeller_rotation(th, al)
+    }
+
+    #[test]
+    fn aligned_overlap_is_the_limb_tip_area() {
+        let m = model();
+        let mut buf = Vec::new();
+        let t = m.permeance(&rel(0.0, 0.0, 0.0), 0.0, 0.0, &mut buf);
+        // the limb tip (narrower and lower than the pole face) in the equal-area chart:
+        // R_g·β_l × 2·R_g·n_z
+        let expect = m.rg * 2.0 * m.limb_half_span * 2.0 * m.rg * m.limb_nz;
+        assert!(
+            (t.overlap_m2 - expect).abs() < 1e-12 * expect,
+            "{} {expect}",
+            t.overlap_m2
+        );
+    }
+
+    #[test]
+    fn edge_inside_other_face_is_quarter_hollow_cylinder() {
+        let (l, g, s) = (1.0, 0.1, 0.3);
+        let big = rect(10.0, 10.0);
+        // a 1 x 1 square deep inside a big face: Λ(s) = 4(l + 2s) (square dilation)
+        let sq = rect(0.5 * l, 0.5 * l);
+        let got = contour_fringe(&sq, &big, s, g);
+        let pi = std::f64::consts::PI;
+        let n = 100_000;
+        let expect: f64 = (0..n)
+            .map(|i| {
+                let si = (i as f64 + 0.5) * s / n as f64;
+                4.0 * (l + 2.0 * si) * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64
+            })
+            .sum();
+        assert!((got - expect).abs() < 1e-8 * expect, "{got} vs {expect}");
+        // a square straddling a tilted triangle's side: exact piecewise integration against
+        // a fine midpoint rule of the same contour length
+        let tri = [
+            Vector2::new(-5.0, -5.0),
+            Vector2::new(0.3, -5.0),
+            Vector2::new(0.2, 3.0),
+        ];
+        let sq = [
+            Vector2::new(-0.2, -0.4),
+            Vector2::new(0.5, -0.4),
+            Vector2::new(0.5, 0.3),
+            Vector2::new(-0.2, 0.3),
+        ];
+        let exact = contour_fringe(&sq, &tri, s, g);
+        let n = 100_000;
+        let mut q = 0.0;
+        for i in 0..n {
+            let si = (i as f64 + 0.5) * s / n as f64;
+            let o = [
+                sq[0] + Vector2::new(-si, -si),
+                sq[1] + Vector2::new(si, -si),
+                sq[2] + Vector2::new(si, si),
+                sq[3] + Vector2::new(-si, si),
+            ];
+            let li: f64 = (0..4)
+                .map(|k| inside_length(o[k], o[(k + 1) % 4], &tri))
+                .sum();
+            q += li * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64;
+        }
+        assert!((exact - q).abs() < 1e-6 * q, "{exact} vs {q}");
+    }
+
+    #[test]
+    fn fringing_changes_permeance_where_overlap_is_flat() {
+        let m = model();
+        let mut buf = Vec::new();
+        let t0 = m.permeance(&rel(0.0, 0.0, 0.0), 0.0, 0.0, &mut buf);
+        let mut prev = t0.permeance;
+        for deg in [1.0f64, 2.0, 3.0, 4.0, 5.0] {
+            let t1 = m.permeance(&rel(deg.to_radians(), 0.0, 0.0), 0.0, 0.0, &mut buf);
+            assert!((t1.overlap_m2 - t0.overlap_m2).abs() < 1e-12 * t0.overlap_m2);
+            assert!(t1.permeance < prev, "{deg}: {} !< {prev}", t1.permeance);
+            prev = t1.permeance;
+        }
+    }
+}

@@ -107,3 +107,39 @@ fn check_prints_resolved_values_with_sources() {
         "{text}"
     );
 }
+
+#[test]
+fn reluctance_curves_are_restoring_and_near_the_fit_peak() {
+    // The network is calibrated once on the 0.23 N·m peak; the curve must be restoring and odd.
+    let out = studies()
+        .args([
+            "torque",
+            DESIGN,
+            "--coupling",
+            "reluctance",
+            "--alpha-deg",
+            "0",
+            "--step-deg",
+            "1",
+        ])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let mut rdr = csv::Reader::from_reader(out.stdout.as_slice());
+    let rows: Vec<Vec<f64>> = rdr
+        .records()
+        .map(|r| r.unwrap().iter().map(|x| x.parse().unwrap()).collect())
+        .collect();
+    let peak = rows.iter().map(|r| r[4]).fold(f64::MIN, f64::max);
+    assert!((peak - 0.23).abs() < 0.01, "peak {peak}");
+    let at = |tw: f64| rows.iter().find(|r| (r[2] - tw).abs() < 1e-9).unwrap()[4];
+    assert!(at(5.0) > 0.0 && at(-5.0) < 0.0);
+    assert!(
+        (at(10.0) + at(-10.0)).abs() < 1e-3 * peak,
+        "odd about alignment"
+    );
+}

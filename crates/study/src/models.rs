@@ -83,9 +83,17 @@ pub struct DynamicOptions {
 pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
-        CouplingKind::Reluctance => Err(Error::Unavailable(
-            "the reluctance network is not in this build".into(),
-        )),
+        CouplingKind::Reluctance => match rmct_magnet::reluctance_coupling(design) {
+            Ok(map) => Ok(Arc::new(map)),
+            Err(rmct_magnet::Error::NoMagnetics) => Err(Error::Unavailable(format!(
+                "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
+                design.name
+            ))),
+            Err(e) => Err(Error::Model {
+                model: "reluctance network".into(),
+                message: e.to_string(),
+            }),
+        },
     }
 }
 

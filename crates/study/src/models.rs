@@ -25,6 +25,26 @@ pub enum DynamicKind {
     Rigid,
 }
 
+impl CouplingKind {
+    /// Name as written in files and on the command line.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            CouplingKind::FemFit => "fem-fit",
+            CouplingKind::Reluctance => "reluctance",
+        }
+    }
+}
+
+impl DynamicKind {
+    /// Name as written in files and on the command line.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            DynamicKind::Reduced => "reduced",
+            DynamicKind::Rigid => "rigid",
+        }
+    }
+}
+
 impl FromStr for CouplingKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
@@ -63,9 +83,17 @@ pub struct DynamicOptions {
 pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
-        CouplingKind::Reluctance => Ok(Arc::new(
-            rmct_magnet::reluctance_coupling(design).map_err(model_error("reluctance"))?,
-        )),
+        CouplingKind::Reluctance => match rmct_magnet::reluctance_coupling(design) {
+            Ok(map) => Ok(Arc::new(map)),
+            Err(rmct_magnet::Error::NoMagnetics) => Err(Error::Unavailable(format!(
+                "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
+                design.name
+            ))),
+            Err(e) => Err(Error::Model {
+                model: "reluctance network".into(),
+                message: e.to_string(),
+            }),
+        },
     }
 }
 
@@ -82,15 +110,19 @@ pub fn build_coupling_for_alpha(
     match kind {
         CouplingKind::FemFit => build_coupling(design, kind),
         CouplingKind::Reluctance => {
-            let net = rmct_magnet::ReluctanceNetwork::from_design(design)
-                .map_err(model_error("reluctance"))?;
+            let net = match rmct_magnet::ReluctanceNetwork::from_design(design) {
+                Ok(net) => net,
+                // the same messages as the full map
+                Err(_) => return build_coupling(design, kind),
+            };
             let opts = rmct_magnet::TorqueMapOptions {
                 alpha_points: 3,
                 alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
                 ..Default::default()
             };
             Ok(Arc::new(
-                rmct_magnet::TorqueMap::build(&net, &opts).map_err(model_error("reluctance"))?,
+                rmct_magnet::TorqueMap::build(&net, &opts)
+                    .map_err(model_error("reluctance network"))?,
             ))
         }
     }
@@ -110,20 +142,21 @@ pub fn run_dynamic(
                 Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
                 None => rmct_reduced::ReducedOptions::default(),
             };
-            let model =
-                rmct_reduced::ReducedModel::new(design, opts).map_err(model_error("reduced"))?;
-            simulate_with(&model, "reduced", coupling, scenario)
+            let model = rmct_reduced::ReducedModel::new(design, opts)
+                .map_err(model_error("reduced model"))?;
+            simulate_with(&model, "reduced model", coupling, scenario)
         }
         DynamicKind::Rigid => {
             let mut opts = rmct_rigid::RigidOptions::default();
             if let Some(dt) = options.dt_s {
                 opts.dt_s = dt;
             }
-            if let Some(b) = options.bushing_load_friction {
-                opts.bushing_load_friction = b;
+            if let Some(on) = options.bushing_load_friction {
+                opts.bushing_load_friction = on;
             }
-            let model = rmct_rigid::RigidModel::new(design, opts).map_err(model_error("rigid"))?;
-            simulate_with(&model, "rigid", coupling, scenario)
+            let model =
+                rmct_rigid::RigidModel::new(design, opts).map_err(model_error("rigid model"))?;
+            simulate_with(&model, "rigid model", coupling, scenario)
         }
     }
 }

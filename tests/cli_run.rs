@@ -162,7 +162,7 @@ fn sigint_then_resume_gives_the_same_bytes() {
     let status = child.wait().unwrap();
     assert_eq!(status.code(), Some(130), "interrupted run exits 130");
     let rows = read(&csv).lines().count() - 1;
-    assert!(rows >= 19 && rows < 900, "{rows} rows kept");
+    assert!((19..600).contains(&rows), "{rows} of 600 rows kept");
     assert!(!part.join("summary.md").exists());
     studies()
         .args(["run", "-q", "--resume", "--jobs", "2", "--out"])

@@ -262,3 +262,33 @@ fn magnet_health_only_for_the_reluctance_network() {
     let (bm, bs) = (table.number(1, b).unwrap(), table.number(1, st).unwrap());
     assert!(bm > 0.0 && bm < 1.2 && bs > 0.0, "{bm} {bs}");
 }
+
+#[test]
+fn dynamic_metrics_of_the_reduced_model_reproduce_fig_10() {
+    // Fig. 10: a 6.44 V step at alpha = 0 settles at 885 r/min; in steady state the propeller
+    // turns with the motor. At alpha = 30 deg the speed drops (speed_loss_rpm > 0).
+    let tmp = tempfile::tempdir().unwrap();
+    let t = format!(
+        "name = \"dyn\"\nbase_design = \"{}\"\n[models]\ndynamic = \"reduced\"\n[sweep]\n\"operating.alpha_deg\" = [0, 30]\n[metrics]\ncompute = [\"speed_rpm\", \"speed_ripple_rpm\", \"speed_loss_rpm\"]\nduration_s = 4.0\n",
+        geometry()
+    );
+    let study = load(tmp.path(), &t).unwrap();
+    let s = Runner::new(&study, tmp.path().join("o"))
+        .jobs(2)
+        .run()
+        .unwrap();
+    assert!(s.complete() && s.failed == 0, "{s:?}");
+    let table = rmct_study::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
+    let col = |n: &str| table.column(n).unwrap();
+    let speed0 = table.number(0, col("speed_rpm")).unwrap();
+    assert!((speed0 - 885.0).abs() < 0.01 * 885.0, "{speed0}");
+    assert_eq!(table.number(0, col("speed_loss_rpm")), Some(0.0));
+    let loss30 = table.number(1, col("speed_loss_rpm")).unwrap();
+    let speed30 = table.number(1, col("speed_rpm")).unwrap();
+    assert!(
+        loss30 > 0.0 && (speed0 - speed30 - loss30).abs() < 1e-9,
+        "{loss30}"
+    );
+    // after the ring-down the ripple at alpha = 0 is a small fraction of the speed
+    assert!(table.number(0, col("speed_ripple_rpm")).unwrap() < 0.01 * speed0);
+}

@@ -222,7 +222,7 @@ impl GapModel {
 
     /// The limb tip's corners in the chart of the pole at azimuth `pole_rad` (R1), for the limb
     /// at azimuth `limb_rad` (R3) and the relative rotation `rel` = R1ᵀ·R3; `None` when the limb
-    /// is on the far side of the sphere.
+    /// is centred opposite the pole (the chart's seam).
     pub fn limb_quad(
         &self,
         rel: &Rotation3<f64>,
@@ -232,7 +232,12 @@ impl GapModel {
         let c1 = rel * Vector3::new(limb_rad.cos(), limb_rad.sin(), 0.0);
         let az_c = c1.y.atan2(c1.x);
         let d = wrap_pi(az_c - pole_rad);
-        if d.abs() > 0.5 * std::f64::consts::PI + self.limb_half_span {
+        // Only a limb centred opposite the pole is dropped (the chart's seam, where u jumps by
+        // 2π·R_g): its near edge is then π − h from the pole centre, beyond the pole face and the
+        // fringe reach for any valid geometry, so the permeance is zero on both sides of the cut.
+        // (An earlier cut at |d| > π/2 + h dropped elements whose fringe permeance was not zero,
+        // and the finite difference ∂G/∂θ across it gave torque spikes of ~10³ N·m for N = 2.)
+        if d.abs() > std::f64::consts::PI - 1e-9 {
             return None;
         }
         let nz = self.limb_nz;

@@ -330,3 +330,20 @@ fn other_pole_counts_solve_everywhere_without_nan() {
         assert!(t.torques.propeller_nm > 0.0, "N = {n}: {:?}", t.torques);
     }
 }
+
+/// Regression: an element was dropped at |d| > π/2 + h while its fringe permeance was not zero,
+/// and the finite difference ∂G/∂θ across the cut gave a 163 N·m spike at 35° twist for N = 2
+/// with 110° limbs. The torque must stay bounded by the magnets' energy: here by 2× the
+/// N = 4 prototype's peak, everywhere over a period, with steps fine enough to catch a spike.
+#[test]
+fn wide_limbs_have_no_torque_spike_where_an_element_leaves_the_chart() {
+    let mut m = proto();
+    m.pole_count = 2;
+    m.limb_span_deg.value = 110.0;
+    let n = net(&m);
+    for i in 0..=720 {
+        let d = -PI / 2.0 + PI * i as f64 / 720.0;
+        let t = tm(&n, d, 0.0, 0.0);
+        assert!(t.abs() < 0.46, "twist {:.2} deg: {t} N.m", d.to_degrees());
+    }
+}

@@ -261,3 +261,63 @@ fn physically_invalid_points_become_error_rows_and_exit_1() {
     assert!(rows[2].contains("propeller.inertia_z_kg_m2"), "{}", rows[2]);
     assert!(out.join("summary.md").is_file());
 }
+
+#[test]
+fn reluctance_row_stiffness_matches_studies_torque() {
+    // the N = 4 prototype row of a reluctance study against the slope of `studies torque`'s
+    // curve at twist 0 (central difference over ±0.01°), within 1 % (issue 5 acceptance)
+    let tmp = tempfile::tempdir().unwrap();
+    let p = tmp.path().join("rel.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"rel\"\nbase_design = \"{}\"\n[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.pole_count\" = [4]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\"]\n",
+            repo().join("geometry/chocron2014.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = tmp.path().join("o");
+    studies()
+        .args(["run", "-q", "--out"])
+        .arg(&out)
+        .arg(&p)
+        .assert()
+        .success();
+    let csv = read(&out.join("results.csv"));
+    let row = csv.lines().nth(1).unwrap();
+    let k_study: f64 = row.split(',').nth(3).unwrap().parse().unwrap();
+    let curve = tmp.path().join("t.csv");
+    studies()
+        .args([
+            "torque",
+            "geometry/chocron2014.toml",
+            "--coupling",
+            "reluctance",
+            "--alpha-deg",
+            "0",
+            "--step-deg",
+            "0.01",
+            "--out",
+        ])
+        .arg(&curve)
+        .assert()
+        .success();
+    let text = read(&curve);
+    let mut rd = csv::Reader::from_reader(text.as_bytes());
+    let h = rd.headers().unwrap().clone();
+    let (ci, cp) = (
+        h.iter().position(|c| c == "twist_deg").unwrap(),
+        h.iter().position(|c| c == "propeller_torque_nm").unwrap(),
+    );
+    let pts: Vec<(f64, f64)> = rd
+        .records()
+        .map(|r| r.unwrap())
+        .map(|r| (r[ci].parse().unwrap(), r[cp].parse().unwrap()))
+        .collect();
+    let at = |d: f64| pts.iter().find(|p| (p.0 - d).abs() < 1e-6).unwrap().1;
+    let k_torque = (at(0.01) - at(-0.01)) / (0.02f64.to_radians());
+    assert!(
+        (k_study - k_torque).abs() < 0.01 * k_torque,
+        "study {k_study}, torque {k_torque}"
+    );
+}

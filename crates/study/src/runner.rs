@@ -236,7 +236,7 @@ impl<'a> Runner<'a> {
             interrupted: kept + written < points.len(),
         };
         if summary.complete() && self.shard.is_none() {
-            write_reports(&dir, &self.study.name, &ResultsTable::read(&csv_path)?)?;
+            write_reports(&dir, &self.study.name, &sj, &ResultsTable::read(&csv_path)?)?;
         }
         self.observer.finished(&summary);
         Ok(summary)

@@ -2,6 +2,7 @@
 //! `summary.md`, SVG plots. Every number is written with Rust's shortest round-trip `f64`
 //! formatting, so equal results give equal bytes and the CSV reads back to the same values.
 
+pub mod curves;
 pub mod jsonl;
 pub mod rows;
 pub mod study_json;
@@ -28,14 +29,17 @@ pub mod files {
     pub const PLOTS_DIR: &str = "plots";
 }
 
-/// Writes the final reports (summary and plots) of a complete results table into `dir`.
+/// Writes the final reports (summary, plots, torque–twist curves) of a complete results table
+/// into `dir`; `study_json` is the text of its `study.json`.
 pub fn write_reports(
     dir: &std::path::Path,
     study_name: &str,
+    study_json: &str,
     table: &ResultsTable,
 ) -> Result<(), crate::Error> {
     let md = summary::summary_markdown(study_name, table);
     let p = dir.join(files::SUMMARY_MD);
     std::fs::write(&p, md).map_err(|e| crate::Error::io(&p, e))?;
-    svg::write_plots(&dir.join(files::PLOTS_DIR), table)
+    svg::write_plots(&dir.join(files::PLOTS_DIR), table)?;
+    curves::write_torque_curves(&dir.join(files::PLOTS_DIR), study_json, table)
 }

@@ -14,6 +14,8 @@ fn slurm_array_and_dependent_merge_match_the_local_run() {
     let status = std::process::Command::new("bash")
         .arg(repo.join(".ci/slurm-test.sh"))
         .current_dir(&repo)
+        // the binary cargo built for these tests: no second (dev-profile) build inside the test
+        .env("STUDIES_BIN", env!("CARGO_BIN_EXE_studies"))
         .status()
         .expect("bash runs");
     assert!(status.success(), ".ci/slurm-test.sh failed");

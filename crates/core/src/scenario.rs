@@ -92,12 +92,7 @@ impl AlphaProfile {
             } => {
                 let dist = (to_rad - from_rad).abs();
                 let sign = (to_rad - from_rad).signum();
-                let (ta, vp) = if dist < v * v / a {
-                    ((dist / a).sqrt(), (dist * a).sqrt())
-                } else {
-                    (v / a, v)
-                };
-                let tc = if vp > 0.0 { (dist - vp * ta) / vp } else { 0.0 };
+                let (ta, vp, tc) = move_timing(dist, v, a);
                 let t = t_s - start_s;
                 let (s, sd, sdd) = if t <= 0.0 || dist == 0.0 {
                     (0.0, 0.0, 0.0)
@@ -120,6 +115,34 @@ impl AlphaProfile {
         }
     }
 
+    /// Times where α̈ jumps (ramp ends, the corners of a move's velocity profile) [s]; an
+    /// integrator should not step across them.
+    pub fn corner_times_s(&self) -> Vec<f64> {
+        match *self {
+            AlphaProfile::Constant { .. } => Vec::new(),
+            AlphaProfile::Ramp { start_s, end_s, .. } => vec![start_s, end_s],
+            AlphaProfile::Move {
+                from_rad,
+                to_rad,
+                start_s,
+                max_rate_rad_per_s,
+                max_accel_rad_per_s2,
+            } => {
+                let (ta, _, tc) = move_timing(
+                    (to_rad - from_rad).abs(),
+                    max_rate_rad_per_s,
+                    max_accel_rad_per_s2,
+                );
+                vec![
+                    start_s,
+                    start_s + ta,
+                    start_s + ta + tc,
+                    start_s + 2.0 * ta + tc,
+                ]
+            }
+        }
+    }
+
     /// Largest |α| the profile reaches [rad].
     pub fn max_abs_alpha_rad(&self) -> f64 {
         match *self {
@@ -132,6 +155,18 @@ impl AlphaProfile {
             } => from_rad.abs().max(to_rad.abs()),
         }
     }
+}
+
+/// Timing of a trapezoidal (or triangular) move over `dist` with speed limit `v` and acceleration
+/// limit `a`: (acceleration time, peak speed, constant-speed time).
+fn move_timing(dist: f64, v: f64, a: f64) -> (f64, f64, f64) {
+    let (ta, vp) = if dist < v * v / a {
+        ((dist / a).sqrt(), (dist * a).sqrt())
+    } else {
+        (v / a, v)
+    };
+    let tc = if vp > 0.0 { (dist - vp * ta) / vp } else { 0.0 };
+    (ta, vp, tc)
 }
 
 /// Initial state of a dynamic simulation (default: at rest, aligned, no current).

@@ -24,9 +24,7 @@ use rmct_core::drive::{
     servo_torque_eq11_nm,
 };
 use rmct_core::scenario::VoltageProfile;
-use rmct_core::{
-    AlphaProfile, AngleState, CouplingLaw, Design, Sample, Scenario, Simulator, TimeSeries,
-};
+use rmct_core::{AngleState, CouplingLaw, Design, Sample, Scenario, Simulator, TimeSeries};
 
 /// Number of state components: [θm, δ, I_m, ω_m, ω_h].
 pub const STATE_LEN: usize = 5;
@@ -238,32 +236,7 @@ pub fn breakpoints(scenario: &Scenario, t_end: f64) -> Vec<f64> {
     if let VoltageProfile::Step { at_s, .. } = scenario.voltage {
         b.push(at_s);
     }
-    match scenario.alpha {
-        AlphaProfile::Constant { .. } => {}
-        AlphaProfile::Ramp { start_s, end_s, .. } => b.extend([start_s, end_s]),
-        AlphaProfile::Move {
-            from_rad,
-            to_rad,
-            start_s,
-            max_rate_rad_per_s: v,
-            max_accel_rad_per_s2: a,
-        } => {
-            // corners of the trapezoidal velocity profile (as in AlphaProfile::at)
-            let dist = (to_rad - from_rad).abs();
-            let (ta, vp) = if dist < v * v / a {
-                ((dist / a).sqrt(), (dist * a).sqrt())
-            } else {
-                (v / a, v)
-            };
-            let tc = if vp > 0.0 { (dist - vp * ta) / vp } else { 0.0 };
-            b.extend([
-                start_s,
-                start_s + ta,
-                start_s + ta + tc,
-                start_s + 2.0 * ta + tc,
-            ]);
-        }
-    }
+    b.extend(scenario.alpha.corner_times_s());
     let min_gap = 1e-9 * t_end.max(1.0);
     let mut b: Vec<f64> = b
         .into_iter()

@@ -65,6 +65,24 @@ pub(crate) fn parse_list(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> {
         .collect()
 }
 
+/// Writes through `write` to the file `path` (parent directories created) or, when `None`, to
+/// standard output; errors name the file.
+pub(crate) fn write_output(
+    path: Option<&std::path::Path>,
+    write: impl FnOnce(&mut dyn std::io::Write) -> std::io::Result<()>,
+) -> anyhow::Result<()> {
+    match path {
+        Some(path) => {
+            ensure_parent(path)?;
+            let file = std::fs::File::create(path)
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+            write(&mut std::io::BufWriter::new(file))
+                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+        }
+        None => Ok(write(&mut std::io::stdout().lock())?),
+    }
+}
+
 /// Creates the parent directory of an output file.
 pub(crate) fn ensure_parent(path: &std::path::Path) -> anyhow::Result<()> {
     if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {

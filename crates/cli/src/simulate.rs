@@ -1,7 +1,6 @@
 //! `studies simulate DESIGN`: a time series of one scenario.
 
 use crate::ensure_parent;
-use anyhow::Context;
 use rmct_study::design_file::load_design;
 use rmct_study::models::{CouplingKind, DynamicKind};
 use rmct_study::simulate::{simulate, SimulateRequest};
@@ -74,15 +73,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         bushing_load_friction: !a.no_bushing_load_friction,
     };
     let ts = simulate(&loaded.design, &request)?;
-    match &a.out {
-        Some(path) => {
-            ensure_parent(path)?;
-            let f = std::fs::File::create(path).with_context(|| format!("{}", path.display()))?;
-            csv_out::write_timeseries(std::io::BufWriter::new(f), &ts)
-                .with_context(|| format!("{}", path.display()))?;
-        }
-        None => csv_out::write_timeseries(std::io::stdout().lock(), &ts)?,
-    }
+    crate::write_output(a.out.as_deref(), |w| csv_out::write_timeseries(w, &ts))?;
     if let Some(path) = &a.plot {
         ensure_parent(path)?;
         let title = format!(

@@ -1,7 +1,6 @@
 //! `studies torque DESIGN`: static torque–twist curves.
 
 use crate::{ensure_parent, parse_list};
-use anyhow::Context;
 use rmct_study::csv_out;
 use rmct_study::design_file::load_design;
 use rmct_study::models::{build_coupling, CouplingKind};
@@ -60,15 +59,7 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
     let loaded = load_design(&a.design, &a.overrides)?;
     let law = build_coupling(&loaded.design, a.coupling)?;
     let rows = torque_curves(law.as_ref(), &alphas, &thetas, a.step_deg)?;
-    match &a.out {
-        Some(path) => {
-            ensure_parent(path)?;
-            let f = std::fs::File::create(path).with_context(|| format!("{}", path.display()))?;
-            csv_out::write_torque(std::io::BufWriter::new(f), &rows)
-                .with_context(|| format!("{}", path.display()))?;
-        }
-        None => csv_out::write_torque(std::io::stdout().lock(), &rows)?,
-    }
+    crate::write_output(a.out.as_deref(), |w| csv_out::write_torque(w, &rows))?;
     for s in summarize(law.as_ref(), &rows) {
         eprintln!(
             "alpha = {} deg, theta_h = {} deg: peak propeller torque {:.4} N.m at twist {} deg, peak motor torque {:.4} N.m, stiffness at twist 0 {:.4} N.m/rad",

@@ -31,18 +31,25 @@ fn read(p: &Path) -> String {
     std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
 
+/// Writes `dir/NAME.toml`: `name`, `base_design` = the prototype, then `body`.
+fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(format!("{name}.toml"));
+    let design = repo().join("geometry/chocron2014.toml");
+    let text = format!(
+        "name = \"{name}\"\nbase_design = \"{}\"\n{body}",
+        design.display()
+    );
+    std::fs::write(&p, text).unwrap();
+    p
+}
+
 /// A study in `dir` with `n` amplitude steps × 2 pole counts × 3 angles.
 fn write_study(dir: &Path, n: usize, theta_h_steps: usize) -> PathBuf {
-    let p = dir.join("sweep_test.toml");
-    std::fs::write(
-        &p,
-        format!(
-            "name = \"sweep_test\"\nbase_design = \"{}\"\n[sweep]\n\"fem_fit.amplitude_nm\" = {{ start = 0.1, stop = 0.13, steps = {n} }}\n\"fem_fit.pole_count\" = [4, 8]\n[metrics]\nalpha_deg = [0, 15, 30]\ntheta_h_steps = {theta_h_steps}\n",
-            repo().join("geometry/chocron2014.toml").display()
-        ),
+    study_file(
+        dir,
+        "sweep_test",
+        &format!("[sweep]\n\"fem_fit.amplitude_nm\" = {{ start = 0.1, stop = 0.13, steps = {n} }}\n\"fem_fit.pole_count\" = [4, 8]\n[metrics]\nalpha_deg = [0, 15, 30]\ntheta_h_steps = {theta_h_steps}\n"),
     )
-    .unwrap();
-    p
 }
 
 #[test]
@@ -229,15 +236,7 @@ fn bad_studies_exit_non_zero_with_file_line_and_key() {
 #[test]
 fn physically_invalid_points_become_error_rows_and_exit_1() {
     let tmp = tempfile::tempdir().unwrap();
-    let p = tmp.path().join("neg.toml");
-    std::fs::write(
-        &p,
-        format!(
-            "name = \"neg\"\nbase_design = \"{}\"\n[sweep]\n\"propeller.inertia_z_kg_m2\" = [2.0e-5, -1.0e-5]\n\"fem_fit.amplitude_nm\" = [0.115, -0.1]\n",
-            repo().join("geometry/chocron2014.toml").display()
-        ),
-    )
-    .unwrap();
+    let p = study_file(tmp.path(), "neg", "[sweep]\n\"propeller.inertia_z_kg_m2\" = [2.0e-5, -1.0e-5]\n\"fem_fit.amplitude_nm\" = [0.115, -0.1]\n");
     let out = tmp.path().join("o");
     studies()
         .args(["run", "-q", "--out"])
@@ -267,15 +266,7 @@ fn reluctance_row_stiffness_matches_studies_torque() {
     // the N = 4 prototype row of a reluctance study against the slope of `studies torque`'s
     // curve at twist 0 (central difference over ±0.01°), within 1 % (issue 5 acceptance)
     let tmp = tempfile::tempdir().unwrap();
-    let p = tmp.path().join("rel.toml");
-    std::fs::write(
-        &p,
-        format!(
-            "name = \"rel\"\nbase_design = \"{}\"\n[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.pole_count\" = [4]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\"]\n",
-            repo().join("geometry/chocron2014.toml").display()
-        ),
-    )
-    .unwrap();
+    let p = study_file(tmp.path(), "rel", "[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.pole_count\" = [4]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\"]\n");
     let out = tmp.path().join("o");
     studies()
         .args(["run", "-q", "--out"])

@@ -49,6 +49,19 @@ pub struct ElectricalFit {
     pub rms_residual_v: f64,
 }
 
+impl ElectricalFit {
+    /// The fit (R, λ) with its RMS residual of U − R·I − λ·ω over `points`.
+    fn with_residual(points: &[SteadyPoint], r: f64, l: f64) -> Self {
+        ElectricalFit {
+            resistance_ohm: r,
+            torque_constant_nm_per_a: l,
+            rms_residual_v: rms(points
+                .iter()
+                .map(|p| p.voltage_v - r * p.current_a - l * p.omega_rad_per_s)),
+        }
+    }
+}
+
 /// A dry + viscous friction line Γ = Γ_s + Γ_f·ω fitted to λ·I (eq. 16 or 17).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FrictionLine {
@@ -115,13 +128,7 @@ pub fn fit_electrical(points: &[SteadyPoint]) -> Result<ElectricalFit, Error> {
         needed: 2,
         got: points.len().min(1),
     })?;
-    Ok(ElectricalFit {
-        resistance_ohm: r,
-        torque_constant_nm_per_a: l,
-        rms_residual_v: rms(points
-            .iter()
-            .map(|p| p.voltage_v - r * p.current_a - l * p.omega_rad_per_s)),
-    })
+    Ok(ElectricalFit::with_residual(points, r, l))
 }
 
 /// R by least squares on U − λ·ω = R·I with λ given: R = Σ I·(U − λω) / Σ I².
@@ -143,13 +150,7 @@ pub fn fit_resistance(
         .map(|p| p.current_a * (p.voltage_v - l * p.omega_rad_per_s))
         .sum::<f64>()
         / sii;
-    Ok(ElectricalFit {
-        resistance_ohm: r,
-        torque_constant_nm_per_a: l,
-        rms_residual_v: rms(points
-            .iter()
-            .map(|p| p.voltage_v - r * p.current_a - l * p.omega_rad_per_s)),
-    })
+    Ok(ElectricalFit::with_residual(points, r, l))
 }
 
 /// The friction line λ·I = Γ_s + Γ_f·ω by least squares (eq. 16 without the propeller, eq. 17

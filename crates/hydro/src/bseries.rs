@@ -265,6 +265,45 @@ mod tests {
         }
     }
 
+    /// Two more published combinations: B6-65 at P/D 1.4 and B2-30 (P/D 0.7 for K_T, 1.2 for
+    /// K_Q), from the open-water tables of Kuiper (1992), The Wageningen Propeller Series,
+    /// MARIN publication 92-001, pp. 128 and 111 (`docs/models.md`, "Propeller in water").
+    #[test]
+    fn kuiper_tables_for_b6_65_and_b2_30_within_1_percent() {
+        // (Z, A_E/A_0, P/D, J, K_T or None, 10·K_Q or None)
+        let rows: &[(u32, f64, f64, f64, Option<f64>, Option<f64>)] = &[
+            (6, 0.65, 1.4, 0.0, Some(0.6034), Some(1.2095)),
+            (6, 0.65, 1.4, 0.1, Some(0.5890), Some(1.1769)),
+            (6, 0.65, 1.4, 0.2, Some(0.5692), Some(1.1386)),
+            (6, 0.65, 1.4, 0.3, Some(0.5446), Some(1.0945)),
+            (6, 0.65, 1.4, 1.2, Some(0.1613), Some(0.4203)),
+            (6, 0.65, 1.4, 1.3, Some(0.1075), Some(0.3129)),
+            (6, 0.65, 1.4, 1.4, Some(0.0528), Some(0.1987)),
+            (2, 0.30, 0.7, 0.0, Some(0.2427), None),
+            (2, 0.30, 0.7, 0.1, Some(0.2192), None),
+            (2, 0.30, 0.7, 0.2, Some(0.1933), None),
+            (2, 0.30, 0.7, 0.3, Some(0.1653), None),
+            (2, 0.30, 0.7, 0.4, Some(0.1354), None),
+            (2, 0.30, 0.7, 0.5, Some(0.1038), None),
+            (2, 0.30, 0.7, 0.6, Some(0.0710), None),
+            (2, 0.30, 1.2, 0.0, None, Some(0.6542)),
+            (2, 0.30, 1.2, 0.2, None, Some(0.5804)),
+            (2, 0.30, 1.2, 0.4, None, Some(0.4983)),
+            (2, 0.30, 1.2, 0.6, None, Some(0.4080)),
+        ];
+        for &(z, ae, pd, j, kt, kq10) in rows {
+            let p = BSeries::new(z, pd, ae);
+            if let Some(e) = kt {
+                let g = p.kt(j);
+                assert!(within(g, e, 0.01), "B{z}-{ae} P/D {pd} J {j}: K_T {g} against {e}");
+            }
+            if let Some(e) = kq10 {
+                let g = 10.0 * p.kq(j);
+                assert!(within(g, e, 0.01), "B{z}-{ae} P/D {pd} J {j}: 10·K_Q {g} against {e}");
+            }
+        }
+    }
+
     /// The cubic collapse agrees with the term-by-term sum of the tables (a transcription or
     /// exponent error in `collapse` would show), for a second combination, B3-50 at P/D 0.8.
     #[test]

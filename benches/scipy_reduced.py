@@ -44,10 +44,25 @@ def rhs(t, y):
     return [wm, wm - wh, di, dwm, dwh]
 
 t_eval = np.arange(0, 20001) * 1e-3
-for rtol in (1e-7,):
+# Optional: rtol values (default 1e-7), and --save PREFIX to write each run's samples
+# (t_s, omega_m, omega_h in rad/s, one line per 1 ms sample) for the accuracy comparison of
+# crates/reduced/examples/accuracy.rs (error against a tight-tolerance reference, in r/min).
+args = sys.argv[2:]
+save = None
+if "--save" in args:
+    i = args.index("--save")
+    save = args[i + 1]
+    del args[i:i + 2]
+# each tolerance argument is RTOL or RTOL:ATOL (default ATOL 1e-9, as for rtol 1e-7)
+tols = [(float(a.split(":")[0]), float(a.split(":")[1]) if ":" in a else 1e-9) for a in args]
+for rtol, atol in tols or [(1e-7, 1e-9)]:
     t0 = time.perf_counter()
     sol = solve_ivp(rhs, (0.0, T), [0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", rtol=rtol,
-                    atol=1e-9, t_eval=t_eval)
+                    atol=atol, t_eval=t_eval)
     dt = time.perf_counter() - t0
-    print(f"LSODA rtol {rtol:g}: {dt:.3f} s wall, status {sol.status}, nfev {sol.nfev}, "
-          f"final omega_m {sol.y[3, -1]:.12g} rad/s, mean last 0.5 s {sol.y[3, -501:].mean():.12g}")
+    print(f"LSODA rtol {rtol:g} atol {atol:g}: {dt:.3f} s wall, status {sol.status}, "
+          f"nfev {sol.nfev}, final omega_m {sol.y[3, -1]:.12g} rad/s, "
+          f"mean last 0.5 s {sol.y[3, -501:].mean():.12g}", flush=True)
+    if save:
+        np.savetxt(f"{save}_{rtol:g}_{atol:g}.csv", np.column_stack([sol.t, sol.y[3], sol.y[4]]),
+                   delimiter=",", fmt="%.17g")

@@ -2,12 +2,14 @@
 //!
 //! - [`model`]: [`ReducedModel`], eq. 14 with eqs. 8–13 on any [`rmct_core::CouplingLaw`],
 //!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval.
-//! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4 or Dormand–Prince 5(4)), locked motor.
-//! - [`rk4`], [`dopri`], [`ode`]: the two deterministic integrators and what they share.
+//! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4, Dormand–Prince 5(4) or 8(5,3)), locked motor.
+//! - [`rk4`], [`dopri`], [`dop853`], [`ode`]: the three deterministic integrators and what they
+//!   share.
 //! - [`identify`]: identification of a prototype from measurements — least squares on steady
 //!   states (eqs. 16–17) and inertia from the step-response rise time (§IV-C).
 #![warn(missing_docs)]
 
+pub mod dop853;
 pub mod dopri;
 pub mod error;
 pub mod identify;

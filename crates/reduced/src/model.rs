@@ -16,6 +16,7 @@
 //! carries the torque the servo must deliver, τ_s = I_y23·α̈ + Γ_Ff(α̇) − T_α (the law's fork
 //! torque T_α: the magnetic holding torque), and eq. 11 as printed as a separate column.
 
+use crate::dop853;
 use crate::dopri::{self, StepState, Tolerances};
 use crate::error::Error;
 use crate::ode::{SampleCursor, SolverStats};
@@ -238,6 +239,29 @@ impl ReducedModel {
                         absolute_only: [true, true, false, false, false],
                     };
                     dopri::integrate_segment(
+                        &f,
+                        t0,
+                        t1,
+                        y,
+                        &tol,
+                        &mut step,
+                        &mut cursor,
+                        &mut out,
+                        &mut stats,
+                    )?
+                }
+                Integrator::Dop853 {
+                    rtol,
+                    atol,
+                    h_max_s,
+                } => {
+                    let tol = Tolerances {
+                        rtol,
+                        atol,
+                        h_max: h_max_s,
+                        absolute_only: [true, true, false, false, false],
+                    };
+                    dop853::integrate_segment(
                         &f,
                         t0,
                         t1,

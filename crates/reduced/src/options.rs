@@ -26,6 +26,33 @@ pub enum Integrator {
         /// Largest step \[s\] (default 2e-3).
         h_max_s: f64,
     },
+    /// Adaptive Dormand–Prince 8(5,3) ("DOP853", [`crate::dop853`]) with error control and its
+    /// 7th-order dense output; the same error scales as [`Integrator::DormandPrince`].
+    Dop853 {
+        /// Relative tolerance.
+        rtol: f64,
+        /// Absolute tolerance, in the state's units (rad, A, rad/s).
+        atol: f64,
+        /// Largest step \[s\].
+        h_max_s: f64,
+    },
+}
+
+impl Integrator {
+    /// DOP853 at rtol = atol = 1e-7 with steps ≤ 4 ms: the integrator of `studies simulate`.
+    ///
+    /// On the 20 s, α = 30° run of the prototype it takes 5 267 steps (79 000 right-hand-side
+    /// evaluations) for a largest speed error of 1.2e-4 r/min over the 1 ms samples, against
+    /// 21 485 steps (139 000 evaluations) and 1.7e-4 r/min for the Dormand–Prince default
+    /// (`crates/reduced/README.md`). 4 ms is the explicit stability limit of DOP853 on the
+    /// electrical mode of the prototype: |h·λ| ≤ 6.39 on the negative real axis with
+    /// λ ≈ −R/L = −1/(0.654 ms); on a design with a faster electrical mode the error control
+    /// keeps the steps stable, at the price of rejected steps.
+    pub const DOP853_SIMULATE: Integrator = Integrator::Dop853 {
+        rtol: 1e-7,
+        atol: 1e-7,
+        h_max_s: 4e-3,
+    };
 }
 
 impl Default for Integrator {
@@ -94,6 +121,15 @@ impl ReducedOptions {
                 pos("dormand_prince.rtol", rtol)?;
                 pos("dormand_prince.atol", atol)?;
                 pos("dormand_prince.h_max_s", h_max_s)
+            }
+            Integrator::Dop853 {
+                rtol,
+                atol,
+                h_max_s,
+            } => {
+                pos("dop853.rtol", rtol)?;
+                pos("dop853.atol", atol)?;
+                pos("dop853.h_max_s", h_max_s)
             }
         }
     }

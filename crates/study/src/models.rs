@@ -213,7 +213,9 @@ fn run_model(
         DynamicKind::Reduced => {
             let opts = match options.dt_s {
                 Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
-                None => rmct_reduced::ReducedOptions::default(),
+                // DOP853: at equal accuracy about half the work of Dormand–Prince 5(4)
+                None => rmct_reduced::ReducedOptions::default()
+                    .with_integrator(rmct_reduced::Integrator::DOP853_SIMULATE),
             };
             let mut model = rmct_reduced::ReducedModel::new(design, opts)?;
             if let Some(l) = load {

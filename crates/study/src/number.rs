@@ -22,6 +22,13 @@ pub fn push_f64(out: &mut String, x: f64) {
     }
     let mut buf = ryu::Buffer::new();
     let text = buf.format_finite(x);
+    if (1e-4..1e15).contains(&x.abs()) {
+        // ryu writes plain notation for every |x| in this range (its decimal point lies within
+        // 16 digits of the first significant one), with ".0" after an integer: the layout of
+        // `{}` once that is cut. The hot path of the time series.
+        out.push_str(text.strip_suffix(".0").unwrap_or(text));
+        return;
+    }
     let (negative, text) = match text.strip_prefix('-') {
         Some(rest) => (true, rest),
         None => (false, text),
@@ -65,49 +72,29 @@ pub fn push_f64(out: &mut String, x: f64) {
     if negative {
         out.push('-');
     }
-    let a = x.abs();
-    if (1e-4..1e15).contains(&a) {
-        if point <= 0 {
-            out.push_str("0.");
-            for _ in 0..(-point) {
-                out.push('0');
-            }
-            push_ascii(out, digits);
-        } else if point as usize >= digits.len() {
-            push_ascii(out, digits);
-            for _ in 0..(point as usize - digits.len()) {
-                out.push('0');
-            }
-        } else {
-            let (int, frac) = digits.split_at(point as usize);
-            push_ascii(out, int);
-            out.push('.');
-            push_ascii(out, frac);
-        }
-    } else {
-        out.push(digits[0] as char);
-        if digits.len() > 1 {
-            out.push('.');
-            push_ascii(out, &digits[1..]);
-        }
-        out.push('e');
-        let e = point - 1;
-        if e < 0 {
-            out.push('-');
-        }
-        let mut e = e.unsigned_abs();
-        let mut rev = [0u8; 4];
-        let mut n = 0;
-        loop {
-            rev[n] = b'0' + (e % 10) as u8;
-            n += 1;
-            e /= 10;
-            if e == 0 {
-                break;
-            }
-        }
-        out.extend(rev[..n].iter().rev().map(|&d| d as char));
+    // exponent form (|x| < 1e-4 or ≥ 1e15)
+    out.push(digits[0] as char);
+    if digits.len() > 1 {
+        out.push('.');
+        push_ascii(out, &digits[1..]);
     }
+    out.push('e');
+    let e = point - 1;
+    if e < 0 {
+        out.push('-');
+    }
+    let mut e = e.unsigned_abs();
+    let mut rev = [0u8; 4];
+    let mut n = 0;
+    loop {
+        rev[n] = b'0' + (e % 10) as u8;
+        n += 1;
+        e /= 10;
+        if e == 0 {
+            break;
+        }
+    }
+    out.extend(rev[..n].iter().rev().map(|&d| d as char));
 }
 
 /// Appends ASCII digits (every byte < 0x80) to `out`.

@@ -84,39 +84,75 @@ impl FemFit {
         self.amplitude_nm * f
     }
 
-    /// The per-limb sums of one state over the N/2 distinct limbs, in one pass (each limb's
-    /// sin/cos and magnetic angle evaluated once; same arithmetic as [`limb_magnetic_angle`] and
-    /// [`crate::magnetic_angle::projected_limb_angle_rate`]): Σ sin Nθ_k, Σ sin Nθ_k·ψ'_k (energy
-    /// projection only), Σ cos Nθ_k and Σ sin Nθ_k·∂θ_k/∂α (fork torque, module doc).
+    /// The per-limb sums of one state over the N/2 distinct limbs, in one pass: Σ sin Nθ_k,
+    /// Σ sin Nθ_k·ψ'_k (energy projection only), Σ cos Nθ_k and Σ sin Nθ_k·∂θ_k/∂α (fork
+    /// torque, module doc), with θ_k = θm + kp − arctan(tan(θh + kp)·cos α) as in
+    /// [`limb_magnetic_angle`].
+    ///
+    /// Evaluated on unit complex numbers, without atan2 and without the sine of Nθ_k:
+    /// e^{iθ_k} = e^{i(θm + kp)}·(cos ψ_k − i·sin ψ_k·cos α)/√D_k with ψ_k = θh + kp and
+    /// D_k = cos²ψ_k + cos²α·sin²ψ_k (the projected limb angle arctan(tan ψ_k·cos α) is the
+    /// argument of cos ψ_k + i·sin ψ_k·cos α), and e^{iNθ_k} = (e^{iθ_k})^N by repeated
+    /// squaring. Three sin/cos per state (θm, θh, one per limb past the first) instead of three
+    /// transcendental calls per limb; and Nθ_k, a large angle after 20 s of rotation, is never
+    /// rounded before its sine is taken.
     fn sums(&self, s: &AngleState, cos_alpha: f64, sin_alpha: f64, fork: bool) -> LimbSums {
-        let n = self.pole_count as f64;
-        let pitch = 2.0 * PI / n;
+        let pitch = 2.0 * PI / self.pole_count as f64;
         let energy = self.projection == Projection::Energy;
         let mut out = LimbSums::default();
         let c2 = cos_alpha * cos_alpha;
+        let (sm0, cm0) = s.theta_m_rad.sin_cos();
+        let (sh0, ch0) = s.theta_h_rad.sin_cos();
         for k in 0..self.pole_count / 2 {
-            let phi = k as f64 * pitch;
-            let (sh, ch) = (s.theta_h_rad + phi).sin_cos();
-            let th = s.theta_m_rad + phi - (sh * cos_alpha).atan2(ch);
+            // sin/cos of θm + kp and ψ_k = θh + kp by the angle-sum formulas
+            let (sm, cm, sh, ch) = if k == 0 {
+                (sm0, cm0, sh0, ch0)
+            } else {
+                let (sp, cp) = (k as f64 * pitch).sin_cos();
+                (
+                    sm0 * cp + cm0 * sp,
+                    cm0 * cp - sm0 * sp,
+                    sh0 * cp + ch0 * sp,
+                    ch0 * cp - sh0 * sp,
+                )
+            };
             let denominator = ch * ch + c2 * sh * sh;
+            let r = denominator.sqrt();
+            let (wr, wi) = if r > 0.0 {
+                (ch / r, sh * cos_alpha / r)
+            } else {
+                (1.0, 0.0)
+            };
+            // e^{iθ_k} = e^{i(θm + kp)}·conj(w), then its N-th power
+            let (cn, sn) = complex_powi(cm * wr + sm * wi, sm * wr - cm * wi, self.pole_count);
+            out.plain += sn;
             if fork {
-                let (sn, cn) = (n * th).sin_cos();
-                out.plain += sn;
                 out.cos += cn;
                 out.sin_dtheta_dalpha += sn * sh * ch * sin_alpha / denominator;
-                if energy {
-                    out.weighted += sn * cos_alpha / denominator;
-                }
-            } else {
-                let sn = (n * th).sin();
-                out.plain += sn;
-                if energy {
-                    out.weighted += sn * cos_alpha / denominator;
-                }
+            }
+            if energy {
+                out.weighted += sn * cos_alpha / denominator;
             }
         }
         out
     }
+}
+
+/// (re + i·im)^n by repeated squaring: (Re, Im) of the power.
+fn complex_powi(re: f64, im: f64, n: u32) -> (f64, f64) {
+    let (mut br, mut bi) = (re, im);
+    let (mut rr, mut ri) = (1.0, 0.0);
+    let mut n = n;
+    while n > 0 {
+        if n & 1 == 1 {
+            (rr, ri) = (rr * br - ri * bi, rr * bi + ri * br);
+        }
+        n >>= 1;
+        if n > 0 {
+            (br, bi) = (br * br - bi * bi, 2.0 * br * bi);
+        }
+    }
+    (rr, ri)
 }
 
 /// Sums of [`FemFit::sums`].
@@ -307,6 +343,66 @@ mod tests {
             let a = law.torques(&AngleState::from_twist(d, 0.0, 0.0));
             let b = law.torques(&AngleState::from_twist(d + PI / 2.0, 1.234, 0.0));
             assert!((a.propeller_nm - b.propeller_nm).abs() < 1e-12);
+        }
+    }
+
+    /// The complex-number evaluation of the limb sums equals the definition with atan2 and
+    /// sin(Nθ_k) (module doc), for N = 2…12 poles, both projections, |α| up to 60° and shaft
+    /// angles up to ±3000 rad (a long run): the direct form loses ~N·ulp(θ) ≈ 1e-11 there.
+    #[test]
+    fn limb_sums_equal_the_atan2_definition_at_any_angle() {
+        let mut x = 0x2545_F491_4F6C_DD1Du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for n in [2u32, 4, 6, 8, 12] {
+            for projection in [Projection::Paper, Projection::Energy] {
+                let law = FemFit {
+                    pole_count: n,
+                    projection,
+                    ..FemFit::default()
+                };
+                for _ in 0..500 {
+                    let tm = (next() - 0.5) * 6000.0;
+                    let s = AngleState {
+                        theta_m_rad: tm,
+                        theta_h_rad: tm - (next() - 0.5) * 2.0,
+                        alpha_rad: (next() - 0.5) * deg_to_rad(120.0),
+                    };
+                    let (sa, ca) = s.alpha_rad.sin_cos();
+                    let got = law.sums(&s, ca, sa, true);
+                    let pitch = 2.0 * PI / n as f64;
+                    let (mut plain, mut cos, mut fork, mut weighted) = (0.0, 0.0, 0.0, 0.0);
+                    for k in 0..n / 2 {
+                        let phi = k as f64 * pitch;
+                        let th =
+                            limb_magnetic_angle(s.theta_m_rad, s.theta_h_rad, s.alpha_rad, phi);
+                        let (sh, ch) = (s.theta_h_rad + phi).sin_cos();
+                        let den = ch * ch + ca * ca * sh * sh;
+                        plain += (n as f64 * th).sin();
+                        cos += (n as f64 * th).cos();
+                        fork += (n as f64 * th).sin() * sh * ch * sa / den;
+                        weighted += (n as f64 * th).sin() * ca / den;
+                    }
+                    let tol = 1e-10 * n as f64;
+                    assert!(
+                        (got.plain - plain).abs() < tol,
+                        "N {n} {s:?}: {} vs {plain}",
+                        got.plain
+                    );
+                    assert!((got.cos - cos).abs() < tol, "N {n} {s:?}");
+                    assert!(
+                        (got.sin_dtheta_dalpha - fork).abs() < 10.0 * tol,
+                        "N {n} {s:?}"
+                    );
+                    if projection == Projection::Energy {
+                        assert!((got.weighted - weighted).abs() < 10.0 * tol, "N {n} {s:?}");
+                    }
+                }
+            }
         }
     }
 }

@@ -108,7 +108,12 @@ impl FemFit {
             let (sm, cm, sh, ch) = if k == 0 {
                 (sm0, cm0, sh0, ch0)
             } else {
-                let (sp, cp) = (k as f64 * pitch).sin_cos();
+                // a quarter turn (N = 4, k = 1) exactly; other limb offsets by sin_cos
+                let (sp, cp) = if 4 * k == self.pole_count {
+                    (1.0, 0.0)
+                } else {
+                    (k as f64 * pitch).sin_cos()
+                };
                 (
                     sm0 * cp + cm0 * sp,
                     cm0 * cp - sm0 * sp,
@@ -119,7 +124,8 @@ impl FemFit {
             let denominator = ch * ch + c2 * sh * sh;
             let r = denominator.sqrt();
             let (wr, wi) = if r > 0.0 {
-                (ch / r, sh * cos_alpha / r)
+                let inv = 1.0 / r;
+                (ch * inv, sh * cos_alpha * inv)
             } else {
                 (1.0, 0.0)
             };

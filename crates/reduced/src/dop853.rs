@@ -83,19 +83,18 @@ const D: [[f64; 16]; 4] = [
     [-0.25693933462703749003312586129e+2, 0.0, 0.0, 0.0, 0.0, -0.15418974869023643374053993627e+3, -0.23152937917604549567536039109e+3, 0.35763911791061412378285349910e+3, 0.93405324183624310003907691704e+2, -0.37458323136451633156875139351e+2, 0.10409964950896230045147246184e+3, 0.29840293426660503123344363579e+2, -0.43533456590011143754432175058e+2, 0.96324553959188282948394950600e+2, -0.39177261675615439165231486172e+2, -0.14972683625798562581422125276e+3],
 ];
 
-/// y + h·Σ_{j<S} a_j·k_j over the first `s` stages.
+/// y + h·Σ_{j<S} a_Sj·k_j: the argument of stage S (S = 12: the 8th-order solution). S is a
+/// constant, so the sum is unrolled on the coefficients of row S.
 #[inline(always)]
-fn combine<const N: usize>(
-    y: &[f64; N],
-    h: f64,
-    a: &[f64; 16],
-    k: &[[f64; N]; 16],
-    s: usize,
-) -> [f64; N] {
+fn combine<const N: usize, const S: usize>(y: &[f64; N], h: f64, k: &[[f64; N]; 16]) -> [f64; N] {
     std::array::from_fn(|i| {
         let mut acc = 0.0;
-        for j in 0..s {
-            acc += a[j] * k[j][i];
+        let mut j = 0;
+        while j < S {
+            if A[S][j] != 0.0 {
+                acc += A[S][j] * k[j][i];
+            }
+            j += 1;
         }
         y[i] + h * acc
     })
@@ -145,12 +144,14 @@ pub fn integrate_segment<const N: usize>(
         let h_min = 1e-14 * t.abs().max(1.0);
         let last = t + h >= t1 - h_min;
         let h_try = if last { t1 - t } else { h };
-        for s in 1..12 {
-            let ys = combine(&y, h_try, &A[s], &k, s);
-            k[s] = f(t + C[s] * h_try, &ys);
+        macro_rules! stages {
+            ($($s:literal)*) => {$(
+                k[$s] = f(t + C[$s] * h_try, &combine::<N, $s>(&y, h_try, &k));
+            )*};
         }
+        stages!(1 2 3 4 5 6 7 8 9 10 11);
         stats.rhs_evals += 11;
-        let y1 = combine(&y, h_try, &A[12], &k, 12);
+        let y1 = combine::<N, 12>(&y, h_try, &k);
         let mut sum5 = 0.0;
         let mut sum3 = 0.0;
         for i in 0..N {
@@ -210,10 +211,7 @@ pub fn integrate_segment<const N: usize>(
         let mut dense: Option<[[f64; N]; 7]> = None;
         while let Some(ts) = cursor.pop_until(t_new) {
             let r = dense.get_or_insert_with(|| {
-                for s in 13..16 {
-                    let ys = combine(&y, h_try, &A[s], &k, s);
-                    k[s] = f(t + C[s] * h_try, &ys);
-                }
+                stages!(13 14 15);
                 stats.rhs_evals += 3;
                 let f0: [f64; N] = std::array::from_fn(|i| y1[i] - y[i]);
                 let f1: [f64; N] = std::array::from_fn(|i| h_try * k[0][i] - f0[i]);

@@ -1,11 +1,12 @@
 """The reduced model (eq. 14, FEM-fit law, paper projection) in Python for a timing comparison
-with scipy's solve_ivp (LSODA, rtol 1e-7), on the bench scenario of benches/reduced.rs:
-6.44 V step from rest, alpha = 30 deg, 20 s, output every 1 ms.
+with scipy's solve_ivp (LSODA), on the bench scenario of benches/reduced.rs: 6.44 V step from
+rest, alpha = 30 deg, 20 s, output every 1 ms.
 
-Run: python3 benches/scipy_reduced.py [geometry/chocron2014.toml]
-Prints the wall time of solve_ivp and the final motor speed. Accuracy is judged on the final
-motor speed against the Rust model at Dormand-Prince rtol 1e-12 (91.869885956 rad/s with the
-bundled design); the numbers and the timing comparison are in crates/reduced/README.md."""
+Run: python3 benches/scipy_reduced.py [DESIGN.toml] [RTOL[:ATOL] ...] [--save PREFIX]
+(default geometry/chocron2014.toml, rtol 1e-7, atol 1e-9). Prints the wall and CPU time of
+solve_ivp, its evaluations and the final motor speed; --save writes each run's samples so that
+`cargo run --release -p rmct-reduced --example accuracy PREFIX_*.csv` measures their error
+against a tight reference, in r/min. Numbers and the comparison: crates/reduced/README.md."""
 import math, sys, time, tomllib
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -56,11 +57,11 @@ if "--save" in args:
 # each tolerance argument is RTOL or RTOL:ATOL (default ATOL 1e-9, as for rtol 1e-7)
 tols = [(float(a.split(":")[0]), float(a.split(":")[1]) if ":" in a else 1e-9) for a in args]
 for rtol, atol in tols or [(1e-7, 1e-9)]:
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     sol = solve_ivp(rhs, (0.0, T), [0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", rtol=rtol,
                     atol=atol, t_eval=t_eval)
-    dt = time.perf_counter() - t0
-    print(f"LSODA rtol {rtol:g} atol {atol:g}: {dt:.3f} s wall, status {sol.status}, "
+    dt, dc = time.perf_counter() - t0, time.process_time() - c0
+    print(f"LSODA rtol {rtol:g} atol {atol:g}: {dt:.3f} s wall, {dc:.3f} s CPU, status {sol.status}, "
           f"nfev {sol.nfev}, final omega_m {sol.y[3, -1]:.12g} rad/s, "
           f"mean last 0.5 s {sol.y[3, -501:].mean():.12g}", flush=True)
     if save:

@@ -86,16 +86,14 @@ fn main() {
         "integrator", "steps", "rej", "evals", "time_ms", "err_wm_rpm", "err_wh_rpm"
     );
     let mut configs: Vec<(String, Integrator)> = Vec::new();
-    let only853 = std::env::var("ONLY853").is_ok();
     for tol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
-        if !only853 {
-            configs.push((format!("dormand_prince {tol:e}"), dp(tol)));
-        }
+        configs.push((format!("dormand_prince {tol:e}"), dp(tol)));
     }
-    for tol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10, 1e-11] {
-        for h in [3e-3, 4e-3, 5e-3, 1e-2] {
-            configs.push((format!("dop853 {tol:e} h_max {h:e}"), d8(tol, h)));
-        }
+    for tol in [1e-6, 1e-7, 1e-8, 1e-9, 1e-10] {
+        configs.push((format!("dop853 {tol:e} h_max 4e-3"), d8(tol, 4e-3)));
+    }
+    for tol in [1e-7, 1e-8, 1e-9] {
+        configs.push((format!("dop853 {tol:e} h_max 1e-2"), d8(tol, 1e-2)));
     }
     configs.push(("rk4 1e-4".into(), Integrator::Rk4 { dt_s: 1e-4 }));
     for (name, integrator) in configs {

@@ -77,7 +77,7 @@ impl FromStr for DynamicKind {
 /// Numerical options of a dynamic run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DynamicOptions {
-    /// Fixed step [s]: RK4 step of the reduced model (adaptive Dormand–Prince when `None`),
+    /// Fixed step [s]: RK4 step of the reduced model (adaptive DOP853 when `None`),
     /// time step of the rigid-body model (its default when `None`).
     pub dt_s: Option<f64>,
     /// Rigid-body model: bushing radial-load friction on (default) or off.

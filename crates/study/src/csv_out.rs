@@ -33,12 +33,45 @@ pub const TIMESERIES_COLUMNS: &[&str] = &[
 /// about z3; `servo_torque_nm` what the servo must deliver (holding torque included) and
 /// `servo_torque_eq11_nm` eq. 11 as printed on the same trajectory. Bushing columns are empty
 /// for models without a bushing.
+///
+/// The formatting (most of the time of a long series) runs on two threads, block by block:
+/// each block of [`BLOCK_LINES`] lines is formatted into its own buffer and the buffers are
+/// written in order, so the bytes are those of a single-threaded writer.
 pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
     writeln!(w, "{}", TIMESERIES_COLUMNS.join(","))?;
-    // one reused line buffer: no allocation per number (the formatting dominates a long run)
-    let mut line = String::with_capacity(400);
-    for s in &ts.samples {
-        line.clear();
+    let mut a = String::new();
+    let mut b = String::new();
+    for pair in ts.samples.chunks(2 * BLOCK_LINES) {
+        let (first, second) = pair.split_at(pair.len().min(BLOCK_LINES));
+        a.clear();
+        b.clear();
+        if second.is_empty() {
+            format_block(&mut a, first);
+        } else {
+            std::thread::scope(|scope| {
+                let other = scope.spawn(|| {
+                    format_block(&mut b, second);
+                });
+                format_block(&mut a, first);
+                // a panic in the formatter is a bug: re-raise it here
+                if let Err(panic) = other.join() {
+                    std::panic::resume_unwind(panic);
+                }
+            });
+        }
+        w.write_all(a.as_bytes())?;
+        w.write_all(b.as_bytes())?;
+    }
+    w.flush()
+}
+
+/// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
+pub const BLOCK_LINES: usize = 8192;
+
+/// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
+fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
+    out.reserve(samples.len() * 180);
+    for s in samples {
         let values = [
             Some(s.t_s),
             Some(rad_per_s_to_rpm(s.omega_m_rad_per_s)),
@@ -60,16 +93,14 @@ pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
         debug_assert_eq!(values.len(), TIMESERIES_COLUMNS.len());
         for (i, v) in values.iter().enumerate() {
             if i > 0 {
-                line.push(',');
+                out.push(',');
             }
             if let Some(v) = v {
-                push_f64(&mut line, *v);
+                push_f64(out, *v);
             }
         }
-        line.push('\n');
-        w.write_all(line.as_bytes())?;
+        out.push('\n');
     }
-    w.flush()
 }
 
 /// Columns of `studies torque` output.
@@ -98,4 +129,51 @@ pub fn write_torque<W: Write>(mut w: W, rows: &[TorqueRow]) -> io::Result<()> {
         )?;
     }
     w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    //! The block-parallel time-series writer gives the bytes of a one-pass writer, in order,
+    //! for every length around the block boundaries.
+    use super::*;
+    use rmct_core::Sample;
+
+    #[test]
+    fn block_writer_equals_one_pass_formatting() {
+        let sample = |k: usize| {
+            let t = k as f64 * 1e-3;
+            Sample {
+                t_s: t,
+                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
+                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
+                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
+                alpha_rad: 0.5,
+                theta_m_rad: 90.0 * t,
+                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
+                bushing_radial_load_n: (k % 3 == 0).then_some(k as f64),
+                ..Sample::default()
+            }
+        };
+        for n in [
+            0,
+            1,
+            BLOCK_LINES - 1,
+            BLOCK_LINES,
+            BLOCK_LINES + 1,
+            2 * BLOCK_LINES,
+            2 * BLOCK_LINES + 7,
+            5 * BLOCK_LINES + 3,
+        ] {
+            let ts = TimeSeries {
+                samples: (0..n).map(sample).collect(),
+            };
+            let mut got = Vec::new();
+            write_timeseries(&mut got, &ts).unwrap();
+            let mut expected = TIMESERIES_COLUMNS.join(",");
+            expected.push('\n');
+            format_block(&mut expected, &ts.samples);
+            assert!(got == expected.as_bytes(), "{n} samples");
+            assert_eq!(got.iter().filter(|&&c| c == b'\n').count(), n + 1);
+        }
+    }
 }

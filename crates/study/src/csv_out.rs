@@ -150,7 +150,7 @@ mod tests {
                 alpha_rad: 0.5,
                 theta_m_rad: 90.0 * t,
                 theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
-                bushing_radial_load_n: (k % 3 == 0).then_some(k as f64),
+                bushing_radial_load_n: k.is_multiple_of(3).then_some(k as f64),
                 ..Sample::default()
             }
         };

@@ -1,11 +1,12 @@
 """The reduced model (eq. 14, FEM-fit law, paper projection) in Python for a timing comparison
-with scipy's solve_ivp (LSODA, rtol 1e-7), on the bench scenario of benches/reduced.rs:
-6.44 V step from rest, alpha = 30 deg, 20 s, output every 1 ms.
+with scipy's solve_ivp (LSODA), on the bench scenario of benches/reduced.rs: 6.44 V step from
+rest, alpha = 30 deg, 20 s, output every 1 ms.
 
-Run: python3 benches/scipy_reduced.py [geometry/chocron2014.toml]
-Prints the wall time of solve_ivp and the final motor speed. Accuracy is judged on the final
-motor speed against the Rust model at Dormand-Prince rtol 1e-12 (91.869885956 rad/s with the
-bundled design); the numbers and the timing comparison are in crates/reduced/README.md."""
+Run: python3 benches/scipy_reduced.py [DESIGN.toml] [RTOL[:ATOL] ...] [--save PREFIX]
+(default geometry/chocron2014.toml, rtol 1e-7, atol 1e-9). Prints the wall and CPU time of
+solve_ivp, its evaluations and the final motor speed; --save writes each run's samples so that
+`cargo run --release -p rmct-reduced --example accuracy PREFIX_*.csv` measures their error
+against a tight reference, in r/min. Numbers and the comparison: crates/reduced/README.md."""
 import math, sys, time, tomllib
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -44,10 +45,25 @@ def rhs(t, y):
     return [wm, wm - wh, di, dwm, dwh]
 
 t_eval = np.arange(0, 20001) * 1e-3
-for rtol in (1e-7,):
-    t0 = time.perf_counter()
+# Optional: rtol values (default 1e-7), and --save PREFIX to write each run's samples
+# (t_s, omega_m, omega_h in rad/s, one line per 1 ms sample) for the accuracy comparison of
+# crates/reduced/examples/accuracy.rs (error against a tight-tolerance reference, in r/min).
+args = sys.argv[2:]
+save = None
+if "--save" in args:
+    i = args.index("--save")
+    save = args[i + 1]
+    del args[i:i + 2]
+# each tolerance argument is RTOL or RTOL:ATOL (default ATOL 1e-9, as for rtol 1e-7)
+tols = [(float(a.split(":")[0]), float(a.split(":")[1]) if ":" in a else 1e-9) for a in args]
+for rtol, atol in tols or [(1e-7, 1e-9)]:
+    t0, c0 = time.perf_counter(), time.process_time()
     sol = solve_ivp(rhs, (0.0, T), [0.0, 0.0, 0.0, 0.0, 0.0], method="LSODA", rtol=rtol,
-                    atol=1e-9, t_eval=t_eval)
-    dt = time.perf_counter() - t0
-    print(f"LSODA rtol {rtol:g}: {dt:.3f} s wall, status {sol.status}, nfev {sol.nfev}, "
-          f"final omega_m {sol.y[3, -1]:.12g} rad/s, mean last 0.5 s {sol.y[3, -501:].mean():.12g}")
+                    atol=atol, t_eval=t_eval)
+    dt, dc = time.perf_counter() - t0, time.process_time() - c0
+    print(f"LSODA rtol {rtol:g} atol {atol:g}: {dt:.3f} s wall, {dc:.3f} s CPU, status {sol.status}, "
+          f"nfev {sol.nfev}, final omega_m {sol.y[3, -1]:.12g} rad/s, "
+          f"mean last 0.5 s {sol.y[3, -501:].mean():.12g}", flush=True)
+    if save:
+        np.savetxt(f"{save}_{rtol:g}_{atol:g}.csv", np.column_stack([sol.t, sol.y[3], sol.y[4]]),
+                   delimiter=",", fmt="%.17g")

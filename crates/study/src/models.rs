@@ -77,7 +77,7 @@ impl FromStr for DynamicKind {
 /// Numerical options of a dynamic run.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct DynamicOptions {
-    /// Fixed step [s]: RK4 step of the reduced model (adaptive Dormand–Prince when `None`),
+    /// Fixed step [s]: RK4 step of the reduced model (adaptive DOP853 when `None`),
     /// time step of the rigid-body model (its default when `None`).
     pub dt_s: Option<f64>,
     /// Rigid-body model: bushing radial-load friction on (default) or off.
@@ -213,7 +213,9 @@ fn run_model(
         DynamicKind::Reduced => {
             let opts = match options.dt_s {
                 Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
-                None => rmct_reduced::ReducedOptions::default(),
+                // DOP853: at equal accuracy about half the work of Dormand–Prince 5(4)
+                None => rmct_reduced::ReducedOptions::default()
+                    .with_integrator(rmct_reduced::Integrator::DOP853_SIMULATE),
             };
             let mut model = rmct_reduced::ReducedModel::new(design, opts)?;
             if let Some(l) = load {

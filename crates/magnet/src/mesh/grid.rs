@@ -1,0 +1,209 @@
+//! The structured spherical grid (r, colatitude θ, azimuth φ) centred on the rotor centre, fixed
+//! in the world frame R0.
+//!
+//! The core sphere (r < r_c), the limb-tip sphere R_s and the bore R_i are concentric with the
+//! grid at every pose, so the gap shell R_s < r < R_i is a whole number of cell layers and is all
+//! air; only the limbs, the pole pieces and the magnets cut cells. Radial faces: the core in
+//! cells of about r_c/4, the limb flanks and the carrier in cells of `radial_step`, the gap in
+//! `gap_cells` equal layers, then air in layers growing by [`FAR_GROWTH`] out to the far boundary
+//! R_far = [`FAR_FACTOR`]·R_max (R_max the carrier's outermost point), where ψ = 0. Polar faces:
+//! equal cells of `polar_step` in the band of latitudes that the pole pieces, the magnets and the
+//! limbs (tilted by up to [`ALPHA_MAX_RAD`]) occupy, plus [`POLAR_MARGIN_RAD`], and cells growing
+//! by [`FAR_GROWTH`] from there to the poles; the grid is symmetric about the equator. Azimuth:
+//! `azimuth_cells` equal cells starting at φ = 0 (symmetric about the x–z plane).
+
+use crate::geometry::Geometry;
+
+/// Growth ratio of the cell sizes outside the refined regions (far air, polar caps).
+pub const FAR_GROWTH: f64 = 1.35;
+/// Far boundary radius over the carrier's outermost radius (ψ = 0 there).
+pub const FAR_FACTOR: f64 = 3.0;
+/// Largest tilt the refined polar band is built for [rad] (the prototype's ±30°).
+pub const ALPHA_MAX_RAD: f64 = 30.0 * std::f64::consts::PI / 180.0;
+/// Margin of the refined polar band beyond the parts it covers [rad].
+pub const POLAR_MARGIN_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Resolution of the mesh.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MeshResolution {
+    /// Equal radial layers in the air gap (≥ 2: the Maxwell-stress spheres are the gap's interior
+    /// layer faces).
+    pub gap_cells: usize,
+    /// Radial cell size over the limb flanks and the carrier [m].
+    pub radial_step_m: f64,
+    /// Polar cell size in the refined band [rad].
+    pub polar_step_rad: f64,
+    /// Azimuthal cells over 2π.
+    pub azimuth_cells: usize,
+    /// Sample lines per cell along r and along θ for the material fractions (each line is cut
+    /// exactly along φ).
+    pub samples: usize,
+}
+
+impl MeshResolution {
+    /// Coarse mesh for the fast physics tests: 2 gap layers, 2 mm, 4°, 60 azimuthal cells.
+    pub fn coarse() -> Self {
+        Self {
+            gap_cells: 2,
+            radial_step_m: 2.0e-3,
+            polar_step_rad: 4f64.to_radians(),
+            azimuth_cells: 60,
+            samples: 3,
+        }
+    }
+    /// Medium mesh: 3 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells.
+    pub fn medium() -> Self {
+        Self {
+            gap_cells: 3,
+            radial_step_m: 1.2e-3,
+            polar_step_rad: 2.5f64.to_radians(),
+            azimuth_cells: 120,
+            samples: 3,
+        }
+    }
+    /// Fine mesh: 4 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells.
+    pub fn fine() -> Self {
+        Self {
+            gap_cells: 4,
+            radial_step_m: 0.8e-3,
+            polar_step_rad: 1.6f64.to_radians(),
+            azimuth_cells: 180,
+            samples: 3,
+        }
+    }
+}
+
+/// Cell faces of the grid.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// Radial faces, from 0 to R_far [m].
+    pub r: Vec<f64>,
+    /// Polar faces (colatitude), from 0 to π [rad].
+    pub theta: Vec<f64>,
+    /// Azimuthal cells over 2π.
+    pub n_phi: usize,
+    /// Index of the radial face at the limb tips R_s (the gap layers are
+    /// `gap_first..gap_first + gap_cells`).
+    pub gap_first: usize,
+    /// Gap layers.
+    pub gap_cells: usize,
+}
+
+fn push_uniform(v: &mut Vec<f64>, to: f64, step: f64) {
+    let from = *v.last().expect("start");
+    let n = ((to - from) / step).ceil().max(1.0) as usize;
+    for i in 1..=n {
+        v.push(from + (to - from) * i as f64 / n as f64);
+    }
+}
+
+/// Sizes growing by `growth` from `first` until they span `length`, rescaled to fit exactly.
+fn growing(length: f64, first: f64, growth: f64) -> Vec<f64> {
+    let mut sizes = Vec::new();
+    let (mut s, mut total) = (first, 0.0);
+    while total + s < length {
+        sizes.push(s);
+        total += s;
+        s *= growth;
+    }
+    if sizes.is_empty() || length - total > 0.5 * s {
+        sizes.push(s);
+        total += s;
+    }
+    sizes.iter().map(|x| x * length / total).collect()
+}
+
+impl Grid {
+    /// Grid of a geometry at a resolution.
+    pub fn new(g: &Geometry, res: &MeshResolution) -> Self {
+        let rc = g.core_radius_m;
+        let rs = g.sphere_radius_m;
+        let ri = g.pole_face_radius_m;
+        let r_max = carrier_max_radius(g);
+        let mut r = vec![0.0];
+        push_uniform(&mut r, rc, 0.25 * rc);
+        push_uniform(&mut r, rs, res.radial_step_m);
+        let gap_first = r.len() - 1;
+        let gap_cells = res.gap_cells.max(2);
+        push_uniform(&mut r, ri, g.air_gap_m / gap_cells as f64 * 0.999_999_999);
+        // exact bore
+        *r.last_mut().expect("bore") = ri;
+        push_uniform(&mut r, r_max, res.radial_step_m);
+        let far = FAR_FACTOR * r_max;
+        let first = r[r.len() - 1] - r[r.len() - 2];
+        for s in growing(far - r_max, first * FAR_GROWTH, FAR_GROWTH) {
+            let last = *r.last().expect("r");
+            r.push(last + s);
+        }
+        *r.last_mut().expect("far") = far;
+        // polar band: latitudes of the pole pieces and magnets at the bore, of the tilted limbs
+        let half_pi = 0.5 * std::f64::consts::PI;
+        let lat_carrier = (0.5 * g.pole_height_m.max(g.magnet_height_m) / ri).min(1.0).asin();
+        let lat_limb = (0.5 * g.limb_height_m / rs).min(1.0).asin() + ALPHA_MAX_RAD;
+        let band = (lat_carrier.max(lat_limb) + POLAR_MARGIN_RAD).min(half_pi);
+        let n_band = (band / res.polar_step_rad).ceil().max(1.0) as usize;
+        let step = band / n_band as f64;
+        let mut lat = vec![0.0];
+        for i in 1..=n_band {
+            lat.push(step * i as f64);
+        }
+        if band < half_pi - 1e-12 {
+            for s in growing(half_pi - band, step * FAR_GROWTH, FAR_GROWTH) {
+                let last = *lat.last().expect("lat");
+                lat.push(last + s);
+            }
+            *lat.last_mut().expect("lat") = half_pi;
+        }
+        // colatitudes, symmetric about the equator
+        let mut theta: Vec<f64> = lat.iter().rev().map(|l| half_pi - l).collect();
+        theta.extend(lat.iter().skip(1).map(|l| half_pi + l));
+        theta[0] = 0.0;
+        *theta.last_mut().expect("theta") = std::f64::consts::PI;
+        Self {
+            r,
+            theta,
+            n_phi: res.azimuth_cells,
+            gap_first,
+            gap_cells,
+        }
+    }
+
+    /// Radial cells.
+    pub fn n_r(&self) -> usize {
+        self.r.len() - 1
+    }
+    /// Polar cells.
+    pub fn n_theta(&self) -> usize {
+        self.theta.len() - 1
+    }
+    /// Number of cells (unknowns).
+    pub fn cells(&self) -> usize {
+        self.n_r() * self.n_theta() * self.n_phi
+    }
+    /// Azimuthal cell size [rad].
+    pub fn dphi(&self) -> f64 {
+        2.0 * std::f64::consts::PI / self.n_phi as f64
+    }
+    /// Linear index of cell (ir, iθ, iφ): φ fastest.
+    pub fn index(&self, ir: usize, it: usize, ip: usize) -> usize {
+        (ir * self.n_theta() + it) * self.n_phi + ip
+    }
+    /// Centre radius of radial cell `ir` [m].
+    pub fn rc(&self, ir: usize) -> f64 {
+        0.5 * (self.r[ir] + self.r[ir + 1])
+    }
+    /// Centre colatitude of polar cell `it` [rad].
+    pub fn tc(&self, it: usize) -> f64 {
+        0.5 * (self.theta[it] + self.theta[it + 1])
+    }
+}
+
+/// Outermost radius of the carrier: the pole pieces' outer cylinder at their top and bottom, or
+/// a magnet's outer corner [m].
+pub fn carrier_max_radius(g: &Geometry) -> f64 {
+    let ro = g.pole_face_radius_m + g.pole_radial_length_m;
+    let poles = ro.hypot(0.5 * g.pole_height_m);
+    let xo = g.pole_face_radius_m + g.magnet_radial_length_m;
+    let magnets = (xo.hypot(0.5 * g.magnet_thickness_m)).hypot(0.5 * g.magnet_height_m);
+    poles.max(magnets)
+}

@@ -1,0 +1,399 @@
+//! Second fidelity level: a mesh reluctance network (finite volumes) of the whole coupling on a
+//! structured spherical grid, solved sparse by preconditioned conjugate gradients, torques by the
+//! Maxwell stress in the air gap (docs/models.md, "Mesh reluctance network").
+//!
+//! Unknowns: the total scalar potential ψ at the cell centres of [`grid::Grid`] (H = −∇ψ; ψ = 0
+//! on the far sphere). Each face between two cells i, j (along r, θ or φ) is a branch: two
+//! half-cells in series, each a permeance μ0·μ_d·A/d (A the face area, d the centre-to-face
+//! distance, μ_d the cell's permeability along the face normal) with the MMF F = M_d·d/(μ0·μ_d)
+//! of the cell's remanence M (B = μ0·μ_d·H + M in a magnet):
+//!
+//!   Φ_ij = G_ij·(ψ_i − ψ_j + F_i + F_j),   1/G_ij = d_i/(μ0 μ_i A) + d_j/(μ0 μ_j A),
+//!
+//! and Kirchhoff's law Σ_j Φ_ij = 0 in every cell (∇·B = 0) gives K·ψ = b, K symmetric positive
+//! definite. The co-energy is W′ = Σ_faces ½·G·(Δψ + F_i + F_j)² (plus the far boundary's
+//! ½·G·ψ²), whose minimum over ψ is the solution, so the torque on a body is ∂W′/∂θ at fixed
+//! sources.
+//!
+//! Mixing rule (a cell the steel fills in part, steel fraction f): the exact permeability of a
+//! laminate, μ_∥ = f·μ_s + (1 − f)·μ_a along the interface and μ_⊥ = 1/(f/μ_s + (1 − f)/μ_a)
+//! across it, projected on the face normal e_d: μ_d = μ_⊥·n_d² + μ_∥·(1 − n_d²), the interface
+//! normal n along the first moment of the steel in the cell, scaled by the cell's sizes
+//! (n_d ∝ m_d/L_d²); with no moment (f = 0, 1 or a symmetric cut) the orientation average
+//! (μ_∥ + 2μ_⊥)/3. μ_a is the non-steel part's mean (magnet μ_rec and air).
+//!
+//! Torque: Maxwell stress on the spheres of the gap's interior layer faces (all air), averaged
+//! over them: T = (1/μ0)·∮ B_r·(r × B_t) dA on the rotor; B_r is the face's flux over its area,
+//! B_t = μ0·H_t from central differences of ψ in the two adjacent layers. The propeller torque is
+//! T·z3, the fork torque T·y0, the motor torque the reaction −T·z1.
+
+pub mod bodies;
+pub mod grid;
+pub mod pcg;
+
+use crate::error::Error;
+use crate::geometry::Geometry;
+use crate::material::{Steel, MU0};
+use bodies::{fractions, Bodies, Fractions};
+use grid::{Grid, MeshResolution};
+use nalgebra::Vector3;
+use pcg::Stencil;
+use rmct_core::frames::propeller_rotation;
+use rmct_core::{AngleState, CouplingTorques};
+
+/// Relative residual the conjugate gradients stop at.
+pub const PCG_TOLERANCE: f64 = 1e-9;
+/// Iteration limit of the conjugate gradients.
+pub const PCG_MAX_ITERATIONS: usize = 20_000;
+
+/// The mesh level of one geometry.
+#[derive(Debug, Clone)]
+pub struct MeshModel {
+    geometry: Geometry,
+    grid: Grid,
+    resolution: MeshResolution,
+    mu_s: f64,
+}
+
+/// The solved mesh at one pose.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MeshSolution {
+    /// Torques on the carrier (about z1), the rotor (about z3) and the fork axis (y0) [N·m].
+    pub torques: CouplingTorques,
+    /// Whole torque on the rotor about its centre, world axes [N·m].
+    pub rotor_torque_nm: [f64; 3],
+    /// Co-energy W′ [J] (up to a constant of the magnets).
+    pub coenergy_j: f64,
+    /// Conjugate-gradient iterations.
+    pub iterations: usize,
+    /// Unknowns.
+    pub unknowns: usize,
+}
+
+/// Directional relative permeabilities of a cell from its fractions (module doc).
+fn mix(f: f64, mu_s: f64, mu_a: f64, n: Option<[f64; 3]>) -> [f64; 3] {
+    if f <= 0.0 {
+        return [mu_a; 3];
+    }
+    if f >= 1.0 {
+        return [mu_s; 3];
+    }
+    let par = f * mu_s + (1.0 - f) * mu_a;
+    let ser = 1.0 / (f / mu_s + (1.0 - f) / mu_a);
+    match n {
+        Some(n) => n.map(|nd| ser * nd * nd + par * (1.0 - nd * nd)),
+        None => [(par + 2.0 * ser) / 3.0; 3],
+    }
+}
+
+impl MeshModel {
+    /// Mesh level of a geometry at a resolution. Linear steel only (an error names the law
+    /// otherwise).
+    pub fn new(geometry: Geometry, resolution: MeshResolution) -> Result<Self, Error> {
+        let mu_s = match geometry.steel {
+            Steel::Constant { mu_r } => mu_r,
+            _ => {
+                return Err(Error::InvalidOption {
+                    key: "steel".into(),
+                    message: "the mesh level models linear steel only (model = \"constant\")"
+                        .into(),
+                })
+            }
+        };
+        if resolution.azimuth_cells < 8 || resolution.samples == 0 {
+            return Err(Error::InvalidOption {
+                key: "mesh resolution".into(),
+                message: "needs at least 8 azimuthal cells and one sample line".into(),
+            });
+        }
+        let grid = Grid::new(&geometry, &resolution);
+        Ok(Self {
+            geometry,
+            grid,
+            resolution,
+            mu_s,
+        })
+    }
+
+    /// The grid.
+    pub fn grid(&self) -> &Grid {
+        &self.grid
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &Geometry {
+        &self.geometry
+    }
+
+    /// Material fractions at a pose.
+    pub fn fractions(&self, s: &AngleState) -> Fractions {
+        let r3 = propeller_rotation(s.theta_h_rad, s.alpha_rad);
+        let b = Bodies::new(&self.geometry, s.theta_m_rad, &r3);
+        fractions(&self.grid, &self.geometry, &b, self.resolution.samples)
+    }
+
+    /// Solves the mesh at pose `s`.
+    pub fn evaluate(&self, s: &AngleState) -> Result<MeshSolution, Error> {
+        if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "angle state".into(),
+            });
+        }
+        let fr = self.fractions(s);
+        let sys = self.assemble(&fr);
+        let sol = pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS);
+        if !(sol.relative_residual <= 1e3 * PCG_TOLERANCE) {
+            return Err(Error::NotConverged {
+                iters: sol.iterations,
+                residual: sol.relative_residual,
+            });
+        }
+        let psi = &sol.x;
+        let coenergy = sys.coenergy(psi);
+        let t = self.maxwell_torque(psi, &sys);
+        let r3 = propeller_rotation(s.theta_h_rad, s.alpha_rad);
+        let z3 = r3 * Vector3::z();
+        let torques = CouplingTorques {
+            motor_nm: -t.z,
+            propeller_nm: t.dot(&z3),
+            fork_nm: t.y,
+            rotor_force_n: [0.0; 3],
+        };
+        if !(t.iter().all(|x| x.is_finite()) && coenergy.is_finite()) {
+            return Err(Error::NonFinite {
+                what: "mesh torque or co-energy".into(),
+            });
+        }
+        Ok(MeshSolution {
+            torques,
+            rotor_torque_nm: [t.x, t.y, t.z],
+            coenergy_j: coenergy,
+            iterations: sol.iterations,
+            unknowns: self.grid.cells(),
+        })
+    }
+
+    fn assemble(&self, fr: &Fractions) -> System {
+        let gr = &self.grid;
+        let (nr, nt, np) = (gr.n_r(), gr.n_theta(), gr.n_phi);
+        let n = gr.cells();
+        let dphi = gr.dphi();
+        let mu_rec = self.geometry.recoil_permeability;
+        let br = self.geometry.remanence_t * self.geometry.flux_leakage_factor;
+        // per cell: directional μ (absolute) and remanence components along e_r, e_θ, e_φ
+        let mut mu = vec![[0.0; 3]; n];
+        let mut rem = vec![[0.0; 3]; n];
+        for ir in 0..nr {
+            let (r0, r1) = (gr.r[ir], gr.r[ir + 1]);
+            let len_r = r1 - r0;
+            let rc = gr.rc(ir);
+            for it in 0..nt {
+                let tc = gr.tc(it);
+                let len_t = rc * (gr.theta[it + 1] - gr.theta[it]);
+                let len_p = rc * tc.sin() * dphi;
+                for ip in 0..np {
+                    let i = gr.index(ir, it, ip);
+                    let f = fr.steel[i];
+                    let fm = fr.magnet[i];
+                    let fa = (1.0 - f - fm).max(0.0);
+                    let mu_a = if f < 1.0 && fm > 0.0 {
+                        (fm * mu_rec + fa) / (fm + fa).max(1e-300)
+                    } else {
+                        1.0
+                    };
+                    let m = fr.moment[i];
+                    let g = [m[0] / (len_r * len_r), m[1] / (len_t * len_t), m[2] / (len_p * len_p)];
+                    let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
+                    let nrm = if gn > 1e-9 / len_r.min(len_t).min(len_p) {
+                        Some(g.map(|x| x / gn))
+                    } else {
+                        None
+                    };
+                    mu[i] = mix(f, self.mu_s, mu_a, nrm).map(|x| MU0 * x);
+                    if fm > 0.0 {
+                        let pc = (ip as f64 + 0.5) * dphi;
+                        let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
+                        let e_r = Vector3::new(st * cp, st * sp, ct);
+                        let e_t = Vector3::new(ct * cp, ct * sp, -st);
+                        let e_p = Vector3::new(-sp, cp, 0.0);
+                        let mv = fr.magnetisation[i] * br;
+                        rem[i] = [mv.dot(&e_r), mv.dot(&e_t), mv.dot(&e_p)];
+                    }
+                }
+            }
+        }
+        let mut k = Stencil {
+            dims: [nr, nt, np],
+            diag: vec![0.0; n],
+            g_r: vec![0.0; n],
+            g_t: vec![0.0; n],
+            g_p: vec![0.0; n],
+        };
+        let mut e_r = vec![0.0; n];
+        let mut e_t = vec![0.0; n];
+        let mut e_p = vec![0.0; n];
+        let mut b = vec![0.0; n];
+        let mut g_far = vec![0.0; nt * np];
+        for ir in 0..nr {
+            let (r0, r1) = (gr.r[ir], gr.r[ir + 1]);
+            let rc = gr.rc(ir);
+            for it in 0..nt {
+                let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
+                let tc = gr.tc(it);
+                for ip in 0..np {
+                    let i = gr.index(ir, it, ip);
+                    // radial face at r1
+                    let a = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                    if ir + 1 < nr {
+                        let j = gr.index(ir + 1, it, ip);
+                        let (di, dj) = (r1 - rc, gr.rc(ir + 1) - r1);
+                        let g = a / (di / mu[i][0] + dj / mu[j][0]);
+                        let e = rem[i][0] * di / mu[i][0] + rem[j][0] * dj / mu[j][0];
+                        k.g_r[i] = g;
+                        e_r[i] = e;
+                    } else {
+                        let g = a * mu[i][0] / (r1 - rc);
+                        g_far[it * np + ip] = g;
+                        k.diag[i] += g;
+                        b[i] -= g * rem[i][0] * (r1 - rc) / mu[i][0];
+                    }
+                    // polar face at t1
+                    if it + 1 < nt {
+                        let j = gr.index(ir, it + 1, ip);
+                        let a = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                        let tcj = gr.tc(it + 1);
+                        let (di, dj) = (rc * (t1 - tc), rc * (tcj - t1));
+                        let g = a / (di / mu[i][1] + dj / mu[j][1]);
+                        let e = rem[i][1] * di / mu[i][1] + rem[j][1] * dj / mu[j][1];
+                        k.g_t[i] = g;
+                        e_t[i] = e;
+                    }
+                    // azimuthal face at φ_{ip+1}
+                    let j = gr.index(ir, it, (ip + 1) % np);
+                    let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
+                    let d = 0.5 * rc * tc.sin() * dphi;
+                    let g = a / (d / mu[i][2] + d / mu[j][2]);
+                    let e = (rem[i][2] / mu[i][2] + rem[j][2] / mu[j][2]) * d;
+                    k.g_p[i] = g;
+                    e_p[i] = e;
+                }
+            }
+        }
+        // diagonal and right-hand side: Σ_j G_ij (ψ_i − ψ_j) = −Σ_j G_ij·E_ij (E along i → j)
+        let (st, sr) = (np, nt * np);
+        for ir in 0..nr {
+            for it in 0..nt {
+                for ip in 0..np {
+                    let i = gr.index(ir, it, ip);
+                    let mut add = |j: usize, g: f64, e: f64| {
+                        k.diag[i] += g;
+                        k.diag[j] += g;
+                        b[i] -= g * e;
+                        b[j] += g * e;
+                    };
+                    add(gr.index(ir, it, (ip + 1) % np), k.g_p[i], e_p[i]);
+                    if it + 1 < nt {
+                        add(i + st, k.g_t[i], e_t[i]);
+                    }
+                    if ir + 1 < nr {
+                        add(i + sr, k.g_r[i], e_r[i]);
+                    }
+                }
+            }
+        }
+        System {
+            k,
+            b,
+            e_r,
+            e_t,
+            e_p,
+            g_far,
+        }
+    }
+
+    /// Maxwell-stress torque on the rotor, averaged over the gap's interior layer faces.
+    fn maxwell_torque(&self, psi: &[f64], sys: &System) -> Vector3<f64> {
+        let gr = &self.grid;
+        let (nt, np) = (gr.n_theta(), gr.n_phi);
+        let dphi = gr.dphi();
+        let h_tan = |ir: usize, it: usize, ip: usize| -> (f64, f64) {
+            let rc = gr.rc(ir);
+            let (ia, ib) = (it.saturating_sub(1), (it + 1).min(nt - 1));
+            let dt = gr.tc(ib) - gr.tc(ia);
+            let ht = -(psi[gr.index(ir, ib, ip)] - psi[gr.index(ir, ia, ip)]) / (rc * dt);
+            let pn = (ip + 1) % np;
+            let pp = (ip + np - 1) % np;
+            let hp = -(psi[gr.index(ir, it, pn)] - psi[gr.index(ir, it, pp)])
+                / (rc * gr.tc(it).sin() * 2.0 * dphi);
+            (ht, hp)
+        };
+        let mut total = Vector3::zeros();
+        let faces = gr.gap_first + 1..gr.gap_first + gr.gap_cells;
+        let count = faces.len();
+        for m in faces {
+            let rf = gr.r[m];
+            for it in 0..nt {
+                let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
+                let tc = gr.tc(it);
+                let a = rf * rf * (t0.cos() - t1.cos()) * dphi;
+                for ip in 0..np {
+                    let i = gr.index(m - 1, it, ip);
+                    let j = gr.index(m, it, ip);
+                    let flux = sys.k.g_r[i] * (psi[i] - psi[j] + sys.e_r[i]);
+                    let b_r = flux / a;
+                    let (ht0, hp0) = h_tan(m - 1, it, ip);
+                    let (ht1, hp1) = h_tan(m, it, ip);
+                    let b_t = MU0 * 0.5 * (ht0 + ht1);
+                    let b_p = MU0 * 0.5 * (hp0 + hp1);
+                    let pc = (ip as f64 + 0.5) * dphi;
+                    let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
+                    let e_t = Vector3::new(ct * cp, ct * sp, -st);
+                    let e_p = Vector3::new(-sp, cp, 0.0);
+                    // r e_r × (B_θ e_θ + B_φ e_φ) = r (B_θ e_φ − B_φ e_θ)
+                    total += (e_p * b_t - e_t * b_p) * (b_r * rf * a / MU0);
+                }
+            }
+        }
+        total / count as f64
+    }
+}
+
+/// The assembled system and what the co-energy and the stress need.
+struct System {
+    k: Stencil,
+    b: Vec<f64>,
+    e_r: Vec<f64>,
+    e_t: Vec<f64>,
+    e_p: Vec<f64>,
+    g_far: Vec<f64>,
+}
+
+impl System {
+    /// W′ = Σ ½·G·(ψ_i − ψ_j + E)² over the faces, plus the far boundary.
+    fn coenergy(&self, psi: &[f64]) -> f64 {
+        let [nr, nt, np] = self.k.dims;
+        let (st, sr) = (np, nt * np);
+        let mut w = 0.0;
+        for ir in 0..nr {
+            for it in 0..nt {
+                let base = (ir * nt + it) * np;
+                for ip in 0..np {
+                    let i = base + ip;
+                    let j = base + (ip + 1) % np;
+                    w += 0.5 * self.k.g_p[i] * (psi[i] - psi[j] + self.e_p[i]).powi(2);
+                    if it + 1 < nt {
+                        w += 0.5 * self.k.g_t[i] * (psi[i] - psi[i + st] + self.e_t[i]).powi(2);
+                    }
+                    if ir + 1 < nr {
+                        w += 0.5 * self.k.g_r[i] * (psi[i] - psi[i + sr] + self.e_r[i]).powi(2);
+                    }
+                }
+            }
+        }
+        let last = (nr - 1) * sr;
+        for (q, g) in self.g_far.iter().enumerate() {
+            w += 0.5 * g * psi[last + q].powi(2);
+        }
+        w
+    }
+}

@@ -1,0 +1,196 @@
+//! Preconditioned conjugate gradients on the grid's 7-point matrix, sequential (so the result
+//! does not depend on the thread count), preconditioned by the diagonal incomplete Cholesky
+//! factorisation D-ILU: M = (D + L)·D⁻¹·(D + Lᵀ), L the strict lower part of K in the natural
+//! ordering (φ fastest), d_i = k_ii − Σ_{j<i} k_ij²/d_j, so that diag(M) = diag(K).
+
+/// The symmetric 7-point matrix: `diag[i]`, and the permeances to the next cell along r, θ and
+/// φ (periodic) stored at the lower cell (the matrix entry is −G).
+#[derive(Debug, Clone)]
+pub struct Stencil {
+    /// Cells along r, θ, φ.
+    pub dims: [usize; 3],
+    /// Diagonal.
+    pub diag: Vec<f64>,
+    /// Permeance to (ir + 1, iθ, iφ).
+    pub g_r: Vec<f64>,
+    /// Permeance to (ir, iθ + 1, iφ).
+    pub g_t: Vec<f64>,
+    /// Permeance to (ir, iθ, iφ + 1 mod n_φ).
+    pub g_p: Vec<f64>,
+}
+
+impl Stencil {
+    fn matvec(&self, x: &[f64], y: &mut [f64]) {
+        let [nr, nt, np] = self.dims;
+        let st = np;
+        let sr = nt * np;
+        for (i, yi) in y.iter_mut().enumerate() {
+            *yi = self.diag[i] * x[i];
+        }
+        for ir in 0..nr {
+            for it in 0..nt {
+                let base = (ir * nt + it) * np;
+                for ip in 0..np {
+                    let i = base + ip;
+                    let j = base + (ip + 1) % np;
+                    let g = self.g_p[i];
+                    y[i] -= g * x[j];
+                    y[j] -= g * x[i];
+                    if it + 1 < nt {
+                        let g = self.g_t[i];
+                        y[i] -= g * x[i + st];
+                        y[i + st] -= g * x[i];
+                    }
+                    if ir + 1 < nr {
+                        let g = self.g_r[i];
+                        y[i] -= g * x[i + sr];
+                        y[i + sr] -= g * x[i];
+                    }
+                }
+            }
+        }
+    }
+
+    /// D-ILU pivots.
+    fn pivots(&self) -> Vec<f64> {
+        let [nr, nt, np] = self.dims;
+        let (st, sr) = (np, nt * np);
+        let mut d = self.diag.clone();
+        for ir in 0..nr {
+            for it in 0..nt {
+                let base = (ir * nt + it) * np;
+                for ip in 0..np {
+                    let i = base + ip;
+                    let mut s = 0.0;
+                    if ip > 0 {
+                        s += self.g_p[i - 1].powi(2) / d[i - 1];
+                    }
+                    if ip == np - 1 && np > 1 {
+                        // periodic neighbour (ip = 0) precedes i
+                        s += self.g_p[i].powi(2) / d[base];
+                    }
+                    if it > 0 {
+                        s += self.g_t[i - st].powi(2) / d[i - st];
+                    }
+                    if ir > 0 {
+                        s += self.g_r[i - sr].powi(2) / d[i - sr];
+                    }
+                    d[i] = (self.diag[i] - s).max(1e-3 * self.diag[i]);
+                }
+            }
+        }
+        d
+    }
+
+    /// z = M⁻¹·r.
+    fn precondition(&self, d: &[f64], r: &[f64], z: &mut [f64]) {
+        let [nr, nt, np] = self.dims;
+        let (st, sr) = (np, nt * np);
+        // (D + L) y = r
+        for ir in 0..nr {
+            for it in 0..nt {
+                let base = (ir * nt + it) * np;
+                for ip in 0..np {
+                    let i = base + ip;
+                    let mut s = r[i];
+                    if ip > 0 {
+                        s += self.g_p[i - 1] * z[i - 1];
+                    }
+                    if ip == np - 1 && np > 1 {
+                        s += self.g_p[i] * z[base];
+                    }
+                    if it > 0 {
+                        s += self.g_t[i - st] * z[i - st];
+                    }
+                    if ir > 0 {
+                        s += self.g_r[i - sr] * z[i - sr];
+                    }
+                    z[i] = s / d[i];
+                }
+            }
+        }
+        // (I + D⁻¹ Lᵀ) z = y
+        for ir in (0..nr).rev() {
+            for it in (0..nt).rev() {
+                let base = (ir * nt + it) * np;
+                for ip in (0..np).rev() {
+                    let i = base + ip;
+                    let mut s = 0.0;
+                    if ip + 1 < np {
+                        s += self.g_p[i] * z[i + 1];
+                    }
+                    if ip == 0 && np > 1 {
+                        s += self.g_p[base + np - 1] * z[base + np - 1];
+                    }
+                    if it + 1 < nt {
+                        s += self.g_t[i] * z[i + st];
+                    }
+                    if ir + 1 < nr {
+                        s += self.g_r[i] * z[i + sr];
+                    }
+                    z[i] += s / d[i];
+                }
+            }
+        }
+    }
+}
+
+/// Outcome of [`solve`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct PcgResult {
+    /// Solution.
+    pub x: Vec<f64>,
+    /// Iterations used.
+    pub iterations: usize,
+    /// Final ‖K·x − b‖/‖b‖.
+    pub relative_residual: f64,
+}
+
+/// Solves K·x = b from x = 0 to ‖r‖ ≤ `tol`·‖b‖, at most `max_iter` iterations.
+pub fn solve(k: &Stencil, b: &[f64], tol: f64, max_iter: usize) -> PcgResult {
+    let n = b.len();
+    let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
+    let bn = dot(b, b).sqrt();
+    let mut x = vec![0.0; n];
+    if bn == 0.0 {
+        return PcgResult {
+            x,
+            iterations: 0,
+            relative_residual: 0.0,
+        };
+    }
+    let d = k.pivots();
+    let mut r = b.to_vec();
+    let mut z = vec![0.0; n];
+    k.precondition(&d, &r, &mut z);
+    let mut p = z.clone();
+    let mut q = vec![0.0; n];
+    let mut rz = dot(&r, &z);
+    let mut it = 0;
+    let mut rn = bn;
+    while it < max_iter {
+        k.matvec(&p, &mut q);
+        let alpha = rz / dot(&p, &q);
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+        }
+        it += 1;
+        rn = dot(&r, &r).sqrt();
+        if rn <= tol * bn {
+            break;
+        }
+        k.precondition(&d, &r, &mut z);
+        let rz_new = dot(&r, &z);
+        let beta = rz_new / rz;
+        rz = rz_new;
+        for i in 0..n {
+            p[i] = z[i] + beta * p[i];
+        }
+    }
+    PcgResult {
+        x,
+        iterations: it,
+        relative_residual: rn / bn,
+    }
+}

@@ -176,9 +176,6 @@ pub struct Fractions {
     pub magnet: Vec<f64>,
     /// Mean remanence direction × fraction in the cell, R0 (B_r·Σ_k f_k·m̂_k / B_r).
     pub magnetisation: Vec<Vector3<f64>>,
-    /// First moments of the steel indicator about the cell centre, along (r, θ, φ), as lengths
-    /// [m] (mean of (x_d − c_d)·χ over the cell).
-    pub moment: Vec<[f64; 3]>,
 }
 
 /// Whether radial layer [r0, r1] needs sampling (else it is all steel or all air).
@@ -201,7 +198,6 @@ pub fn fractions(grid: &Grid, g: &Geometry, b: &Bodies, samples: usize) -> Fract
         steel: vec![0.0; n],
         magnet: vec![0.0; n],
         magnetisation: vec![Vector3::zeros(); n],
-        moment: vec![[0.0; 3]; n],
     };
     let r_max = super::grid::carrier_max_radius(g);
     let np = grid.n_phi;
@@ -222,10 +218,8 @@ pub fn fractions(grid: &Grid, g: &Geometry, b: &Bodies, samples: usize) -> Fract
             Some(_) => continue,
             None => {}
         }
-        let rcen = grid.rc(ir);
         for it in 0..grid.n_theta() {
             let (t0, t1) = (grid.theta[it], grid.theta[it + 1]);
-            let tcen = grid.tc(it);
             // line weights ∝ r²·sin θ (volume element)
             let mut lines = Vec::with_capacity(k * k);
             let mut wsum = 0.0;
@@ -264,11 +258,6 @@ pub fn fractions(grid: &Grid, g: &Geometry, b: &Bodies, samples: usize) -> Fract
                     match m {
                         Material::Steel => {
                             fr.steel[idx] += f;
-                            let pc = (ip as f64 + 0.5) * dphi;
-                            let mo = &mut fr.moment[idx];
-                            mo[0] += f * (r - rcen);
-                            mo[1] += f * rcen * (th - tcen);
-                            mo[2] += f * rcen * tcen.sin() * (mid - pc);
                         }
                         Material::Magnet(km) => {
                             fr.magnet[idx] += f;

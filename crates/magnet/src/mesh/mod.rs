@@ -15,12 +15,16 @@
 //! ½·G·ψ²), whose minimum over ψ is the solution, so the torque on a body is ∂W′/∂θ at fixed
 //! sources.
 //!
-//! Mixing rule (a cell the steel fills in part, steel fraction f): the exact permeability of a
-//! laminate, μ_∥ = f·μ_s + (1 − f)·μ_a along the interface and μ_⊥ = 1/(f/μ_s + (1 − f)/μ_a)
-//! across it, projected on the face normal e_d: μ_d = μ_⊥·n_d² + μ_∥·(1 − n_d²), the interface
-//! normal n along the first moment of the steel in the cell, scaled by the cell's sizes
-//! (n_d ∝ m_d/L_d²); with no moment (f = 0, 1 or a symmetric cut) the orientation average
-//! (μ_∥ + 2μ_⊥)/3. μ_a is the non-steel part's mean (magnet μ_rec and air).
+//! Mixing rule (a cell the steel fills in part, steel fraction f): the harmonic mean
+//! μ = 1/(f/μ_s + (1 − f)/μ_a) in every direction, μ_a the non-steel part's (volume-weighted
+//! magnet μ_rec and air); a magnet cell's coercive field is the mean H_c = M̄/(μ0·μ_rec),
+//! M̄ = Σ_k f_k·B_r·m̂_k (the MMFs of the layers crossed add). In the high-contrast limit the
+//! cell's reluctance is that of its air part, so an edge moving through a cell changes the
+//! permeances in proportion. The laminate rule (arithmetic mean along the interface) was tried
+//! first and rejected on the mesh's own evidence: a sliver of steel in a cell along the flux
+//! then shorts the cell, the co-energy stays flat while an edge crosses a cell and jumps when it
+//! leaves it, and the virtual-work torque ∂W′/∂θh disagreed with the Maxwell stress by a factor
+//! 14 on the coarse mesh (harmonic: 2 %); it also converged more slowly (docs/models.md).
 //!
 //! Torque: Maxwell stress on the spheres of the gap's interior layer faces (all air), averaged
 //! over them: T = (1/μ0)·∮ B_r·(r × B_t) dA on the rotor; B_r is the face's flux over its area,
@@ -70,19 +74,15 @@ pub struct MeshSolution {
     pub unknowns: usize,
 }
 
-/// Directional relative permeabilities of a cell from its fractions (module doc).
-fn mix(f: f64, mu_s: f64, mu_a: f64, n: Option<[f64; 3]>) -> [f64; 3] {
+/// Relative permeability of a cell with steel fraction `f` (the rest of mean μr `mu_a`): the
+/// harmonic mean 1/(f/μ_s + (1 − f)/μ_a) (module doc).
+fn mix(f: f64, mu_s: f64, mu_a: f64) -> f64 {
     if f <= 0.0 {
-        return [mu_a; 3];
-    }
-    if f >= 1.0 {
-        return [mu_s; 3];
-    }
-    let par = f * mu_s + (1.0 - f) * mu_a;
-    let ser = 1.0 / (f / mu_s + (1.0 - f) / mu_a);
-    match n {
-        Some(n) => n.map(|nd| ser * nd * nd + par * (1.0 - nd * nd)),
-        None => [(par + 2.0 * ser) / 3.0; 3],
+        mu_a
+    } else if f >= 1.0 {
+        mu_s
+    } else {
+        1.0 / (f / mu_s + (1.0 - f) / mu_a)
     }
 }
 
@@ -181,16 +181,13 @@ impl MeshModel {
         let mu_rec = self.geometry.recoil_permeability;
         let br = self.geometry.remanence_t * self.geometry.flux_leakage_factor;
         // per cell: directional μ (absolute) and remanence components along e_r, e_θ, e_φ
-        let mut mu = vec![[0.0; 3]; n];
-        let mut rem = vec![[0.0; 3]; n];
+        let mut mu = vec![0.0; n];
+        let mut hc = vec![[0.0; 3]; n];
         for ir in 0..nr {
             let (r0, r1) = (gr.r[ir], gr.r[ir + 1]);
-            let len_r = r1 - r0;
             let rc = gr.rc(ir);
             for it in 0..nt {
                 let tc = gr.tc(it);
-                let len_t = rc * (gr.theta[it + 1] - gr.theta[it]);
-                let len_p = rc * tc.sin() * dphi;
                 for ip in 0..np {
                     let i = gr.index(ir, it, ip);
                     let f = fr.steel[i];
@@ -201,15 +198,7 @@ impl MeshModel {
                     } else {
                         1.0
                     };
-                    let m = fr.moment[i];
-                    let g = [m[0] / (len_r * len_r), m[1] / (len_t * len_t), m[2] / (len_p * len_p)];
-                    let gn = (g[0] * g[0] + g[1] * g[1] + g[2] * g[2]).sqrt();
-                    let nrm = if gn > 1e-9 / len_r.min(len_t).min(len_p) {
-                        Some(g.map(|x| x / gn))
-                    } else {
-                        None
-                    };
-                    mu[i] = mix(f, self.mu_s, mu_a, nrm).map(|x| MU0 * x);
+                    mu[i] = MU0 * mix(f, self.mu_s, mu_a);
                     if fm > 0.0 {
                         let pc = (ip as f64 + 0.5) * dphi;
                         let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
@@ -217,7 +206,8 @@ impl MeshModel {
                         let e_t = Vector3::new(ct * cp, ct * sp, -st);
                         let e_p = Vector3::new(-sp, cp, 0.0);
                         let mv = fr.magnetisation[i] * br;
-                        rem[i] = [mv.dot(&e_r), mv.dot(&e_t), mv.dot(&e_p)];
+                        let m_loc = [mv.dot(&e_r), mv.dot(&e_t), mv.dot(&e_p)];
+                        hc[i] = m_loc.map(|x| x / (MU0 * mu_rec));
                     }
                 }
             }
@@ -247,15 +237,15 @@ impl MeshModel {
                     if ir + 1 < nr {
                         let j = gr.index(ir + 1, it, ip);
                         let (di, dj) = (r1 - rc, gr.rc(ir + 1) - r1);
-                        let g = a / (di / mu[i][0] + dj / mu[j][0]);
-                        let e = rem[i][0] * di / mu[i][0] + rem[j][0] * dj / mu[j][0];
+                        let g = a / (di / mu[i] + dj / mu[j]);
+                        let e = hc[i][0] * di + hc[j][0] * dj;
                         k.g_r[i] = g;
                         e_r[i] = e;
                     } else {
-                        let g = a * mu[i][0] / (r1 - rc);
+                        let g = a * mu[i] / (r1 - rc);
                         g_far[it * np + ip] = g;
                         k.diag[i] += g;
-                        b[i] -= g * rem[i][0] * (r1 - rc) / mu[i][0];
+                        b[i] -= g * hc[i][0] * (r1 - rc);
                     }
                     // polar face at t1
                     if it + 1 < nt {
@@ -263,8 +253,8 @@ impl MeshModel {
                         let a = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
                         let tcj = gr.tc(it + 1);
                         let (di, dj) = (rc * (t1 - tc), rc * (tcj - t1));
-                        let g = a / (di / mu[i][1] + dj / mu[j][1]);
-                        let e = rem[i][1] * di / mu[i][1] + rem[j][1] * dj / mu[j][1];
+                        let g = a / (di / mu[i] + dj / mu[j]);
+                        let e = hc[i][1] * di + hc[j][1] * dj;
                         k.g_t[i] = g;
                         e_t[i] = e;
                     }
@@ -272,8 +262,8 @@ impl MeshModel {
                     let j = gr.index(ir, it, (ip + 1) % np);
                     let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
                     let d = 0.5 * rc * tc.sin() * dphi;
-                    let g = a / (d / mu[i][2] + d / mu[j][2]);
-                    let e = (rem[i][2] / mu[i][2] + rem[j][2] / mu[j][2]) * d;
+                    let g = a / (d / mu[i] + d / mu[j]);
+                    let e = (hc[i][2] + hc[j][2]) * d;
                     k.g_p[i] = g;
                     e_p[i] = e;
                 }

@@ -1,9 +1,11 @@
 //! `studies compare A B`: two coupling laws, or a law against a torque table (CSV).
 
 use crate::{ensure_parent, parse_list};
-use rmct_study::compare::{compare, grid_poses, plot_overlay, to_markdown, write_points_csv, Side};
+use rmct_study::compare::{
+    compare, grid_poses, plot_overlay, to_markdown, write_points_csv, Pose, Side,
+};
 use rmct_study::design_file::load_design;
-use rmct_study::models::{build_coupling, CouplingKind};
+use rmct_study::models::{build_coupling, build_mesh_coupling, CouplingKind};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -30,18 +32,45 @@ pub struct CompareArgs {
     #[arg(long, default_value_t = 2.5)]
     step_deg: f64,
     /// Directory for compare.csv (per pose), compare.md (summary) and compare.svg (overlay).
+    /// With `--fidelity both`: compare_network.*, compare_mesh.* and compare_levels.md (the
+    /// mesh level against the fast network); the mesh level gets no SVG (its curves would cost
+    /// one mesh solve per 0.5° of twist).
     #[arg(long)]
     out_dir: Option<PathBuf>,
+    /// Fidelity of a `reluctance` side: `network` (the fast reluctance network, its torque map,
+    /// as every other command uses), `mesh` (the mesh reluctance network, seconds per pose) or
+    /// `both` (both comparisons, and how far the two levels are apart).
+    #[arg(long, default_value = "network")]
+    fidelity: Fidelity,
 }
 
-fn side(path: &Path, kind: CouplingKind) -> anyhow::Result<Side> {
-    if path
-        .extension()
+/// Fidelity of the reluctance coupling in `studies compare`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Fidelity {
+    /// The fast reluctance network (torque map).
+    Network,
+    /// The mesh reluctance network.
+    Mesh,
+    /// Both levels.
+    Both,
+}
+
+fn is_table(path: &Path) -> bool {
+    path.extension()
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-    {
+}
+
+fn side(path: &Path, kind: CouplingKind, mesh: bool) -> anyhow::Result<Side> {
+    if is_table(path) {
         return Ok(Side::table(path)?);
     }
     let loaded = load_design(path, &[])?;
+    if mesh && kind == CouplingKind::Reluctance {
+        return Ok(Side::Law {
+            label: format!("{} (reluctance, mesh level)", loaded.design.name),
+            law: build_mesh_coupling(&loaded.design)?,
+        });
+    }
     Ok(Side::Law {
         label: format!("{} ({})", loaded.design.name, kind.as_str()),
         law: build_coupling(&loaded.design, kind)?,
@@ -49,40 +78,135 @@ fn side(path: &Path, kind: CouplingKind) -> anyhow::Result<Side> {
 }
 
 pub fn execute(a: &CompareArgs) -> anyhow::Result<ExitCode> {
-    let reference = side(&a.a, a.coupling_a)?;
-    let candidate = side(&a.b, a.coupling_b)?;
-    let poses = match (reference.poses(), candidate.poses()) {
-        (Some(p), _) | (None, Some(p)) => p,
-        (None, None) => {
-            let Side::Law { law, .. } = &reference else {
-                unreachable!("a side without poses is a law")
-            };
-            let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
-            for &x in &alphas {
-                for s in [&reference, &candidate] {
-                    if let Side::Law { law, .. } = s {
-                        rmct_study::models::check_alpha_range(
-                            law.as_ref(),
-                            x.to_radians(),
-                            "--alpha-deg",
-                        )?;
-                    }
-                }
-            }
-            let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
-            grid_poses(&alphas, &thetas, a.step_deg, law.pole_count())?
-        }
+    let reluctance = |p: &Path, k: CouplingKind| !is_table(p) && k == CouplingKind::Reluctance;
+    if a.fidelity != Fidelity::Network
+        && !reluctance(&a.a, a.coupling_a)
+        && !reluctance(&a.b, a.coupling_b)
+    {
+        return Err(rmct_study::Error::argument(
+            "--fidelity",
+            "mesh and both apply to a design compared with --coupling-a/--coupling-b reluctance; neither side is one",
+        )
+        .into());
+    }
+    let levels: &[(bool, &str)] = match a.fidelity {
+        Fidelity::Network => &[(false, "")],
+        Fidelity::Mesh => &[(true, "")],
+        Fidelity::Both => &[(false, "_network"), (true, "_mesh")],
     };
-    let c = compare(&reference, &candidate, &poses)?;
-    let md = to_markdown(&c);
-    print!("{md}");
-    if let Some(dir) = &a.out_dir {
-        let csv = dir.join("compare.csv");
-        ensure_parent(&csv)?;
-        crate::write_output(Some(&csv), |w| write_points_csv(w, &c))?;
-        std::fs::write(dir.join("compare.md"), &md)
-            .map_err(|e| anyhow::anyhow!("{}: {e}", dir.join("compare.md").display()))?;
-        plot_overlay(&dir.join("compare.svg"), &c, &reference, &candidate)?;
+    let mut laws = Vec::new();
+    for &(mesh, suffix) in levels {
+        let reference = side(&a.a, a.coupling_a, mesh)?;
+        let candidate = side(&a.b, a.coupling_b, mesh)?;
+        if let Some(c) = run(a, &reference, &candidate, mesh, suffix)? {
+            laws.push(c);
+        }
+    }
+    if let [network, mesh] = &laws[..] {
+        // the distance between the levels: the mesh level as reference
+        let c = compare(mesh, network, &poses(a, mesh, network)?)?;
+        let md = format!(
+            "\n# Distance between the levels (reference: mesh level, candidate: fast network)\n\n{}",
+            to_markdown(&c)
+        );
+        print!("{md}");
+        if let Some(dir) = &a.out_dir {
+            let p = dir.join("compare_levels.md");
+            ensure_parent(&p)?;
+            std::fs::write(&p, &md).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        }
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// The reluctance side of a level (for the distance between the levels), if any.
+fn reluctance_side(a: &CompareArgs, reference: &Side, candidate: &Side) -> Option<Side> {
+    let pick = |p: &Path, k: CouplingKind| !is_table(p) && k == CouplingKind::Reluctance;
+    if pick(&a.a, a.coupling_a) {
+        Some(reference.clone())
+    } else if pick(&a.b, a.coupling_b) {
+        Some(candidate.clone())
+    } else {
+        None
+    }
+}
+
+fn poses(a: &CompareArgs, reference: &Side, candidate: &Side) -> anyhow::Result<Vec<Pose>> {
+    Ok(
+        match (table_poses(a)?, reference.poses(), candidate.poses()) {
+            (Some(p), _, _) | (None, Some(p), _) | (None, None, Some(p)) => p,
+            (None, None, None) => {
+                let Side::Law { law, .. } = reference else {
+                    unreachable!("a side without poses is a law")
+                };
+                let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
+                for &x in &alphas {
+                    for s in [reference, candidate] {
+                        if let Side::Law { law, .. } = s {
+                            rmct_study::models::check_alpha_range(
+                                law.as_ref(),
+                                x.to_radians(),
+                                "--alpha-deg",
+                            )?;
+                        }
+                    }
+                }
+                let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
+                grid_poses(&alphas, &thetas, a.step_deg, law.pole_count())?
+            }
+        },
+    )
+}
+
+/// The poses of a table side of the command, if either side is a table file.
+fn table_poses(a: &CompareArgs) -> anyhow::Result<Option<Vec<Pose>>> {
+    for p in [&a.a, &a.b] {
+        if is_table(p) {
+            return Ok(Side::table(p)?.poses());
+        }
+    }
+    Ok(None)
+}
+
+/// One level's comparison: prints it, writes its files; returns its reluctance side.
+fn run(
+    a: &CompareArgs,
+    reference: &Side,
+    candidate: &Side,
+    mesh: bool,
+    suffix: &str,
+) -> anyhow::Result<Option<Side>> {
+    let poses = poses(a, reference, candidate)?;
+    let c = compare(reference, candidate, &poses)?;
+    let level = if mesh {
+        "mesh reluctance network (rmct_magnet::mesh)"
+    } else {
+        "fast reluctance network (torque map)"
+    };
+    let rel = reluctance_side(a, reference, candidate);
+    let md = if rel.is_some() {
+        format!(
+            "Fidelity of the reluctance coupling: {level}\n\n{}",
+            to_markdown(&c)
+        )
+    } else {
+        to_markdown(&c)
+    };
+    print!("{md}");
+    if let Some(dir) = &a.out_dir {
+        let csv = dir.join(format!("compare{suffix}.csv"));
+        ensure_parent(&csv)?;
+        crate::write_output(Some(&csv), |w| write_points_csv(w, &c))?;
+        let mdp = dir.join(format!("compare{suffix}.md"));
+        std::fs::write(&mdp, &md).map_err(|e| anyhow::anyhow!("{}: {e}", mdp.display()))?;
+        if !mesh {
+            plot_overlay(
+                &dir.join(format!("compare{suffix}.svg")),
+                &c,
+                reference,
+                candidate,
+            )?;
+        }
+    }
+    Ok(rel)
 }

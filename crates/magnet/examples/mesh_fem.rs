@@ -24,7 +24,15 @@ fn main() {
         let r = m.evaluate(&s).unwrap();
         println!(
             "{},{},{},{},{},{},{:.6},{:.6},{:.6},{:.2}",
-            v[0], v[1], v[2], v[4], v[3], v[5], r.torques.propeller_nm, r.torques.motor_nm, r.torques.fork_nm,
+            v[0],
+            v[1],
+            v[2],
+            v[4],
+            v[3],
+            v[5],
+            r.torques.propeller_nm,
+            r.torques.motor_nm,
+            r.torques.fork_nm,
             t0.elapsed().as_secs_f64()
         );
     }

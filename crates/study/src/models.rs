@@ -100,6 +100,21 @@ pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn Cou
     }
 }
 
+/// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
+/// network, `rmct_magnet::mesh`, at its default resolution): one solve per call, seconds, for
+/// `studies compare`; the sweeps, the torque map and the dynamic models use the fast network.
+pub fn build_mesh_coupling(design: &Design) -> Result<Arc<dyn CouplingLaw>, Error> {
+    let m = design.magnetics.as_ref().ok_or_else(|| {
+        Error::Unavailable(format!(
+            "design `{}` has no [magnetics] section: the mesh level needs its geometry",
+            design.name
+        ))
+    })?;
+    let g = rmct_magnet::Geometry::from_design(m)?;
+    let model = rmct_magnet::MeshModel::new(g, rmct_magnet::MeshResolution::default_level())?;
+    Ok(Arc::new(rmct_magnet::MeshCoupling { model }))
+}
+
 /// The table law of the design's `[coupling_table]` (its `file` resolved by
 /// [`crate::table_file::resolve_table_path`] when the design was loaded).
 pub fn build_table(design: &Design) -> Result<rmct_table::TableLaw, Error> {

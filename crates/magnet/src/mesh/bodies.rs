@@ -182,8 +182,7 @@ pub struct Fractions {
 fn layer_kind(g: &Geometry, r_max: f64, r0: f64, r1: f64) -> Option<Material> {
     if r1 <= g.core_radius_m + 1e-15 {
         Some(Material::Steel)
-    } else if (r0 >= g.sphere_radius_m - 1e-15 && r1 <= g.pole_face_radius_m + 1e-15)
-        || r0 >= r_max
+    } else if (r0 >= g.sphere_radius_m - 1e-15 && r1 <= g.pole_face_radius_m + 1e-15) || r0 >= r_max
     {
         Some(Material::Air)
     } else {

@@ -61,6 +61,11 @@ impl MeshResolution {
             samples: 3,
         }
     }
+    /// The default resolution of the mesh level (`studies compare`), chosen from the convergence
+    /// study of docs/models.md: [`MeshResolution::medium`].
+    pub fn default_level() -> Self {
+        Self::medium()
+    }
     /// Fine mesh: 4 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells.
     pub fn fine() -> Self {
         Self {
@@ -138,7 +143,9 @@ impl Grid {
         *r.last_mut().expect("far") = far;
         // polar band: latitudes of the pole pieces and magnets at the bore, of the tilted limbs
         let half_pi = 0.5 * std::f64::consts::PI;
-        let lat_carrier = (0.5 * g.pole_height_m.max(g.magnet_height_m) / ri).min(1.0).asin();
+        let lat_carrier = (0.5 * g.pole_height_m.max(g.magnet_height_m) / ri)
+            .min(1.0)
+            .asin();
         let lat_limb = (0.5 * g.limb_height_m / rs).min(1.0).asin() + ALPHA_MAX_RAD;
         let band = (lat_carrier.max(lat_limb) + POLAR_MARGIN_RAD).min(half_pi);
         let n_band = (band / res.polar_step_rad).ceil().max(1.0) as usize;

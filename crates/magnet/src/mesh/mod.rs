@@ -180,12 +180,10 @@ impl MeshModel {
         let dphi = gr.dphi();
         let mu_rec = self.geometry.recoil_permeability;
         let br = self.geometry.remanence_t * self.geometry.flux_leakage_factor;
-        // per cell: directional μ (absolute) and remanence components along e_r, e_θ, e_φ
+        // per cell: μ (absolute) and coercive field along e_r, e_θ, e_φ
         let mut mu = vec![0.0; n];
         let mut hc = vec![[0.0; 3]; n];
         for ir in 0..nr {
-            let (r0, r1) = (gr.r[ir], gr.r[ir + 1]);
-            let rc = gr.rc(ir);
             for it in 0..nt {
                 let tc = gr.tc(it);
                 for ip in 0..np {
@@ -385,5 +383,43 @@ impl System {
             w += 0.5 * g * psi[last + q].powi(2);
         }
         w
+    }
+}
+
+/// The mesh level as a [`rmct_core::CouplingLaw`] named `mesh` (each call one solve, seconds:
+/// for `studies compare`, not for the dynamic models, which use the fast network's
+/// [`crate::TorqueMap`]). A pose that fails to solve gives NaN torques (the compare output
+/// shows them); [`MeshModel::evaluate`] gives the error itself.
+#[derive(Debug, Clone)]
+pub struct MeshCoupling {
+    /// The model.
+    pub model: MeshModel,
+}
+
+impl rmct_core::CouplingLaw for MeshCoupling {
+    fn name(&self) -> &str {
+        "mesh"
+    }
+    fn pole_count(&self) -> u32 {
+        self.model.geometry.pole_count as u32
+    }
+    fn torques(&self, s: &AngleState) -> CouplingTorques {
+        self.model.evaluate(s).map_or(
+            CouplingTorques {
+                motor_nm: f64::NAN,
+                propeller_nm: f64::NAN,
+                fork_nm: f64::NAN,
+                rotor_force_n: [0.0; 3],
+            },
+            |r| r.torques,
+        )
+    }
+    fn energy_j(&self, s: &AngleState) -> f64 {
+        self.model.evaluate(s).map_or(f64::NAN, |r| -r.coenergy_j)
+    }
+    /// The torques are Maxwell stress, the energy the discrete co-energy: they agree to the
+    /// mesh's discretisation error (a few %), not to a law's accuracy.
+    fn energy_consistent(&self) -> bool {
+        false
     }
 }

@@ -42,6 +42,31 @@ pub struct CompareArgs {
     /// `both` (both comparisons, and how far the two levels are apart).
     #[arg(long, default_value = "network")]
     fidelity: Fidelity,
+    /// Resolution of the mesh level: coarse (about 0.5 s per pose), medium (the default, about
+    /// 3 s) or fine (about 15 s); docs/models.md, "Mesh reluctance network".
+    #[arg(long, default_value = "medium")]
+    mesh: MeshLevel,
+}
+
+/// Resolution of the mesh level in `studies compare`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MeshLevel {
+    /// Coarse mesh (physics tests).
+    Coarse,
+    /// Medium mesh (the default level).
+    Medium,
+    /// Fine mesh (convergence study).
+    Fine,
+}
+
+impl MeshLevel {
+    fn resolution(self) -> rmct_study::models::MeshResolution {
+        match self {
+            MeshLevel::Coarse => rmct_study::models::MeshResolution::coarse(),
+            MeshLevel::Medium => rmct_study::models::MeshResolution::medium(),
+            MeshLevel::Fine => rmct_study::models::MeshResolution::fine(),
+        }
+    }
 }
 
 /// Fidelity of the reluctance coupling in `studies compare`.
@@ -60,15 +85,22 @@ fn is_table(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
 }
 
-fn side(path: &Path, kind: CouplingKind, mesh: bool) -> anyhow::Result<Side> {
+fn side(
+    path: &Path,
+    kind: CouplingKind,
+    mesh: Option<MeshLevel>,
+) -> anyhow::Result<Side> {
     if is_table(path) {
         return Ok(Side::table(path)?);
     }
     let loaded = load_design(path, &[])?;
-    if mesh && kind == CouplingKind::Reluctance {
+    if let (Some(level), CouplingKind::Reluctance) = (mesh, kind) {
         return Ok(Side::Law {
-            label: format!("{} (reluctance, mesh level)", loaded.design.name),
-            law: build_mesh_coupling(&loaded.design)?,
+            label: format!(
+                "{} (reluctance, mesh level {level:?})",
+                loaded.design.name
+            ),
+            law: build_mesh_coupling(&loaded.design, level.resolution())?,
         });
     }
     Ok(Side::Law {
@@ -96,8 +128,9 @@ pub fn execute(a: &CompareArgs) -> anyhow::Result<ExitCode> {
     };
     let mut laws = Vec::new();
     for &(mesh, suffix) in levels {
-        let reference = side(&a.a, a.coupling_a, mesh)?;
-        let candidate = side(&a.b, a.coupling_b, mesh)?;
+        let level = mesh.then_some(a.mesh);
+        let reference = side(&a.a, a.coupling_a, level)?;
+        let candidate = side(&a.b, a.coupling_b, level)?;
         if let Some(c) = run(a, &reference, &candidate, mesh, suffix)? {
             laws.push(c);
         }

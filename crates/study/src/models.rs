@@ -6,6 +6,8 @@ use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, Simulator, TimeSer
 use std::str::FromStr;
 use std::sync::Arc;
 
+pub use rmct_magnet::MeshResolution;
+
 /// Which coupling-torque model to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -101,9 +103,13 @@ pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn Cou
 }
 
 /// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
-/// network, `rmct_magnet::mesh`, at its default resolution): one solve per call, seconds, for
-/// `studies compare`; the sweeps, the torque map and the dynamic models use the fast network.
-pub fn build_mesh_coupling(design: &Design) -> Result<Arc<dyn CouplingLaw>, Error> {
+/// network, `rmct_magnet::mesh`, at `resolution`; `MeshResolution::default_level()` is the
+/// documented default): one solve per call, seconds, for `studies compare`; the sweeps, the
+/// torque map and the dynamic models use the fast network.
+pub fn build_mesh_coupling(
+    design: &Design,
+    resolution: MeshResolution,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
     let m = design.magnetics.as_ref().ok_or_else(|| {
         Error::Unavailable(format!(
             "design `{}` has no [magnetics] section: the mesh level needs its geometry",
@@ -111,7 +117,7 @@ pub fn build_mesh_coupling(design: &Design) -> Result<Arc<dyn CouplingLaw>, Erro
         ))
     })?;
     let g = rmct_magnet::Geometry::from_design(m)?;
-    let model = rmct_magnet::MeshModel::new(g, rmct_magnet::MeshResolution::default_level())?;
+    let model = rmct_magnet::MeshModel::new(g, resolution)?;
     Ok(Arc::new(rmct_magnet::MeshCoupling { model }))
 }
 

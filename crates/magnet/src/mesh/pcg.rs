@@ -1,7 +1,13 @@
 //! Preconditioned conjugate gradients on the grid's 7-point matrix, sequential (so the result
 //! does not depend on the thread count), preconditioned by the diagonal incomplete Cholesky
 //! factorisation D-ILU: M = (D + L)·D⁻¹·(D + Lᵀ), L the strict lower part of K in the natural
-//! ordering (φ fastest), d_i = k_ii − Σ_{j<i} k_ij²/d_j, so that diag(M) = diag(K).
+//! ordering (φ fastest), with the pivots of the modified incomplete Cholesky factorisation
+//! MIC(0) (Gustafsson): the fill the factorisation drops is lumped into the diagonal (weight ω),
+//! so that M has nearly K's row sums, which cuts the iterations on these anisotropic,
+//! high-contrast grids.
+
+/// Weight of the lumped fill in MIC(0) (ω = 0 is plain D-ILU; ω = 1 can break down).
+pub const MIC_OMEGA: f64 = 0.99;
 
 /// The symmetric 7-point matrix: `diag[i]`, and the permeances to the next cell along r, θ and
 /// φ (periodic) stored at the lower cell (the matrix entry is −G).
@@ -51,32 +57,48 @@ impl Stencil {
         }
     }
 
-    /// D-ILU pivots.
-    fn pivots(&self) -> Vec<f64> {
+    /// Neighbours of cell i with a higher index (k, G_ik).
+    fn upper(&self, i: usize, out: &mut Vec<(usize, f64)>) {
         let [nr, nt, np] = self.dims;
         let (st, sr) = (np, nt * np);
+        let ip = i % np;
+        let it = (i / np) % nt;
+        let ir = i / sr;
+        let base = i - ip;
+        out.clear();
+        if np > 1 {
+            if ip + 1 < np {
+                out.push((i + 1, self.g_p[i]));
+            }
+            if ip == 0 {
+                out.push((base + np - 1, self.g_p[base + np - 1]));
+            }
+        }
+        if it + 1 < nt {
+            out.push((i + st, self.g_t[i]));
+        }
+        if ir + 1 < nr {
+            out.push((i + sr, self.g_r[i]));
+        }
+    }
+
+    /// Pivots of the modified incomplete factorisation MIC(0) (module doc): the fill a lower
+    /// neighbour j would create between i and j's other upper neighbours k is dropped and,
+    /// weighted by [`MIC_OMEGA`], lumped into the diagonal,
+    /// d_i = k_ii − Σ_j (G_ij/d_j)·(G_ij + ω·Σ_k G_jk).
+    fn pivots(&self) -> Vec<f64> {
+        let n = self.diag.len();
         let mut d = self.diag.clone();
-        for ir in 0..nr {
-            for it in 0..nt {
-                let base = (ir * nt + it) * np;
-                for ip in 0..np {
-                    let i = base + ip;
-                    let mut s = 0.0;
-                    if ip > 0 {
-                        s += self.g_p[i - 1].powi(2) / d[i - 1];
-                    }
-                    if ip == np - 1 && np > 1 {
-                        // periodic neighbour (ip = 0) precedes i
-                        s += self.g_p[i].powi(2) / d[base];
-                    }
-                    if it > 0 {
-                        s += self.g_t[i - st].powi(2) / d[i - st];
-                    }
-                    if ir > 0 {
-                        s += self.g_r[i - sr].powi(2) / d[i - sr];
-                    }
-                    d[i] = (self.diag[i] - s).max(1e-3 * self.diag[i]);
-                }
+        let mut up = Vec::with_capacity(4);
+        // the contribution of pivot j to its upper neighbours, pushed forward in order
+        let mut sub = vec![0.0; n];
+        for j in 0..n {
+            let dj = (self.diag[j] - sub[j]).max(1e-3 * self.diag[j]);
+            d[j] = dj;
+            self.upper(j, &mut up);
+            let total: f64 = up.iter().map(|x| x.1).sum();
+            for &(k, g) in &up {
+                sub[k] += g / dj * (g + MIC_OMEGA * (total - g));
             }
         }
         d

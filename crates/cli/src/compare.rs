@@ -85,21 +85,14 @@ fn is_table(path: &Path) -> bool {
         .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
 }
 
-fn side(
-    path: &Path,
-    kind: CouplingKind,
-    mesh: Option<MeshLevel>,
-) -> anyhow::Result<Side> {
+fn side(path: &Path, kind: CouplingKind, mesh: Option<MeshLevel>) -> anyhow::Result<Side> {
     if is_table(path) {
         return Ok(Side::table(path)?);
     }
     let loaded = load_design(path, &[])?;
     if let (Some(level), CouplingKind::Reluctance) = (mesh, kind) {
         return Ok(Side::Law {
-            label: format!(
-                "{} (reluctance, mesh level {level:?})",
-                loaded.design.name
-            ),
+            label: format!("{} (reluctance, mesh level {level:?})", loaded.design.name),
             law: build_mesh_coupling(&loaded.design, level.resolution())?,
         });
     }

@@ -1,6 +1,6 @@
-//! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh (default
-//! suite), and issue 8's acceptance against the 3-D FEM table at the default (medium) mesh behind
-//! RMCT_LONG=1 (about 24 × 3 s).
+//! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh, and issue
+//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 3 s
+//! each, on two threads).
 use rmct_core::design::Design;
 use rmct_core::AngleState;
 use rmct_magnet::{Geometry, MeshModel, MeshResolution};
@@ -207,13 +207,9 @@ fn parabola_peak(c: &[(f64, f64)]) -> (f64, f64) {
 }
 
 /// Issue 8's acceptance for the mesh level at its default resolution, against the 24 FEM poses
-/// (no calibration). About 24 × 3 s: RMCT_LONG=1.
+/// (no calibration).
 #[test]
 fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
-    if std::env::var("RMCT_LONG").as_deref() != Ok("1") {
-        eprintln!("skipped: set RMCT_LONG=1");
-        return;
-    }
     let m = model(MeshResolution::default_level());
     let table = fem_table();
     let rows: Vec<_> = std::thread::scope(|s| {

@@ -142,7 +142,7 @@ impl MeshModel {
         let fr = self.fractions(s);
         let sys = self.assemble(&fr);
         let sol = pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS);
-        if !(sol.relative_residual <= 1e3 * PCG_TOLERANCE) {
+        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * PCG_TOLERANCE {
             return Err(Error::NotConverged {
                 iters: sol.iterations,
                 residual: sol.relative_residual,

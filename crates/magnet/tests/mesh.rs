@@ -120,6 +120,24 @@ fn motor_torque_is_the_reaction_at_alpha_0() {
 }
 
 #[test]
+fn torque_is_the_same_on_every_sphere_in_the_gap() {
+    // the Maxwell stress is divergence-free in air: the torque on the rotor does not depend on
+    // the sphere it is integrated over
+    let m = model(MeshResolution::coarse());
+    for (a, tw) in [(0.0, 15.0), (30.0, 10.0)] {
+        let s = m.evaluate(&pose(a, 22.5, tw)).unwrap();
+        assert!(s.sphere_torques_nm.len() >= 2);
+        let t = s.rotor_torque_nm;
+        let scale = t.iter().fold(0.0f64, |x, y| x.max(y.abs()));
+        for q in &s.sphere_torques_nm {
+            for k in 0..3 {
+                assert!((q[k] - t[k]).abs() < 0.01 * scale, "α {a}: {q:?} vs {t:?}");
+            }
+        }
+    }
+}
+
+#[test]
 fn deterministic() {
     let m = model(MeshResolution::coarse());
     let a = m.evaluate(&pose(30.0, 22.5, 10.0)).unwrap();

@@ -41,20 +41,20 @@ pub struct MeshResolution {
 }
 
 impl MeshResolution {
-    /// Coarse mesh for the fast physics tests: 2 gap layers, 2 mm, 4°, 60 azimuthal cells.
+    /// Coarse mesh for the fast physics tests: 3 gap layers, 2 mm, 4°, 60 azimuthal cells.
     pub fn coarse() -> Self {
         Self {
-            gap_cells: 2,
+            gap_cells: 3,
             radial_step_m: 2.0e-3,
             polar_step_rad: 4f64.to_radians(),
             azimuth_cells: 60,
             samples: 3,
         }
     }
-    /// Medium mesh: 3 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells.
+    /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells.
     pub fn medium() -> Self {
         Self {
-            gap_cells: 3,
+            gap_cells: 4,
             radial_step_m: 1.2e-3,
             polar_step_rad: 2.5f64.to_radians(),
             azimuth_cells: 120,
@@ -66,10 +66,10 @@ impl MeshResolution {
     pub fn default_level() -> Self {
         Self::medium()
     }
-    /// Fine mesh: 4 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells.
+    /// Fine mesh: 5 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells.
     pub fn fine() -> Self {
         Self {
-            gap_cells: 4,
+            gap_cells: 5,
             radial_step_m: 0.8e-3,
             polar_step_rad: 1.6f64.to_radians(),
             azimuth_cells: 180,
@@ -130,9 +130,10 @@ impl Grid {
         push_uniform(&mut r, rs, res.radial_step_m);
         let gap_first = r.len() - 1;
         let gap_cells = res.gap_cells.max(2);
-        push_uniform(&mut r, ri, g.air_gap_m / gap_cells as f64 * 0.999_999_999);
-        // exact bore
-        *r.last_mut().expect("bore") = ri;
+        for i in 1..gap_cells {
+            r.push(rs + (ri - rs) * i as f64 / gap_cells as f64);
+        }
+        r.push(ri);
         push_uniform(&mut r, r_max, res.radial_step_m);
         let far = FAR_FACTOR * r_max;
         let first = r[r.len() - 1] - r[r.len() - 2];

@@ -64,8 +64,12 @@ pub struct MeshModel {
 pub struct MeshSolution {
     /// Torques on the carrier (about z1), the rotor (about z3) and the fork axis (y0) [N·m].
     pub torques: CouplingTorques,
-    /// Whole torque on the rotor about its centre, world axes [N·m].
+    /// Whole torque on the rotor about its centre, world axes [N·m] (the mean over the gap's
+    /// interior spheres).
     pub rotor_torque_nm: [f64; 3],
+    /// The same torque on each interior sphere of the gap, inner first [N·m] (in air the
+    /// Maxwell stress is divergence-free: they agree to the discretisation error).
+    pub sphere_torques_nm: Vec<[f64; 3]>,
     /// Co-energy W′ [J] (up to a constant of the magnets).
     pub coenergy_j: f64,
     /// Conjugate-gradient iterations.
@@ -150,7 +154,8 @@ impl MeshModel {
         }
         let psi = &sol.x;
         let coenergy = sys.coenergy(psi);
-        let t = self.maxwell_torque(psi, &sys);
+        let spheres = self.maxwell_torques(psi, &sys);
+        let t = spheres.iter().sum::<Vector3<f64>>() / spheres.len() as f64;
         let r3 = propeller_rotation(s.theta_h_rad, s.alpha_rad);
         let z3 = r3 * Vector3::z();
         let torques = CouplingTorques {
@@ -167,6 +172,7 @@ impl MeshModel {
         Ok(MeshSolution {
             torques,
             rotor_torque_nm: [t.x, t.y, t.z],
+            sphere_torques_nm: spheres.iter().map(|v| [v.x, v.y, v.z]).collect(),
             coenergy_j: coenergy,
             iterations: sol.iterations,
             unknowns: self.grid.cells(),
@@ -299,8 +305,8 @@ impl MeshModel {
         }
     }
 
-    /// Maxwell-stress torque on the rotor, averaged over the gap's interior layer faces.
-    fn maxwell_torque(&self, psi: &[f64], sys: &System) -> Vector3<f64> {
+    /// Maxwell-stress torque on the rotor on each of the gap's interior layer faces.
+    fn maxwell_torques(&self, psi: &[f64], sys: &System) -> Vec<Vector3<f64>> {
         let gr = &self.grid;
         let (nt, np) = (gr.n_theta(), gr.n_phi);
         let dphi = gr.dphi();
@@ -315,10 +321,9 @@ impl MeshModel {
                 / (rc * gr.tc(it).sin() * 2.0 * dphi);
             (ht, hp)
         };
-        let mut total = Vector3::zeros();
-        let faces = gr.gap_first + 1..gr.gap_first + gr.gap_cells;
-        let count = faces.len();
-        for m in faces {
+        let mut out = Vec::new();
+        for m in gr.gap_first + 1..gr.gap_first + gr.gap_cells {
+            let mut total = Vector3::zeros();
             let rf = gr.r[m];
             for it in 0..nt {
                 let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
@@ -341,8 +346,9 @@ impl MeshModel {
                     total += (e_p * b_t - e_t * b_p) * (b_r * rf * a / MU0);
                 }
             }
+            out.push(total);
         }
-        total / count as f64
+        out
     }
 }
 

@@ -103,4 +103,19 @@ fn fidelity_mesh_needs_a_reluctance_side() {
         err.contains("--fidelity") && err.lines().count() == 1,
         "{err}"
     );
+    // the mesh level models linear steel only: the prototype's saturating steel is refused
+    let out = Command::cargo_bin("studies")
+        .unwrap()
+        .args(["compare"])
+        .arg(path("geometry/chocron2014.toml"))
+        .arg(path("geometry/chocron2014.toml"))
+        .args(["--coupling-b", "reluctance", "--fidelity", "mesh"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        err.contains("linear steel only") && err.lines().count() == 1,
+        "{err}"
+    );
 }

@@ -13,9 +13,9 @@
 //! Fractions: each cell is cut by `samples × samples` lines of constant (r, θ) at the midpoints
 //! of its sub-cells, and each line exactly along φ: every plane a body is bounded by meets a line
 //! of latitude where A·cos φ + B·sin φ + C = 0, which gives all the breakpoints in closed form;
-//! between two breakpoints the material is that of the midpoint. So the fractions move smoothly
-//! (piecewise linearly) with the azimuthal angles θm and θh at α = 0, and with α in steps of the
-//! sub-line spacing only.
+//! between two breakpoints the material is that of the midpoint. So the fractions are exact along
+//! φ, the direction of the motion at α = 0 (θm, θh), and continuous in every angle (a breakpoint
+//! moves continuously with the bodies); along r and θ they are sampled by the lines.
 
 use super::grid::Grid;
 use crate::geometry::Geometry;

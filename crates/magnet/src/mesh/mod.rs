@@ -4,16 +4,16 @@
 //!
 //! Unknowns: the total scalar potential ψ at the cell centres of [`grid::Grid`] (H = −∇ψ; ψ = 0
 //! on the far sphere). Each face between two cells i, j (along r, θ or φ) is a branch: two
-//! half-cells in series, each a permeance μ0·μ_d·A/d (A the face area, d the centre-to-face
-//! distance, μ_d the cell's permeability along the face normal) with the MMF F = M_d·d/(μ0·μ_d)
-//! of the cell's remanence M (B = μ0·μ_d·H + M in a magnet):
+//! half-cells in series, each a permeance μ0·μ·A/d (A the face area, d the centre-to-face
+//! distance, μ the cell's relative permeability, below) with the MMF F = H_c,d·d of the cell's
+//! coercive field along the face normal (B = μ0·μ_rec·(H + H_c) in a magnet):
 //!
 //!   Φ_ij = G_ij·(ψ_i − ψ_j + F_i + F_j),   1/G_ij = d_i/(μ0 μ_i A) + d_j/(μ0 μ_j A),
 //!
 //! and Kirchhoff's law Σ_j Φ_ij = 0 in every cell (∇·B = 0) gives K·ψ = b, K symmetric positive
 //! definite. The co-energy is W′ = Σ_faces ½·G·(Δψ + F_i + F_j)² (plus the far boundary's
 //! ½·G·ψ²), whose minimum over ψ is the solution, so the torque on a body is ∂W′/∂θ at fixed
-//! sources.
+//! sources (the envelope theorem; checked against the Maxwell stress in tests/mesh.rs).
 //!
 //! Mixing rule (a cell the steel fills in part, steel fraction f): the harmonic mean
 //! μ = 1/(f/μ_s + (1 − f)/μ_a) in every direction, μ_a the non-steel part's (volume-weighted
@@ -24,7 +24,7 @@
 //! first and rejected on the mesh's own evidence: a sliver of steel in a cell along the flux
 //! then shorts the cell, the co-energy stays flat while an edge crosses a cell and jumps when it
 //! leaves it, and the virtual-work torque ∂W′/∂θh disagreed with the Maxwell stress by a factor
-//! 14 on the coarse mesh (harmonic: 2 %); it also converged more slowly (docs/models.md).
+//! 14 on the coarse mesh (harmonic: 3 %); it also converged more slowly (docs/models.md).
 //!
 //! Torque: Maxwell stress on the spheres of the gap's interior layer faces (all air), averaged
 //! over them: T = (1/μ0)·∮ B_r·(r × B_t) dA on the rotor; B_r is the face's flux over its area,
@@ -186,7 +186,7 @@ impl MeshModel {
         let dphi = gr.dphi();
         let mu_rec = self.geometry.recoil_permeability;
         let br = self.geometry.remanence_t * self.geometry.flux_leakage_factor;
-        // per cell: μ (absolute) and coercive field along e_r, e_θ, e_φ
+        // per cell: μ (absolute) and coercive field H_c along e_r, e_θ, e_φ (at the cell centre)
         let mut mu = vec![0.0; n];
         let mut hc = vec![[0.0; 3]; n];
         for ir in 0..nr {

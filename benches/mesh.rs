@@ -10,11 +10,7 @@ const FEM_DESIGN: &str = include_str!("../geometry/fem_n4.toml");
 fn mesh_pose(c: &mut Criterion) {
     let d = Design::from_toml_str(FEM_DESIGN).unwrap();
     let g = Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap();
-    let s = AngleState::from_twist(
-        10f64.to_radians(),
-        22.5f64.to_radians(),
-        30f64.to_radians(),
-    );
+    let s = AngleState::from_twist(10f64.to_radians(), 22.5f64.to_radians(), 30f64.to_radians());
     let mut group = c.benchmark_group("mesh");
     group.sample_size(10);
     for (name, res) in [

@@ -6,6 +6,8 @@ use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, Simulator, TimeSer
 use std::str::FromStr;
 use std::sync::Arc;
 
+pub use rmct_magnet::MeshResolution;
+
 /// Which coupling-torque model to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
@@ -98,6 +100,31 @@ pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn Cou
         },
         CouplingKind::Table => Ok(Arc::new(build_table(design)?)),
     }
+}
+
+/// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
+/// network, `rmct_magnet::mesh`, at `resolution`; `MeshResolution::default_level()` is the
+/// documented default): one solve per call, seconds, for `studies compare`; the sweeps, the
+/// torque map and the dynamic models use the fast network.
+pub fn build_mesh_coupling(
+    design: &Design,
+    resolution: MeshResolution,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
+    let m = design.magnetics.as_ref().ok_or_else(|| {
+        Error::Unavailable(format!(
+            "design `{}` has no [magnetics] section: the mesh level needs its geometry",
+            design.name
+        ))
+    })?;
+    let g = rmct_magnet::Geometry::from_design(m)?;
+    if !g.steel.is_linear() {
+        return Err(Error::Unavailable(format!(
+            "design `{}`: the mesh level models linear steel only ([magnetics.steel] model = \"constant\"), this design's steel saturates",
+            design.name
+        )));
+    }
+    let model = rmct_magnet::MeshModel::new(g, resolution)?;
+    Ok(Arc::new(rmct_magnet::MeshCoupling { model }))
 }
 
 /// The table law of the design's `[coupling_table]` (its `file` resolved by

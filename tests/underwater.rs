@@ -4,7 +4,7 @@
 //! Prototype design (geometry/chocron2014.toml, FEM-fit law eq. 15: pull-out 0.23 N·m at
 //! δ_po = π/8 at α = 0) with a B4-70, P/D = 1.0 propeller of diameter D at bollard (V_a = 0).
 
-use rmct_core::drive::{motor_friction_nm, propeller_friction_nm};
+use rmct_core::drive::DriveParams;
 use rmct_core::slip::detect_slip;
 use rmct_core::{Design, Projection, PropellerLoad, Scenario, Simulator};
 use rmct_hydro::operating::{max_speed_before_slip, steady_state};
@@ -62,7 +62,8 @@ fn steady_torque_balance_and_d5_response_match_the_closed_form() {
         let w = s.omega_h_rad_per_s;
         let q = p.load_at(w).torque_nm;
         // λ·I = Γ_Fm + Γ_Fh + Q at the end of the run (eqs. 12–13 at steady state)
-        let rhs = motor_friction_nm(s.omega_m_rad_per_s, &d) + propeller_friction_nm(w, &d) + q;
+        let drive = DriveParams::from_design(&d);
+        let rhs = drive.motor.friction_nm(s.omega_m_rad_per_s) + drive.propeller.friction_nm(w) + q;
         let balance = rel(lam * s.current_a, rhs);
         assert!(
             balance < 1e-6,
@@ -158,7 +159,8 @@ fn a_load_above_pull_out_slips_and_one_10_percent_below_does_not() {
 
     // the closed-form speed limit: the propeller-axis load equals the pull-out torque there
     let w = max_speed_before_slip(&d, Some(b4_70(d_hi).as_ref()), 0.0, PULL_OUT_NM).unwrap();
-    let load = propeller_friction_nm(w, &d) + b4_70(d_hi).load_at(w).torque_nm;
+    let load =
+        DriveParams::from_design(&d).propeller.friction_nm(w) + b4_70(d_hi).load_at(w).torque_nm;
     assert!(rel(load, PULL_OUT_NM) < 1e-12, "{load}");
 }
 

@@ -12,7 +12,7 @@
 //! [0, U/λ]. The coupling keeps synchronism while T_h stays below its pull-out torque P(α):
 //! [`max_speed_before_slip`] is the speed where Γ_Fh + Q + Γ_load = P(α).
 
-use rmct_core::drive::{motor_friction_nm, propeller_friction_nm};
+use rmct_core::drive::{MotorParams, PropellerParams};
 use rmct_core::{Design, HydroLoad, Projection, PropellerLoad};
 
 /// A steady operating point.
@@ -37,16 +37,13 @@ pub fn motor_torque_factor(projection: Projection, alpha_rad: f64) -> f64 {
 }
 
 fn propeller_axis_load(
-    d: &Design,
+    p: &PropellerParams,
     load: Option<&dyn PropellerLoad>,
     extra_load_nm: f64,
     omega: f64,
 ) -> (f64, HydroLoad) {
     let h = load.map(|l| l.load_at(omega)).unwrap_or_default();
-    (
-        propeller_friction_nm(omega, d) + h.torque_nm + extra_load_nm,
-        h,
-    )
+    (p.friction_nm(omega) + h.torque_nm + extra_load_nm, h)
 }
 
 /// The steady state at voltage `voltage_v` (≥ 0) and constant α (module doc), with the
@@ -60,14 +57,12 @@ pub fn steady_state(
     alpha_rad: f64,
     voltage_v: f64,
 ) -> Option<SteadyState> {
-    let (r, lam) = (
-        d.motor.resistance_ohm.value,
-        d.motor.torque_constant_nm_per_a.value,
-    );
+    let (motor, prop) = (MotorParams::from_design(d), PropellerParams::from_design(d));
+    let (r, lam) = (motor.resistance_ohm, motor.torque_constant_nm_per_a);
     let g = motor_torque_factor(projection, alpha_rad);
     let f = |w: f64| {
-        let (p, _) = propeller_axis_load(d, load, extra_load_nm, w);
-        lam * (voltage_v - lam * w) / r - motor_friction_nm(w, d) - g * p
+        let (p, _) = propeller_axis_load(&prop, load, extra_load_nm, w);
+        lam * (voltage_v - lam * w) / r - motor.friction_nm(w) - g * p
     };
     let (mut a, mut b) = (0.0, voltage_v / lam);
     if f(a).partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
@@ -85,7 +80,7 @@ pub fn steady_state(
         }
     }
     let w = 0.5 * (a + b);
-    let (p, hydro) = propeller_axis_load(d, load, extra_load_nm, w);
+    let (p, hydro) = propeller_axis_load(&prop, load, extra_load_nm, w);
     Some(SteadyState {
         omega_rad_per_s: w,
         current_a: (voltage_v - lam * w) / r,
@@ -103,7 +98,8 @@ pub fn max_speed_before_slip(
     extra_load_nm: f64,
     pull_out_nm: f64,
 ) -> Option<f64> {
-    let excess = |w: f64| propeller_axis_load(d, load, extra_load_nm, w).0 - pull_out_nm;
+    let prop = PropellerParams::from_design(d);
+    let excess = |w: f64| propeller_axis_load(&prop, load, extra_load_nm, w).0 - pull_out_nm;
     if excess(0.0) >= 0.0 {
         return Some(0.0);
     }

@@ -1,7 +1,8 @@
 //! The paper's reduced state-space RMCT model (Chocron, Prieur & Pino 2014, eq. 14).
 //!
 //! - [`model`]: [`ReducedModel`], eq. 14 with eqs. 8–13 on any [`rmct_core::CouplingLaw`],
-//!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval.
+//!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval. Built
+//!   from a design or from plain [`ReducedParams`] (no design file needed).
 //! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4 or Dormand–Prince 5(4)), locked motor.
 //! - [`rk4`], [`dopri`], [`ode`]: the two deterministic integrators and what they share.
 //! - [`identify`]: identification of a prototype from measurements — least squares on steady
@@ -17,6 +18,6 @@ pub mod options;
 pub mod rk4;
 
 pub use error::Error;
-pub use model::{ReducedModel, Run, State};
+pub use model::{ReducedModel, ReducedParams, Run, State};
 pub use ode::SolverStats;
 pub use options::{Integrator, ReducedOptions};

@@ -21,10 +21,7 @@ use crate::error::Error;
 use crate::ode::{SampleCursor, SolverStats};
 use crate::options::{Integrator, ReducedOptions};
 use crate::rk4;
-use rmct_core::drive::{
-    motor_current_rate, motor_friction_nm, motor_torque_nm, propeller_friction_nm,
-    servo_torque_eq11_nm, servo_torque_nm,
-};
+use rmct_core::drive::DriveParams;
 use rmct_core::propeller_load::thrust_components_n;
 use rmct_core::scenario::VoltageProfile;
 use rmct_core::{
@@ -39,10 +36,14 @@ pub const STATE_LEN: usize = 5;
 /// The reduced model's state [θm rad, δ = θm − θh rad, I_m A, ω_m rad/s, ω_h rad/s].
 pub type State = [f64; STATE_LEN];
 
+/// The parameters of the reduced model: the drive train's motor, propeller and fork, in SI
+/// (eq. 14 needs nothing else of a design; the coupling law and the scenario come separately).
+pub type ReducedParams = DriveParams;
+
 /// The paper's reduced model (eq. 14) of one design, ready to run scenarios.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ReducedModel {
-    design: Design,
+    params: ReducedParams,
     options: ReducedOptions,
     propeller_load: Option<SharedPropellerLoad>,
 }
@@ -60,9 +61,16 @@ impl ReducedModel {
     /// Builds the model of `design` (validated) with `options` (validated).
     pub fn new(design: &Design, options: ReducedOptions) -> Result<Self, Error> {
         design.validate()?;
+        Self::from_params(ReducedParams::from_design(design), options)
+    }
+
+    /// Builds the model from plain parameters (checked by [`DriveParams::validate`]) and
+    /// `options` (validated): no design file needed.
+    pub fn from_params(params: ReducedParams, options: ReducedOptions) -> Result<Self, Error> {
+        params.validate()?;
         options.validate()?;
         Ok(Self {
-            design: design.clone(),
+            params,
             options,
             propeller_load: None,
         })
@@ -80,9 +88,9 @@ impl ReducedModel {
         self.propeller_load.as_deref()
     }
 
-    /// The design simulated.
-    pub fn design(&self) -> &Design {
-        &self.design
+    /// The parameters simulated.
+    pub fn params(&self) -> &ReducedParams {
+        &self.params
     }
 
     /// The options in use.
@@ -99,7 +107,7 @@ impl ReducedModel {
         t_s: f64,
         y: &State,
     ) -> State {
-        let d = &self.design;
+        let (m, p) = (&self.params.motor, &self.params.propeller);
         let [theta_m, twist, current, w_m, w_h] = *y;
         let alpha = scenario.alpha.at(t_s).alpha_rad;
         let tq = coupling.torques(&AngleState {
@@ -107,20 +115,18 @@ impl ReducedModel {
             theta_h_rad: theta_m - twist,
             alpha_rad: alpha,
         });
-        let di = motor_current_rate(voltage_v, current, w_m, d);
+        let di = m.current_rate(voltage_v, current, w_m);
         let dw_m = if self.options.lock_motor {
             0.0
         } else {
-            (motor_torque_nm(current, d) + tq.motor_nm - motor_friction_nm(w_m, d))
-                / d.motor.inertia_kg_m2.value
+            (m.torque_nm(current) + tq.motor_nm - m.friction_nm(w_m)) / m.inertia_kg_m2
         };
         let hydro_nm = self
             .propeller_load
             .as_ref()
             .map_or(0.0, |l| l.load_at(w_h).torque_nm);
-        let dw_h =
-            (tq.propeller_nm - propeller_friction_nm(w_h, d) - scenario.load_torque_nm - hydro_nm)
-                / d.propeller.inertia_z_kg_m2.value;
+        let dw_h = (tq.propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
+            / p.inertia_z_kg_m2;
         [w_m, w_m - w_h, di, dw_m, dw_h]
     }
 
@@ -142,7 +148,7 @@ impl ReducedModel {
     }
 
     /// The output sample at (t, y): angles, speeds, current, α, coupling torques, the servo
-    /// torque τ_s = I_y23·α̈ + Γ_Ff(α̇) − T_α ([`servo_torque_nm`]) and eq. 11 as printed,
+    /// torque τ_s = I_y23·α̈ + Γ_Ff(α̇) − T_α ([`DriveParams::servo_torque_nm`]) and eq. 11 as printed,
     /// τf = α̈·I_y23 + α̇·ω_h·(I_x3 − I_z3) + Γ_Ff(α̇). Bushing fields `None`.
     pub fn sample(
         &self,
@@ -175,17 +181,15 @@ impl ReducedModel {
             alpha_rad: a.alpha_rad,
             motor_coupling_torque_nm: tq.motor_nm,
             propeller_coupling_torque_nm: tq.propeller_nm,
-            servo_torque_nm: servo_torque_nm(
+            servo_torque_nm: self.params.servo_torque_nm(
                 a.accel_rad_per_s2,
                 a.rate_rad_per_s,
                 tq.fork_nm,
-                &self.design,
             ),
-            servo_torque_eq11_nm: servo_torque_eq11_nm(
+            servo_torque_eq11_nm: self.params.servo_torque_eq11_nm(
                 a.accel_rad_per_s2,
                 a.rate_rad_per_s,
                 w_h,
-                &self.design,
             ),
             bushing_radial_load_n: None,
             bushing_friction_nm: None,

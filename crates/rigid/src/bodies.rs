@@ -22,8 +22,8 @@
 use nalgebra::{Quaternion, Rotation3, UnitQuaternion};
 pub use rapier3d_f64::glamx::{DQuat, DVec3};
 use rapier3d_f64::prelude::*;
+use rmct_core::drive::DriveParams;
 use rmct_core::scenario::InitialState;
-use rmct_core::Design;
 
 /// Mass given to each moving body [kg]: irrelevant (centres of mass at O), but Rapier needs one.
 const BODY_MASS_KG: f64 = 0.1;
@@ -77,7 +77,7 @@ impl BodyState {
 impl RmctWorld {
     /// Builds the world at α = `alpha0_rad`, fork rate `alpha_rate0`, and the initial state.
     pub fn new(
-        d: &Design,
+        d: &DriveParams,
         initial: &InitialState,
         alpha0_rad: f64,
         alpha_rate0: f64,
@@ -95,10 +95,10 @@ impl RmctWorld {
         p.max_ccd_substeps = 0;
         p.num_internal_stabilization_iterations = 0;
 
-        let i_m = d.motor.inertia_kg_m2.value;
-        let i_x3 = d.propeller.inertia_x_kg_m2.value;
-        let i_z3 = d.propeller.inertia_z_kg_m2.value;
-        let i_fork = d.fork.inertia_y_kg_m2.value - i_x3;
+        let i_m = d.motor.inertia_kg_m2;
+        let i_x3 = d.propeller.inertia_x_kg_m2;
+        let i_z3 = d.propeller.inertia_z_kg_m2;
+        let i_fork = d.fork.inertia_y_kg_m2 - i_x3;
 
         let theta_m0 = initial.theta_h_rad + initial.twist_rad;
         let q_motor = DQuat::from_rotation_z(theta_m0);

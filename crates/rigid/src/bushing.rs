@@ -22,6 +22,54 @@
 //! of the previous step (a one-step lag of 1e-4 s, far below the 30 ms coupling period).
 
 use crate::bodies::{BodyState, DVec3};
+use rmct_core::Design;
+
+/// The plain bushing at A that guides the propeller shaft in the fork.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BushingParams {
+    /// Bore radius r: friction torque = μ·F_radial·r [m].
+    pub radius_m: f64,
+    /// Distance from O to the bushing along z3: F_radial = |M_⊥| / lever arm [m].
+    pub lever_arm_m: f64,
+    /// Coulomb friction coefficient μ [-].
+    pub friction_coefficient: f64,
+}
+
+impl BushingParams {
+    /// The `[bushing]` section of a design.
+    pub fn from_design(d: &Design) -> Self {
+        let b = &d.bushing;
+        Self {
+            radius_m: b.radius_m.value,
+            lever_arm_m: b.lever_arm_m.value,
+            friction_coefficient: b.friction_coefficient.value,
+        }
+    }
+
+    /// Checks that radius and lever arm are finite and positive and μ finite and non-negative
+    /// (the error names the design key).
+    pub fn validate(&self) -> Result<(), rmct_core::Error> {
+        for (key, v) in [
+            ("bushing.radius_m", self.radius_m),
+            ("bushing.lever_arm_m", self.lever_arm_m),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(rmct_core::Error::invalid(
+                    key,
+                    format!("must be finite and positive, got {v}"),
+                ));
+            }
+        }
+        let mu = self.friction_coefficient;
+        if !(mu.is_finite() && mu >= 0.0) {
+            return Err(rmct_core::Error::invalid(
+                "bushing.friction_coefficient",
+                format!("must be finite and non-negative, got {mu}"),
+            ));
+        }
+        Ok(())
+    }
+}
 
 /// Angular momentum H = R·I·Rᵀ·ω of a body with principal inertia `inertia` (body axes).
 pub fn angular_momentum(s: &BodyState, inertia: DVec3) -> DVec3 {

@@ -46,13 +46,13 @@ pub fn steady_state(
     voltage_v: f64,
     omega0_rad_per_s: f64,
 ) -> Result<SteadyState, Error> {
-    let d = model.design();
+    let m = &model.params().drive.motor;
     let mut sc = Scenario::step(voltage_v, alpha_rad, SETTLE_S + WINDOW_S);
     sc.alpha = AlphaProfile::Constant { alpha_rad };
     sc.initial.omega_m_rad_per_s = omega0_rad_per_s;
     sc.initial.omega_h_rad_per_s = omega0_rad_per_s;
-    sc.initial.current_a = (voltage_v - d.motor.torque_constant_nm_per_a.value * omega0_rad_per_s)
-        / d.motor.resistance_ohm.value;
+    sc.initial.current_a =
+        (voltage_v - m.torque_constant_nm_per_a * omega0_rad_per_s) / m.resistance_ohm;
     let run = model.simulate_detailed(law, &sc)?;
     let (t0, t1) = (SETTLE_S, SETTLE_S + WINDOW_S);
     let ts = &run.series;

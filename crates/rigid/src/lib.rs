@@ -9,7 +9,8 @@
 //! - [`motor`]: eq. 10 integrated alongside the Rapier step;
 //! - [`bushing`]: the propeller's joint reaction by Newton–Euler, radial load, load friction;
 //! - [`servo`]: the position controller that drives the fork;
-//! - [`model`]: [`RigidModel`], [`RigidOptions`] and the per-step loop;
+//! - [`model`]: [`RigidModel`] (built from a design or from plain [`RigidParams`]),
+//!   [`RigidOptions`] and the per-step loop;
 //! - [`identify`]: the bushing friction coefficient from a speed loss.
 //!
 //! The comparison with the reduced model is in the tests (`tests/cross_validation.rs`) and in
@@ -32,6 +33,7 @@ pub mod motor;
 pub mod servo;
 
 pub use bodies::GroundJoints;
+pub use bushing::BushingParams;
 pub use error::Error;
 pub use identify::{identify_bushing_friction, BushingIdentification, SteadyState};
-pub use model::{Diagnostics, RigidModel, RigidOptions, RigidRun, StepTiming};
+pub use model::{Diagnostics, RigidModel, RigidOptions, RigidParams, RigidRun, StepTiming};

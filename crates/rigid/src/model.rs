@@ -7,14 +7,12 @@
 //! propeller's joint reaction by Newton–Euler (`bushing`) → the motor current (eq. 10).
 
 use crate::bodies::{BodyState, DVec3, GroundJoints, RmctWorld};
-use crate::bushing::{joint_moment, load_friction_nm, radial_load_n, transverse};
+use crate::bushing::{joint_moment, load_friction_nm, radial_load_n, transverse, BushingParams};
 use crate::coupling::apply_coupling;
 use crate::motor::MotorCircuit;
 use crate::servo::ServoController;
 use crate::Error;
-use rmct_core::drive::{
-    fork_friction_nm, motor_friction_nm, propeller_friction_nm, servo_torque_eq11_nm,
-};
+use rmct_core::drive::{DriveParams, ServoParams};
 use rmct_core::units::wrap_pi;
 use rmct_core::{
     CouplingLaw, Design, PropellerLoad, Sample, Scenario, SharedPropellerLoad, Simulator,
@@ -117,10 +115,42 @@ pub struct RigidRun {
     pub timing: StepTiming,
 }
 
+/// The parameters of the rigid-body model, in SI: the drive train (motor, propeller, fork, as
+/// in the reduced model), the servo that drives the fork, and the propeller's bushing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RigidParams {
+    /// Motor, propeller and fork.
+    pub drive: DriveParams,
+    /// The servo's limits and loop bandwidth.
+    pub servo: ServoParams,
+    /// The bushing at A.
+    pub bushing: BushingParams,
+}
+
+impl RigidParams {
+    /// The parameters of a design (read once).
+    pub fn from_design(d: &Design) -> Self {
+        Self {
+            drive: DriveParams::from_design(d),
+            servo: ServoParams::from_design(d),
+            bushing: BushingParams::from_design(d),
+        }
+    }
+
+    /// Checks what the model needs of hand-written values (finite; positive where a law
+    /// divides by the value; the error names the design key of the field). A design's own
+    /// validation is stricter.
+    pub fn validate(&self) -> Result<(), rmct_core::Error> {
+        self.drive.validate()?;
+        self.servo.validate()?;
+        self.bushing.validate()
+    }
+}
+
 /// The RMCT as a Rapier rigid-body model (see the crate doc).
 #[derive(Debug, Clone, PartialEq)]
 pub struct RigidModel {
-    design: Design,
+    params: RigidParams,
     options: RigidOptions,
     propeller_load: Option<SharedPropellerLoad>,
 }
@@ -129,6 +159,13 @@ impl RigidModel {
     /// Model of `design` with `options`; checks both.
     pub fn new(design: &Design, options: RigidOptions) -> Result<Self, Error> {
         design.validate()?;
+        Self::from_params(RigidParams::from_design(design), options)
+    }
+
+    /// Model of plain parameters (checked by [`RigidParams::validate`]) with `options`
+    /// (checked): no design file needed.
+    pub fn from_params(params: RigidParams, options: RigidOptions) -> Result<Self, Error> {
+        params.validate()?;
         if !(options.dt_s.is_finite() && options.dt_s > 0.0 && options.dt_s <= 1e-2) {
             return Err(Error::InvalidOption {
                 name: "dt_s",
@@ -144,7 +181,7 @@ impl RigidModel {
             });
         }
         Ok(Self {
-            design: design.clone(),
+            params,
             options,
             propeller_load: None,
         })
@@ -159,9 +196,9 @@ impl RigidModel {
         self
     }
 
-    /// The design simulated.
-    pub fn design(&self) -> &Design {
-        &self.design
+    /// The parameters simulated.
+    pub fn params(&self) -> &RigidParams {
+        &self.params
     }
 
     /// The options.
@@ -176,7 +213,7 @@ impl RigidModel {
         scenario: &Scenario,
     ) -> Result<RigidRun, Error> {
         scenario.validate().map_err(Error::Scenario)?;
-        let d = &self.design;
+        let d = &self.params.drive;
         let o = &self.options;
         let dt = o.dt_s;
         let n_steps = (scenario.duration_s / dt).round() as usize;
@@ -200,22 +237,19 @@ impl RigidModel {
             o.internal_pgs_iterations,
             o.ground_joints,
         );
-        let mut servo = ServoController::new(d);
+        let mut servo = ServoController::new(&self.params.servo, d.fork.inertia_y_kg_m2);
         let mut motor = MotorCircuit {
             current_a: init.current_a,
             open: o.motor_open_circuit,
         };
         let inertia_h = DVec3::new(
-            d.propeller.inertia_x_kg_m2.value,
-            d.propeller.inertia_x_kg_m2.value,
-            d.propeller.inertia_z_kg_m2.value,
+            d.propeller.inertia_x_kg_m2,
+            d.propeller.inertia_x_kg_m2,
+            d.propeller.inertia_z_kg_m2,
         );
-        let (mu, r_b, lever) = (
-            d.bushing.friction_coefficient.value,
-            d.bushing.radius_m.value,
-            d.bushing.lever_arm_m.value,
-        );
-        let w_eps = d.friction.velocity_scale_rad_per_s.value;
+        let b = &self.params.bushing;
+        let (mu, r_b, lever) = (b.friction_coefficient, b.radius_m, b.lever_arm_m);
+        let w_eps = d.propeller.friction.velocity_scale_rad_per_s;
 
         let mut run = RigidRun::default();
         run.series.samples.reserve(n_steps / every + 1);
@@ -243,9 +277,9 @@ impl RigidModel {
 
             let reference = servo.reference(&scenario.alpha, t);
             let servo_nm = servo.torque_nm(&reference, alpha, alpha_rate, dt);
-            let f_motor = motor_friction_nm(omega_m, d);
-            let f_fork = fork_friction_nm(alpha_rate, d);
-            let f_prop = propeller_friction_nm(omega_h, d);
+            let f_motor = d.motor.friction_nm(omega_m);
+            let f_fork = d.fork.friction_nm(alpha_rate);
+            let f_prop = d.propeller.friction_nm(omega_h);
             let f_bush = if o.bushing_load_friction {
                 load_friction_nm(mu, r_b, radial_n, omega_h, w_eps)
             } else {
@@ -257,7 +291,7 @@ impl RigidModel {
                 .as_ref()
                 .map(|l| l.load_at(omega_h))
                 .unwrap_or_default();
-            let tau_motor = -cpl.propeller_torque + z1 * (motor.torque_nm(d) - f_motor);
+            let tau_motor = -cpl.propeller_torque + z1 * (motor.torque_nm(&d.motor) - f_motor);
             let tau_prop =
                 cpl.propeller_torque - z3 * (bearing + scenario.load_torque_nm + hydro.torque_nm);
             let tau_fork = y2 * (servo_nm - f_fork) + z3 * bearing;
@@ -304,7 +338,7 @@ impl RigidModel {
                     scenario.voltage.at(t + dt),
                     s1n.angvel.dot(s1n.axis(DVec3::Z)),
                     dt,
-                    d,
+                    &d.motor,
                 );
                 (s1, s2, s3) = (s1n, s2n, s3n);
             }
@@ -320,7 +354,7 @@ impl RigidModel {
                     motor_coupling_torque_nm: cpl.torques.motor_nm,
                     propeller_coupling_torque_nm: cpl.torques.propeller_nm,
                     servo_torque_nm: servo_nm,
-                    servo_torque_eq11_nm: servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h, d),
+                    servo_torque_eq11_nm: d.servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h),
                     bushing_radial_load_n: Some(radial_used),
                     bushing_friction_nm: Some(f_bush),
                     thrust_n: hydro.thrust_n,
@@ -337,7 +371,7 @@ impl RigidModel {
                     transverse_moment_nm: transverse_moment.to_array(),
                     coupling_transverse_nm: cpl.transverse_nm,
                     coupling_fork_moment_nm: cpl.fork_moment_nm,
-                    servo_eq11_nm: servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h, d),
+                    servo_eq11_nm: d.servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h),
                     servo_work_j,
                     joint_axis_error_rad: axis_error_rad,
                 });

@@ -12,8 +12,8 @@
 //! output saturates (anti-windup). The servo does not know the fork friction nor the
 //! gyroscopic and magnetic moments: the feedback rejects them.
 
+use rmct_core::drive::ServoParams;
 use rmct_core::scenario::{AlphaProfile, AlphaState};
-use rmct_core::Design;
 
 /// The servo's position controller and its integrator state.
 #[derive(Debug, Clone, PartialEq)]
@@ -28,18 +28,18 @@ pub struct ServoController {
 }
 
 impl ServoController {
-    /// Controller of a design: torque limit `servo.max_torque_nm`, speed limit
-    /// `servo.max_speed_deg_per_s`, bandwidth `servo.bandwidth_hz`, inertia `fork.inertia_y_kg_m2`.
-    pub fn new(d: &Design) -> Self {
-        let i = d.fork.inertia_y_kg_m2.value;
-        let wb = 2.0 * std::f64::consts::PI * d.servo.bandwidth_hz.value;
+    /// Controller of a servo with limits and bandwidth `servo` on the fork inertia
+    /// `fork_inertia_kg_m2` (I_y23).
+    pub fn new(servo: &ServoParams, fork_inertia_kg_m2: f64) -> Self {
+        let i = fork_inertia_kg_m2;
+        let wb = 2.0 * std::f64::consts::PI * servo.bandwidth_hz;
         Self {
             inertia_kg_m2: i,
             kp: 3.0 * i * wb * wb,
             kd: 3.0 * i * wb,
             ki: i * wb * wb * wb,
-            max_torque_nm: d.servo.max_torque_nm.value,
-            max_rate_rad_per_s: d.servo.max_speed_deg_per_s.value.to_radians(),
+            max_torque_nm: servo.max_torque_nm,
+            max_rate_rad_per_s: servo.max_speed_rad_per_s,
             integral_rad_s: 0.0,
         }
     }
@@ -86,9 +86,14 @@ mod tests {
 
     #[test]
     fn tracks_a_move_on_a_pure_inertia_and_respects_limits() {
-        let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
-        let mut c = ServoController::new(&d);
-        let i = d.fork.inertia_y_kg_m2.value;
+        // the prototype's servo (Futaba S3003 at 6 V) and fork, written by hand
+        let servo = ServoParams {
+            max_torque_nm: 0.40,
+            max_speed_rad_per_s: 316f64.to_radians(),
+            bandwidth_hz: 10.0,
+        };
+        let i = 4.0e-5;
+        let mut c = ServoController::new(&servo, i);
         let p = AlphaProfile::Move {
             from_rad: 0.0,
             to_rad: 0.5,
@@ -102,7 +107,7 @@ mod tests {
             let t = n as f64 * dt;
             let r = c.reference(&p, t);
             let tau = c.torque_nm(&r, a, w, dt);
-            assert!(tau.abs() <= d.servo.max_torque_nm.value);
+            assert!(tau.abs() <= servo.max_torque_nm);
             w += tau / i * dt;
             a += w * dt;
             worst = worst.max((r.alpha_rad - a).abs());

@@ -6,7 +6,7 @@
 //! says so itself after eq. 11 ("applied to the revolute joint bearing (along x2)") — so the
 //! rigid servo torque lacks eq. 11's term α̇·ω_h·(I_x3 − I_z3) and the bushing carries it.
 use crate::common::{design, from_steady};
-use rmct_core::drive::{fork_friction_nm, servo_torque_eq11_nm};
+use rmct_core::drive::DriveParams;
 use rmct_core::AlphaProfile;
 use rmct_rigid::{RigidModel, RigidOptions, RigidRun};
 
@@ -30,6 +30,7 @@ fn alpha_step_run() -> RigidRun {
 #[test]
 fn servo_torque_is_newton_about_y0_and_eq11_minus_its_gyroscopic_term() {
     let d = design();
+    let drive = DriveParams::from_design(&d);
     let run = alpha_step_run();
     let gyro_coeff = d.propeller.inertia_x_kg_m2.value - d.propeller.inertia_z_kg_m2.value;
     let mut peak_rigid: f64 = 0.0;
@@ -37,9 +38,9 @@ fn servo_torque_is_newton_about_y0_and_eq11_minus_its_gyroscopic_term() {
     let mut peak_gyro: f64 = 0.0;
     for (s, g) in run.series.samples.iter().zip(&run.diagnostics) {
         let (acc, rate) = (g.alpha_accel_rad_per_s2, g.alpha_rate_rad_per_s);
-        let newton = d.fork.inertia_y_kg_m2.value * acc + fork_friction_nm(rate, &d)
+        let newton = d.fork.inertia_y_kg_m2.value * acc + drive.fork.friction_nm(rate)
             - g.coupling_fork_moment_nm;
-        let eq11 = servo_torque_eq11_nm(acc, rate, s.omega_h_rad_per_s, &d);
+        let eq11 = drive.servo_torque_eq11_nm(acc, rate, s.omega_h_rad_per_s);
         assert_eq!(eq11, g.servo_eq11_nm);
         // rigid = eq. 11 without its gyroscopic term (to the joints' PGS residual, 1 % of peak)
         let gyro = rate * s.omega_h_rad_per_s * gyro_coeff;

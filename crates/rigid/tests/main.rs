@@ -9,4 +9,5 @@ mod energy;
 mod field_load;
 mod ground_joints;
 mod identification;
+mod params;
 mod servo;

@@ -8,6 +8,7 @@
 //!   drives the propeller forward (`propeller_nm > 0`) and brakes the motor (`motor_nm < 0`).
 //! - At α ≠ 0 the torque at δ = 0 varies with θh: that is the nonhomokinetic ripple.
 
+use crate::names::Named;
 use std::f64::consts::PI;
 
 /// The angles a coupling law depends on [rad].
@@ -67,13 +68,61 @@ pub enum Projection {
     Energy,
 }
 
+impl Named for Projection {
+    const ALL: &'static [Self] = &[Projection::Paper, Projection::Energy];
+}
+
 impl Projection {
-    /// Name as written in files and on the command line.
+    /// Name as written in files and on the command line ([`Named::name`]).
     pub fn as_str(&self) -> &'static str {
-        match self {
-            Projection::Paper => "paper",
-            Projection::Energy => "energy",
-        }
+        self.name()
+    }
+}
+
+/// Which coupling-torque model a design is run with. Its serde names (`fem-fit`, `reluctance`,
+/// `table`) are what files and the command line say, and what each law's
+/// [`CouplingLaw::name`] returns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum CouplingKind {
+    /// The paper's FEM-fit law, eq. 15 (`fem-fit`).
+    FemFit,
+    /// The reluctance network of the design's `[magnetics]` section, as a torque map (`reluctance`).
+    Reluctance,
+    /// The torque table of the design's `[coupling_table]` section, interpolated (`table`).
+    Table,
+}
+
+impl Named for CouplingKind {
+    const ALL: &'static [Self] = &[
+        CouplingKind::FemFit,
+        CouplingKind::Reluctance,
+        CouplingKind::Table,
+    ];
+}
+
+impl CouplingKind {
+    /// Name as written in files and on the command line ([`Named::name`]).
+    pub fn as_str(&self) -> &'static str {
+        self.name()
+    }
+}
+
+impl std::fmt::Display for CouplingKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for CouplingKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::from_name(s).ok_or_else(|| {
+            format!(
+                "unknown coupling `{s}` (expected {})",
+                CouplingKind::expected()
+            )
+        })
     }
 }
 

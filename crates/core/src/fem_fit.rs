@@ -24,6 +24,7 @@
 
 use crate::coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
 use crate::magnetic_angle::limb_magnetic_angle;
+use crate::names::Named;
 use std::f64::consts::PI;
 
 /// Eq. 15 as a [`CouplingLaw`].
@@ -130,7 +131,7 @@ struct LimbSums {
 
 impl CouplingLaw for FemFit {
     fn name(&self) -> &str {
-        "fem-fit"
+        crate::CouplingKind::FemFit.name()
     }
 
     fn pole_count(&self) -> u32 {

@@ -14,6 +14,7 @@
 //! - [`propeller_load`]: the [`PropellerLoad`] trait (hydrodynamic torque and thrust) the
 //!   dynamic models take optionally; [`slip`]: loss-of-synchronism detection on a time series.
 //! - [`units`]: degree / r/min conversions used at the file and CLI edge.
+//! - [`names`]: the [`Named`] trait, one spelling per enum variant taken from its serde name.
 //!
 //! Everything inside is SI (rad, s, N·m, kg·m², V, A, Ω, H).
 #![warn(missing_docs)]
@@ -25,6 +26,7 @@ pub mod error;
 pub mod fem_fit;
 pub mod frames;
 pub mod magnetic_angle;
+pub mod names;
 pub mod propeller_load;
 pub mod scenario;
 pub mod slip;
@@ -32,10 +34,11 @@ pub mod timeseries;
 pub mod toml_lines;
 pub mod units;
 
-pub use coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
+pub use coupling::{AngleState, CouplingKind, CouplingLaw, CouplingTorques, Projection};
 pub use design::Design;
 pub use error::{Error, ErrorKind};
 pub use fem_fit::FemFit;
+pub use names::Named;
 pub use propeller_load::{HydroLoad, PropellerLoad, SharedPropellerLoad};
 pub use scenario::{AlphaProfile, Scenario};
 pub use timeseries::{Sample, Simulator, TimeSeries};

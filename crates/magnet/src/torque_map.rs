@@ -215,7 +215,7 @@ impl TorqueMap {
 
 impl CouplingLaw for TorqueMap {
     fn name(&self) -> &str {
-        "reluctance"
+        rmct_core::Named::name(&rmct_core::CouplingKind::Reluctance)
     }
 
     fn pole_count(&self) -> u32 {

@@ -272,7 +272,7 @@ impl Slice {
 
 impl CouplingLaw for TableLaw {
     fn name(&self) -> &str {
-        "table"
+        rmct_core::Named::name(&rmct_core::CouplingKind::Table)
     }
 
     fn pole_count(&self) -> u32 {

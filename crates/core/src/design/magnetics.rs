@@ -85,6 +85,10 @@ pub enum SteelModel {
     Roschke,
 }
 
+impl crate::names::Named for SteelModel {
+    const ALL: &'static [Self] = &[SteelModel::Constant, SteelModel::Roschke];
+}
+
 /// Steel permeability; defaults are AISI 430 / X6Cr17 (Roschke fit, docs/references.md §2).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

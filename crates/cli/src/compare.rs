@@ -15,10 +15,10 @@ pub struct CompareArgs {
     /// Candidate: a design file (with --coupling-b) or a torque table (.csv).
     b: PathBuf,
     /// Coupling law of A when it is a design: fem-fit, reluctance or table.
-    #[arg(long, default_value = "fem-fit")]
+    #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling_a: CouplingKind,
     /// Coupling law of B when it is a design: fem-fit, reluctance or table.
-    #[arg(long, default_value = "fem-fit")]
+    #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling_b: CouplingKind,
     /// Grid α [deg], comma-separated (when neither side is a table file).
     #[arg(long, default_value = "0,30", allow_hyphen_values = true)]

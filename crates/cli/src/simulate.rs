@@ -15,10 +15,10 @@ pub struct SimulateArgs {
     /// Design file (e.g. geometry/chocron2014.toml).
     design: PathBuf,
     /// Dynamic model: reduced (eq. 14) or rigid (Rapier).
-    #[arg(long, default_value = "reduced")]
+    #[arg(long, default_value_t = DynamicKind::Reduced)]
     model: DynamicKind,
     /// Coupling law: fem-fit (eq. 15) or reluctance (network of the design's [magnetics]).
-    #[arg(long, default_value = "fem-fit")]
+    #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling: CouplingKind,
     /// Motor voltage step at t = 0 from rest [V].
     #[arg(long, default_value_t = 6.44)]

@@ -16,7 +16,7 @@ pub struct TorqueArgs {
     /// Design file (e.g. geometry/chocron2014.toml).
     design: PathBuf,
     /// Coupling law: fem-fit (eq. 15) or reluctance.
-    #[arg(long, default_value = "fem-fit")]
+    #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling: CouplingKind,
     /// Reconfiguration angles α [deg], comma-separated.
     #[arg(long, default_value = "0", allow_hyphen_values = true)]

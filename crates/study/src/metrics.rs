@@ -80,6 +80,10 @@ pub enum Metric {
     ServoMargin,
 }
 
+impl rmct_core::Named for Metric {
+    const ALL: &'static [Self] = &Metric::ALL;
+}
+
 impl Metric {
     /// Every metric, in column order.
     pub const ALL: [Metric; 20] = [
@@ -105,30 +109,9 @@ impl Metric {
         Metric::ServoMargin,
     ];
 
-    /// Column name.
+    /// Column name: the serde name above ([`rmct_core::names::variant_name`]).
     pub fn name(&self) -> &'static str {
-        match self {
-            Metric::StiffnessNmPerRad => "stiffness_nm_per_rad",
-            Metric::SlipTorqueNm => "slip_torque_nm",
-            Metric::PulloutTwistDeg => "pullout_twist_deg",
-            Metric::TorqueRipplePct => "torque_ripple_pct",
-            Metric::NaturalFreqHz => "natural_freq_hz",
-            Metric::MagnetMinBT => "magnet_min_b_t",
-            Metric::SteelMaxBT => "steel_max_b_t",
-            Metric::SpeedRpm => "speed_rpm",
-            Metric::SpeedRippleRpm => "speed_ripple_rpm",
-            Metric::SpeedLossRpm => "speed_loss_rpm",
-            Metric::ServoTorquePeakNm => "servo_torque_peak_nm",
-            Metric::SlipMargin => "slip_margin",
-            Metric::Slips => "slips",
-            Metric::MaxSpeedBeforeSlipRpm => "max_speed_before_slip_rpm",
-            Metric::ThrustN => "thrust_n",
-            Metric::ThrustAxialN => "thrust_axial_n",
-            Metric::ThrustLateralN => "thrust_lateral_n",
-            Metric::HydroTorqueNm => "hydro_torque_nm",
-            Metric::ServoHoldingTorqueNm => "servo_holding_torque_nm",
-            Metric::ServoMargin => "servo_margin",
-        }
+        rmct_core::names::variant_name(self)
     }
 
     /// Needs a dynamic simulation.

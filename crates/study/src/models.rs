@@ -2,21 +2,12 @@
 
 use crate::Error;
 use rmct_core::slip::SlipEvent;
-use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, Simulator, TimeSeries};
+use rmct_core::{CouplingLaw, Design, Named, PropellerLoad, Scenario, Simulator, TimeSeries};
 use std::str::FromStr;
 use std::sync::Arc;
 
-/// Which coupling-torque model to use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum CouplingKind {
-    /// The paper's FEM-fit law, eq. 15 (`fem-fit`).
-    FemFit,
-    /// The reluctance network of the design's `[magnetics]` section, as a torque map (`reluctance`).
-    Reluctance,
-    /// The torque table of the design's `[coupling_table]` section, interpolated (`table`).
-    Table,
-}
+/// Which coupling-torque model to use (defined in rmct-core, whose laws return its names).
+pub use rmct_core::CouplingKind;
 
 /// Which dynamic model to use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
@@ -28,49 +19,28 @@ pub enum DynamicKind {
     Rigid,
 }
 
-impl CouplingKind {
-    /// Name as written in files and on the command line.
-    pub fn as_str(&self) -> &'static str {
-        match self {
-            CouplingKind::FemFit => "fem-fit",
-            CouplingKind::Reluctance => "reluctance",
-            CouplingKind::Table => "table",
-        }
-    }
+impl Named for DynamicKind {
+    const ALL: &'static [Self] = &[DynamicKind::Reduced, DynamicKind::Rigid];
 }
 
 impl DynamicKind {
-    /// Name as written in files and on the command line.
+    /// Name as written in files and on the command line ([`Named::name`]).
     pub fn as_str(&self) -> &'static str {
-        match self {
-            DynamicKind::Reduced => "reduced",
-            DynamicKind::Rigid => "rigid",
-        }
+        self.name()
     }
 }
 
-impl FromStr for CouplingKind {
-    type Err = String;
-    fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "fem-fit" => Ok(CouplingKind::FemFit),
-            "reluctance" => Ok(CouplingKind::Reluctance),
-            "table" => Ok(CouplingKind::Table),
-            _ => Err(format!(
-                "unknown coupling `{s}` (expected fem-fit, reluctance or table)"
-            )),
-        }
+impl std::fmt::Display for DynamicKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
     }
 }
 
 impl FromStr for DynamicKind {
     type Err = String;
     fn from_str(s: &str) -> Result<Self, String> {
-        match s {
-            "reduced" => Ok(DynamicKind::Reduced),
-            "rigid" => Ok(DynamicKind::Rigid),
-            _ => Err(format!("unknown model `{s}` (expected reduced or rigid)")),
-        }
+        Self::from_name(s)
+            .ok_or_else(|| format!("unknown model `{s}` (expected {})", Self::expected()))
     }
 }
 

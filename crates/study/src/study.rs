@@ -345,7 +345,7 @@ impl Study {
         ));
         s.push_str(&format!(
             "models: coupling = {}, dynamic = {}\n",
-            coupling_name(self.models.coupling),
+            self.models.coupling.as_str(),
             self.models.dynamic.as_str()
         ));
         s.push_str(&format!(
@@ -435,15 +435,6 @@ pub struct PointInputs {
     pub coupling: CouplingKind,
     /// Dynamic model.
     pub dynamic: DynamicChoice,
-}
-
-/// File name of a coupling kind (`fem-fit`, `reluctance`).
-pub fn coupling_name(k: CouplingKind) -> &'static str {
-    match k {
-        CouplingKind::FemFit => "fem-fit",
-        CouplingKind::Reluctance => "reluctance",
-        CouplingKind::Table => "table",
-    }
 }
 
 fn hex(bytes: &[u8]) -> String {

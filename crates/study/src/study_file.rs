@@ -7,6 +7,7 @@ use crate::error::Error;
 use crate::metrics::Metric;
 use crate::models::{CouplingKind, DynamicKind};
 use rmct_core::design::{line_of_key, line_of_offset};
+use rmct_core::Named;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 
@@ -82,24 +83,22 @@ impl DynamicChoice {
         }
     }
 
-    /// Name as written in files.
+    /// Name as written in files ([`Named::name`]).
     pub fn as_str(&self) -> &'static str {
-        match self {
-            DynamicChoice::None => "none",
-            DynamicChoice::Reduced => "reduced",
-            DynamicChoice::Rigid => "rigid",
-        }
+        self.name()
     }
-    /// Parses a file name of the kind.
+    /// Parses a file name of the kind ([`Named::from_name`]).
     pub fn parse(s: &str) -> Option<Self> {
-        [
-            DynamicChoice::None,
-            DynamicChoice::Reduced,
-            DynamicChoice::Rigid,
-        ]
-        .into_iter()
-        .find(|k| k.as_str() == s)
+        Self::from_name(s)
     }
+}
+
+impl Named for DynamicChoice {
+    const ALL: &'static [Self] = &[
+        DynamicChoice::None,
+        DynamicChoice::Reduced,
+        DynamicChoice::Rigid,
+    ];
 }
 
 /// `[metrics]`: what to compute and at which operating point.
@@ -286,5 +285,39 @@ pub fn looks_like_study(path: &Path) -> bool {
             .parent()
             .and_then(|d| d.file_name())
             .is_some_and(|d| d == "studies"),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! Every enum a study file, a results file or the command line spells has one name table,
+    //! its serde names: each name reads back to its variant.
+    use super::*;
+    use crate::sweep::SweepMode;
+    use rmct_core::names::assert_names_round_trip;
+
+    #[test]
+    fn every_named_enum_of_the_study_round_trips_through_serde() {
+        assert_names_round_trip::<Metric>();
+        assert_names_round_trip::<CouplingKind>();
+        assert_names_round_trip::<DynamicKind>();
+        assert_names_round_trip::<DynamicChoice>();
+        assert_names_round_trip::<SweepMode>();
+        // and through the file formats the names appear in
+        for m in Metric::ALL {
+            assert_eq!(
+                serde_json::to_string(&m).unwrap(),
+                format!("\"{}\"", m.name())
+            );
+            let t: toml::Table = toml::from_str(&format!("m = \"{}\"", m.name())).unwrap();
+            assert_eq!(t["m"].clone().try_into::<Metric>().unwrap(), m);
+        }
+        assert_eq!(Metric::MagnetMinBT.name(), "magnet_min_b_t");
+        assert_eq!(SweepMode::LatinHypercube.as_str(), "latin-hypercube");
+        assert_eq!(DynamicChoice::parse("none"), Some(DynamicChoice::None));
+        assert_eq!(
+            "stiff".parse::<DynamicKind>().unwrap_err(),
+            "unknown model `stiff` (expected reduced or rigid)"
+        );
     }
 }

@@ -18,10 +18,11 @@ use crate::limits::{self, Limits};
 use crate::rng::SplitMix64;
 use crate::study_file::error_at;
 use rmct_core::design::line_of_key;
+use rmct_core::Named;
 use std::path::Path;
 
 /// How parameters combine.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum SweepMode {
     /// Cartesian product.
@@ -34,15 +35,20 @@ pub enum SweepMode {
     LatinHypercube,
 }
 
+impl Named for SweepMode {
+    const ALL: &'static [Self] = &[
+        SweepMode::Grid,
+        SweepMode::Zip,
+        SweepMode::Random,
+        SweepMode::LatinHypercube,
+    ];
+}
+
 impl SweepMode {
-    /// Name as written in study files (`grid`, `zip`, `random`, `latin-hypercube`).
+    /// Name as written in study files (`grid`, `zip`, `random`, `latin-hypercube`;
+    /// [`Named::name`]).
     pub fn as_str(&self) -> &'static str {
-        match self {
-            SweepMode::Grid => "grid",
-            SweepMode::Zip => "zip",
-            SweepMode::Random => "random",
-            SweepMode::LatinHypercube => "latin-hypercube",
-        }
+        self.name()
     }
 }
 
@@ -107,17 +113,12 @@ impl Sweep {
         let err = |key: &str, m: String| error_at(path, source, key, m);
         let mode = match table.get("mode") {
             None => SweepMode::Grid,
-            Some(toml::Value::String(s)) => match s.as_str() {
-                "grid" => SweepMode::Grid,
-                "zip" => SweepMode::Zip,
-                "random" => SweepMode::Random,
-                "latin-hypercube" => SweepMode::LatinHypercube,
-                other => {
+            Some(toml::Value::String(s)) => match SweepMode::from_name(s) {
+                Some(mode) => mode,
+                None => {
                     return Err(err(
                         "sweep.mode",
-                        format!(
-                            "unknown mode `{other}`, expected grid, zip, random or latin-hypercube"
-                        ),
+                        format!("unknown mode `{s}`, expected {}", SweepMode::expected()),
                     ))
                 }
             },

@@ -243,6 +243,11 @@ fn each_malformed_table_gets_one_error_line_naming_file_line_and_column_and_exit
             "non_finite.csv:2: `motor_torque_nm`: must be a finite number, got NaN",
         ),
         (
+            "huge_torque.csv",
+            good.replacen("0,0,0,-0,0", "0,0,0,-0,1e308", 1),
+            "huge_torque.csv:2: `propeller_torque_nm`: |1e308| N·m exceeds 1e6 N·m",
+        ),
+        (
             "duplicate.csv",
             format!("{HEAD}{}0,0,45,0,0\n{}", slice(0.0, 10), slice(30.0, 10)),
             "duplicate.csv:12: duplicate pose (alpha, theta_h, twist) = (0, 0, 45) deg, first at line 11",

@@ -46,6 +46,11 @@ fn table_error(path: &Path, line: Option<usize>, column: Option<&str>, message: 
 /// Reads the CSV file at `path` (columns above). The poses need not form a grid.
 pub fn read_table(path: &Path) -> Result<TableFile, Error> {
     let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    parse_table(&text, path)
+}
+
+/// [`read_table`] on text (`path` for messages).
+pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
     let mut reader = csv::ReaderBuilder::new()
         .flexible(true)
         .trim(csv::Trim::All)
@@ -155,6 +160,16 @@ impl TableFile {
                 line(row),
                 Some(column),
                 format!("must be finite, got {value}"),
+            ),
+            E::Magnitude {
+                row,
+                column,
+                value,
+                max,
+            } => (
+                line(row),
+                Some(column),
+                format!("|{value:e}| N·m exceeds {max:e} N·m: no coupling's torque"),
             ),
             E::Duplicate { row, first } => {
                 let p = &self.poses[row];

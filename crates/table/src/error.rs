@@ -20,6 +20,19 @@ pub enum Error {
         /// The value.
         value: f64,
     },
+    /// A torque beyond [`crate::grid::MAX_TORQUE_NM`]: no coupling's, and the splines of such
+    /// values overflow.
+    #[error("row {row}: `{column}` = {value} N·m exceeds {max} N·m in magnitude")]
+    Magnitude {
+        /// Row index.
+        row: usize,
+        /// Column name.
+        column: &'static str,
+        /// The value.
+        value: f64,
+        /// The bound [N·m].
+        max: f64,
+    },
     /// Two rows hold the same pose.
     #[error("row {row}: duplicate pose (same alpha, theta_h and twist as row {first})")]
     Duplicate {

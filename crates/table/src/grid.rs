@@ -25,6 +25,11 @@ pub const NODE_TOL_RAD: f64 = 1e-9;
 /// Most α or θh nodes a table may have.
 pub const MAX_NODES: usize = 64;
 
+/// Largest |torque| a table may hold [N·m]: 10³ times the largest coupling a design may
+/// describe (eq. 15's amplitude is bounded by 10³ N·m), and far below where the splines'
+/// sums of node values could overflow.
+pub const MAX_TORQUE_NM: f64 = 1e6;
+
 /// A node of the full grid: which source nodes it averages, and the sign for odd columns.
 pub(crate) type NodeSource = Vec<(usize, f64)>;
 
@@ -109,6 +114,21 @@ pub(crate) fn build_grid(poses: &[TablePose], pole_count: u32) -> Result<Grid, E
                 })
             }
             _ => {}
+        }
+        let torques = [
+            ("motor_torque_nm", Some(p.motor_nm)),
+            ("propeller_torque_nm", Some(p.propeller_nm)),
+            ("fork_torque_nm", p.fork_nm),
+        ];
+        for (column, value) in torques {
+            if let Some(value) = value.filter(|v| v.abs() > MAX_TORQUE_NM) {
+                return Err(Error::Magnitude {
+                    row,
+                    column,
+                    value,
+                    max: MAX_TORQUE_NM,
+                });
+            }
         }
     }
     let key = |p: &TablePose| (p.alpha_rad, p.theta_h_rad, p.twist_rad);

@@ -28,6 +28,29 @@ fn each_malformed_table_gets_its_error() {
     let good = [slice(0.0, 0.0, &HALF), slice(30.0, 0.0, &HALF)].concat();
     assert!(TableLaw::new(&good, 4).is_ok());
 
+    // a finite torque no coupling has, whose splines would overflow
+    let mut huge = good.clone();
+    huge[0].motor_nm = 1e308;
+    assert_eq!(
+        TableLaw::new(&huge, 4).unwrap_err(),
+        Error::Magnitude {
+            row: 0,
+            column: "motor_torque_nm",
+            value: 1e308,
+            max: rmct_table::grid::MAX_TORQUE_NM
+        }
+    );
+    huge[0].motor_nm = good[0].motor_nm;
+    huge[7].propeller_nm = -2e6;
+    assert!(matches!(
+        TableLaw::new(&huge, 4),
+        Err(Error::Magnitude {
+            row: 7,
+            column: "propeller_torque_nm",
+            ..
+        })
+    ));
+
     let mut dup = good.clone();
     dup.insert(3, dup[2]);
     assert_eq!(

@@ -123,3 +123,110 @@ pub fn study(data: &[u8]) {
         Err(e) => assert!(!e.to_string().is_empty()),
     }
 }
+
+/// The line an error of a data file names, if any, lies in the file (or just past its end).
+fn check_line(text: &str, e: &rmct_study::Error) {
+    let line = match e {
+        rmct_study::Error::TableFile { line, .. } | rmct_study::Error::DataFile { line, .. } => {
+            *line
+        }
+        _ => None,
+    };
+    if let Some(l) = line {
+        assert!(
+            l >= 1 && l <= text.lines().count().max(1) + 1,
+            "line {l} of a {}-line file: {e}",
+            text.lines().count()
+        );
+    }
+}
+
+/// Torque-table CSV reader (the `table` coupling, `studies compare`): a table read has one line
+/// per pose, in increasing order; a table accepted as an N = 4 law reproduces the propeller
+/// torque of every row (the law interpolates through its nodes) and gives finite torques and
+/// energy between the nodes; a refused one names a line of the file.
+pub fn table_csv(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    let path = Path::new("fuzz.csv");
+    let table = match rmct_study::table_file::parse_table(text, path) {
+        Ok(t) => t,
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            check_line(text, &e);
+            return;
+        }
+    };
+    assert_eq!(table.poses.len(), table.lines.len());
+    assert!(
+        table.lines.windows(2).all(|w| w[0] < w[1]),
+        "{:?}",
+        table.lines
+    );
+    let law = match table.law(4) {
+        Ok(l) => l,
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            check_line(text, &e);
+            return;
+        }
+    };
+    use rmct_core::{AngleState, CouplingLaw};
+    let scale = table
+        .poses
+        .iter()
+        .map(|p| p.propeller_nm.abs())
+        .fold(1e-9, f64::max);
+    for p in &table.poses {
+        let s = AngleState {
+            theta_m_rad: p.theta_h_rad + p.twist_rad,
+            theta_h_rad: p.theta_h_rad,
+            alpha_rad: p.alpha_rad,
+        };
+        let t = law.torques(&s);
+        assert!(
+            (t.propeller_nm - p.propeller_nm).abs() <= 1e-6 * scale,
+            "node {p:?}: law gives {}",
+            t.propeller_nm
+        );
+    }
+    let max_alpha = law.max_alpha_rad().unwrap_or(0.0);
+    for k in 0..16 {
+        let f = k as f64 / 16.0;
+        let s = AngleState {
+            theta_m_rad: 7.0 * f - 1.0 + 0.3 * f,
+            theta_h_rad: 7.0 * f - 1.0,
+            alpha_rad: max_alpha * (2.0 * f - 1.0),
+        };
+        let t = law.torques(&s);
+        assert!(
+            t.motor_nm.is_finite() && t.propeller_nm.is_finite() && t.fork_nm.is_finite(),
+            "{s:?}: {t:?}"
+        );
+        assert!(law.energy_j(&s).is_finite(), "{s:?}");
+    }
+}
+
+/// K_T/K_Q table reader (`[propeller.hydro] table`): an accepted table gives back its rows at
+/// their J and finite coefficients anywhere; a refused one names a line of the file.
+pub fn kt_kq_csv(data: &[u8]) {
+    let Ok(text) = std::str::from_utf8(data) else {
+        return;
+    };
+    match rmct_study::hydro::parse_table(text, Path::new("fuzz.csv")) {
+        Ok(t) => {
+            let j_max = t.j_max();
+            assert!(j_max.is_finite() && j_max >= 0.0, "{j_max}");
+            for k in 0..=32 {
+                let j = j_max * (k as f64 / 16.0 - 0.5);
+                let (kt, kq) = t.coefficients(j);
+                assert!(kt.is_finite() && kq.is_finite(), "J {j}: ({kt}, {kq})");
+            }
+        }
+        Err(e) => {
+            assert!(!e.to_string().is_empty());
+            check_line(text, &e);
+        }
+    }
+}

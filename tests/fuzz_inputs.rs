@@ -1,7 +1,8 @@
 //! The fuzz targets of `fuzz/` (design parser + validation, `--set` parsing, study parser +
-//! sweep expansion) as a short, bounded proptest pass in the default test suite: each case
-//! mutates a real input file (a value replaced by an odd number or a random string, a line
-//! deleted, duplicated or cut) and must neither panic nor hang. `RMCT_FUZZ_CASES` sets the number
+//! sweep expansion, the torque-table and K_T/K_Q CSV readers) as a short, bounded proptest pass
+//! in the default test suite: each case mutates a real input file (a value replaced by an odd
+//! number or a random string, a line deleted, duplicated or cut) and must neither panic nor
+//! hang. `RMCT_FUZZ_CASES` sets the number
 //! of cases per target (default 256); long coverage-guided runs use `cargo fuzz` (fuzz/README.md).
 
 #[path = "../fuzz/harness.rs"]
@@ -128,8 +129,77 @@ fn set_line() -> impl Strategy<Value = String> {
     })
 }
 
+/// The torque tables the repository ships (the FEM validation table and its grid).
+const TABLES: [&str; 2] = [
+    include_str!("data/fem/coupling3d_n4_linear.csv"),
+    include_str!("data/fem/coupling3d_n4_linear_grid.csv"),
+];
+
+/// The K_T/K_Q seed of the fuzz target.
+const KT_KQ: &str = include_str!("../fuzz/seeds/kt_kq_csv/kt_kq.csv");
+
+/// One mutation of a CSV file: a cell replaced by an odd value, a line deleted, duplicated or
+/// cut, or bytes appended to a line.
+fn mutated_csv(text: &'static str) -> impl Strategy<Value = String> {
+    let n = text.lines().count();
+    (0..n, 0usize..5, 0usize..12, odd_value(), 0usize..200).prop_map(
+        move |(i, op, cell, v, cut)| {
+            let mut lines: Vec<String> = text.lines().map(str::to_string).collect();
+            match op {
+                0 | 1 => {
+                    let mut cells: Vec<String> = lines[i].split(',').map(str::to_string).collect();
+                    let c = cell % cells.len();
+                    cells[c] = v;
+                    lines[i] = cells.join(",");
+                }
+                2 => {
+                    lines.remove(i);
+                }
+                3 => {
+                    let l = lines[i].clone();
+                    lines.insert(i, l);
+                }
+                _ => {
+                    let l = &lines[i];
+                    let mut c = cut.min(l.len());
+                    while !l.is_char_boundary(c) {
+                        c -= 1;
+                    }
+                    lines[i] = format!("{}{v}", &l[..c]);
+                }
+            }
+            lines.join("\n")
+        },
+    )
+}
+
+/// One mutation of one of the shipped torque tables.
+fn any_table() -> impl Strategy<Value = String> {
+    proptest::strategy::Union::new(TABLES.iter().map(|s| mutated_csv(s).boxed()))
+}
+
 proptest! {
     #![proptest_config(config())]
+
+    #[test]
+    fn table_csv_reader(text in any_table()) {
+        harness::table_csv(text.as_bytes());
+    }
+
+    #[test]
+    fn table_csv_reader_on_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+        harness::table_csv(&bytes);
+    }
+
+    #[test]
+    fn kt_kq_csv_reader(text in mutated_csv(KT_KQ)) {
+        harness::kt_kq_csv(text.as_bytes());
+    }
+
+    #[test]
+    fn kt_kq_csv_reader_on_random_bytes(bytes in proptest::collection::vec(any::<u8>(), 0..200)) {
+        harness::kt_kq_csv(&bytes);
+    }
 
     #[test]
     fn design_parser_and_validation(text in mutated(harness::PROTO)) {

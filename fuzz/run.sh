@@ -5,7 +5,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 secs="${1:-60}"
-targets=(design set_overrides study)
+targets=(design set_overrides study table_csv kt_kq_csv)
 if cargo fuzz --version >/dev/null 2>&1; then
     for t in "${targets[@]}"; do
         mkdir -p "fuzz/corpus/$t"

@@ -12,6 +12,10 @@ pub struct OpenWaterTable {
     kq: Vec<f64>,
 }
 
+/// Largest |K_T| and |K_Q| a table may hold: ten times any propeller's (K_T < 1, K_Q < 0.2 in
+/// open water), and far below where the interpolation's differences could overflow.
+pub const MAX_COEFFICIENT: f64 = 10.0;
+
 impl OpenWaterTable {
     /// A table from rows (J, K_T, K_Q). Needs at least two rows, every value finite, J ≥ 0 and
     /// strictly increasing; the error names the 0-based row.
@@ -27,6 +31,15 @@ impl OpenWaterTable {
                 return Err(Error::Table {
                     row: i,
                     message: format!("values must be finite, got J = {j}, K_T = {kt}, K_Q = {kq}"),
+                });
+            }
+            if kt.abs() > MAX_COEFFICIENT || kq.abs() > MAX_COEFFICIENT {
+                return Err(Error::Table {
+                    row: i,
+                    message: format!(
+                        "|K_T| and |K_Q| must be at most {MAX_COEFFICIENT} (open-water \
+                         coefficients of propellers are below 1), got K_T = {kt}, K_Q = {kq}"
+                    ),
                 });
             }
             if j < 0.0 {
@@ -87,6 +100,9 @@ mod tests {
         assert_eq!(t.coefficients(-1.0), (0.4, 0.06));
         assert_eq!(t.coefficients(2.0), (0.0, 0.02));
         assert_eq!(t.coefficients(0.5), (0.2, 0.04));
+        // finite but absurd coefficients (their differences overflow) are refused
+        let e = OpenWaterTable::new(&[(0.0, 1.7e308, 0.0), (1.0, -1.7e308, 0.0)]).unwrap_err();
+        assert!(e.to_string().contains("at most 10"), "{e}");
     }
 
     #[test]

@@ -61,7 +61,7 @@ pub enum Error {
     /// The requested model is not available for this design (e.g. no `[magnetics]` section).
     #[error("{0}")]
     Unavailable(String),
-    /// Another process holds the output directory's lock (see [`crate::lock`]).
+    /// Another process holds the output directory's lock (see [`crate::run::lock`]).
     #[error("{}: in use by another studies process{}; wait for it to finish, or write elsewhere with --out", dir.display(), pid.map(|p| format!(" (pid {p})")).unwrap_or_default())]
     Locked {
         /// The locked directory.

@@ -1,10 +1,10 @@
 //! Evaluating one design point: design → coupling → static metrics → optional dynamic metrics.
 
-use crate::dynamic::speed_metrics;
 use crate::error::Error;
-use crate::metrics::{natural_freq_hz, static_metrics, Metric};
-use crate::models::{build_coupling_for_alpha, run_dynamic_with, DynamicOptions};
-use crate::study::{DesignPoint, PointInputs, Study};
+use crate::model::dynamic::speed_metrics;
+use crate::model::metrics::{natural_freq_hz, static_metrics, Metric};
+use crate::model::models::{build_coupling_for_alpha, run_dynamic_with, DynamicOptions};
+use crate::spec::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
 use rmct_core::units::deg_to_rad;
 use rmct_core::{CouplingLaw, Design};
@@ -70,7 +70,7 @@ pub fn metrics_of(
 ) -> Result<BTreeMap<Metric, Option<f64>>, Error> {
     let mut design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
         .map_err(Error::InvalidDesign)?;
-    crate::table_file::resolve_table_path(&mut design, &study.base_design_path);
+    crate::model::table_file::resolve_table_path(&mut design, &study.base_design_path);
     if !inp.alpha_deg.is_finite() || inp.alpha_deg.abs() >= 90.0 {
         return Err(Error::argument(
             "operating.alpha_deg",
@@ -79,7 +79,7 @@ pub fn metrics_of(
     }
     let alpha = deg_to_rad(inp.alpha_deg);
     let coupling = build_coupling_for_alpha(&design, inp.coupling, alpha)?;
-    crate::models::check_alpha_range(coupling.as_ref(), alpha, "operating.alpha_deg")?;
+    crate::model::models::check_alpha_range(coupling.as_ref(), alpha, "operating.alpha_deg")?;
     let want = |m: Metric| study.metrics.contains(&m);
     let mut out = BTreeMap::new();
     let needs_static = [
@@ -94,7 +94,7 @@ pub fn metrics_of(
     let hydro_wanted = study.metrics.iter().any(|m| m.is_hydro());
     let mut pull_out_nm = None;
     if needs_static || hydro_wanted {
-        let s = crate::precision::clean(static_metrics(
+        let s = crate::model::precision::clean(static_metrics(
             coupling.as_ref(),
             alpha,
             &study.static_options,
@@ -113,11 +113,11 @@ pub fn metrics_of(
         );
     }
     if want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT) {
-        let h = crate::health::magnet_health(&design, inp.coupling, alpha)?;
+        let h = crate::model::health::magnet_health(&design, inp.coupling, alpha)?;
         out.insert(Metric::MagnetMinBT, h.map(|h| h.magnet_min_b_t));
         out.insert(Metric::SteelMaxBT, h.map(|h| h.steel_max_b_t));
     }
-    let load = crate::hydro::propeller_load(&design, Some(&study.base_design_path))?;
+    let load = crate::model::hydro::propeller_load(&design, Some(&study.base_design_path))?;
     let mut run_slipped: Option<bool> = None;
     let dynamic_slips = want(Metric::Slips) && inp.dynamic.model().is_some();
     if study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips {
@@ -126,7 +126,7 @@ pub fn metrics_of(
                 "dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"".into(),
             )
         })?;
-        let simulate = |sc: &Scenario| -> Result<crate::models::DynamicRun, Error> {
+        let simulate = |sc: &Scenario| -> Result<crate::model::models::DynamicRun, Error> {
             sc.validate().map_err(Error::Scenario)?;
             run_dynamic_with(
                 &design,
@@ -137,16 +137,18 @@ pub fn metrics_of(
                 load.clone(),
             )
         };
-        let speed_run = |alpha_rad: f64| -> Result<(crate::dynamic::SpeedMetrics, bool), Error> {
-            let mut sc = Scenario::step(inp.voltage_v, alpha_rad, study.operating.duration_s);
-            sc.load_torque_nm = inp.load_torque_nm;
-            let r = simulate(&sc)?;
-            let m =
-                speed_metrics(&r.series, study.operating.window_s).ok_or(Error::EmptyWindow {
-                    window_s: study.operating.window_s,
-                })?;
-            Ok((m, r.slip.is_some()))
-        };
+        let speed_run =
+            |alpha_rad: f64| -> Result<(crate::model::dynamic::SpeedMetrics, bool), Error> {
+                let mut sc = Scenario::step(inp.voltage_v, alpha_rad, study.operating.duration_s);
+                sc.load_torque_nm = inp.load_torque_nm;
+                let r = simulate(&sc)?;
+                let m = speed_metrics(&r.series, study.operating.window_s).ok_or(
+                    Error::EmptyWindow {
+                        window_s: study.operating.window_s,
+                    },
+                )?;
+                Ok((m, r.slip.is_some()))
+            };
         let speed_wanted = [
             Metric::SpeedRpm,
             Metric::SpeedRippleRpm,
@@ -169,9 +171,14 @@ pub fn metrics_of(
             }
         }
         if study.metrics.iter().any(|m| m.is_servo()) {
-            let sc = crate::servo::move_scenario(&design, inp.voltage_v, alpha, inp.load_torque_nm);
+            let sc = crate::model::servo::move_scenario(
+                &design,
+                inp.voltage_v,
+                alpha,
+                inp.load_torque_nm,
+            );
             let r = simulate(&sc)?;
-            let m = crate::servo::servo_metrics(&r.series, design.servo.max_torque_nm.value)
+            let m = crate::model::servo::servo_metrics(&r.series, design.servo.max_torque_nm.value)
                 .ok_or_else(|| Error::Unavailable("servo move run returned no samples".into()))?;
             out.insert(Metric::ServoTorquePeakNm, Some(m.servo_torque_peak_nm));
             out.insert(
@@ -182,7 +189,7 @@ pub fn metrics_of(
         }
     }
     if hydro_wanted {
-        let h = crate::hydro::hydro_metrics(
+        let h = crate::model::hydro::hydro_metrics(
             &design,
             load.as_deref(),
             coupling.as_ref(),

@@ -24,42 +24,29 @@
 //! (progress goes to a [`runner::Observer`]).
 #![warn(missing_docs)]
 
-pub mod compare;
-pub mod csv_out;
-pub mod design_file;
-pub mod dynamic;
+pub mod commands;
 pub mod error;
 pub mod evaluate;
-pub mod export;
-pub mod health;
-pub mod hydro;
-pub mod limits;
-pub mod lock;
-pub mod merge;
-pub mod metrics;
-pub mod models;
+pub mod model;
 pub mod number;
-pub mod params;
-pub mod plot;
-pub mod precision;
-pub mod rng;
-pub mod runner;
-pub mod servo;
-pub mod shard;
-pub mod simulate;
-pub mod study;
-pub mod study_file;
-pub mod sweep;
-pub mod table_file;
-pub mod torque;
+pub mod output;
+pub mod run;
+pub mod spec;
+
+// The modules' paths before they were grouped, kept as the crate's public API.
+pub use commands::{compare, csv_out, simulate, torque};
+pub use model::{dynamic, health, hydro, metrics, models, precision, servo, table_file};
+pub use output::{export, plot};
+pub use run::{lock, merge, runner, shard};
+pub use spec::{design_file, limits, params, rng, study, study_file, sweep};
 
 pub use error::Error;
 pub use evaluate::{evaluate, PointResult};
-pub use limits::Limits;
-pub use lock::DirLock;
-pub use merge::{merge, MergeSummary};
-pub use metrics::{Metric, StaticMetrics, StaticOptions};
-pub use runner::{Observer, RunSummary, Runner, Silent};
-pub use shard::Shard;
-pub use study::{DesignPoint, LoadOptions, Study};
-pub use study_file::{find_study, DynamicChoice, StudyFile};
+pub use model::metrics::{Metric, StaticMetrics, StaticOptions};
+pub use run::lock::DirLock;
+pub use run::merge::{merge, MergeSummary};
+pub use run::runner::{Observer, RunSummary, Runner, Silent};
+pub use run::shard::Shard;
+pub use spec::limits::Limits;
+pub use spec::study::{DesignPoint, LoadOptions, Study};
+pub use spec::study_file::{find_study, DynamicChoice, StudyFile};

@@ -1,0 +1,209 @@
+//! Building the coupling law and running the dynamic model a command or a study asks for.
+
+use crate::Error;
+use rmct_core::slip::SlipEvent;
+use rmct_core::{CouplingLaw, Design, Named, PropellerLoad, Scenario, Simulator, TimeSeries};
+use std::str::FromStr;
+use std::sync::Arc;
+
+/// Which coupling-torque model to use (defined in rmct-core, whose laws return its names).
+pub use rmct_core::CouplingKind;
+
+/// Which dynamic model to use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum DynamicKind {
+    /// The paper's reduced state-space model, eq. 14 (`reduced`).
+    Reduced,
+    /// The Rapier rigid-body model (`rigid`).
+    Rigid,
+}
+
+impl Named for DynamicKind {
+    const ALL: &'static [Self] = &[DynamicKind::Reduced, DynamicKind::Rigid];
+}
+
+impl DynamicKind {
+    /// Name as written in files and on the command line ([`Named::name`]).
+    pub fn as_str(&self) -> &'static str {
+        self.name()
+    }
+}
+
+impl std::fmt::Display for DynamicKind {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl FromStr for DynamicKind {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, String> {
+        Self::from_name(s)
+            .ok_or_else(|| format!("unknown model `{s}` (expected {})", Self::expected()))
+    }
+}
+
+/// Numerical options of a dynamic run.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct DynamicOptions {
+    /// Fixed step [s]: RK4 step of the reduced model (adaptive Dormand–Prince when `None`),
+    /// time step of the rigid-body model (its default when `None`).
+    pub dt_s: Option<f64>,
+    /// Rigid-body model: bushing radial-load friction on (default) or off.
+    pub bushing_load_friction: Option<bool>,
+}
+
+/// The coupling law of `design` for `kind`.
+pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
+    match kind {
+        CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
+        CouplingKind::Reluctance => match rmct_magnet::reluctance_coupling(design) {
+            Ok(map) => Ok(Arc::new(map)),
+            Err(rmct_magnet::Error::NoMagnetics) => Err(Error::Unavailable(format!(
+                "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
+                design.name
+            ))),
+            Err(e) => Err(Error::Magnet(e)),
+        },
+        CouplingKind::Table => Ok(Arc::new(build_table(design)?)),
+    }
+}
+
+/// The table law of the design's `[coupling_table]` (its `file` resolved by
+/// [`crate::model::table_file::resolve_table_path`] when the design was loaded).
+pub fn build_table(design: &Design) -> Result<rmct_table::TableLaw, Error> {
+    let t = design.coupling_table.as_ref().ok_or_else(|| {
+        Error::Unavailable(format!(
+            "design `{}` has no [coupling_table] section: the table coupling needs its file",
+            design.name
+        ))
+    })?;
+    crate::model::table_file::read_table(std::path::Path::new(&t.file))?.law(t.pole_count)
+}
+
+fn round6(x: f64) -> f64 {
+    (x * 1e6).round() / 1e6
+}
+
+/// Refuses |α| beyond a law's range ([`CouplingLaw::max_alpha_rad`]); `what` names the value.
+pub fn check_alpha_range(law: &dyn CouplingLaw, alpha_rad: f64, what: &str) -> Result<(), Error> {
+    match law.max_alpha_rad() {
+        Some(max) if alpha_rad.abs() > max * (1.0 + 1e-12) + 1e-12 => Err(Error::argument(
+            what,
+            format!(
+                "|alpha| = {} deg is outside the {} coupling's range (|alpha| <= {} deg)",
+                round6(alpha_rad.abs().to_degrees()),
+                law.name(),
+                round6(max.to_degrees())
+            ),
+        )),
+        _ => Ok(()),
+    }
+}
+
+/// The coupling law of `design` for `kind`, for a study row that evaluates it only at α = 0 and
+/// at one |α| = `alpha_rad` (static metrics and constant-α runs). For the reluctance network
+/// the torque map's α nodes are then 0, |α|/2 and |α| (|α| at least 1°) instead of the default
+/// ten nodes up to 45°: the map is exact in α at both angles used (the cubic weights are 0, 1, 0, 0
+/// at a node), with the default twist and θh grids, and needs 3.3× fewer network solves.
+pub fn build_coupling_for_alpha(
+    design: &Design,
+    kind: CouplingKind,
+    alpha_rad: f64,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
+    match kind {
+        CouplingKind::FemFit | CouplingKind::Table => build_coupling(design, kind),
+        CouplingKind::Reluctance => {
+            let net = match rmct_magnet::ReluctanceNetwork::from_design(design) {
+                Ok(net) => net,
+                // the same messages as the full map
+                Err(_) => return build_coupling(design, kind),
+            };
+            let opts = rmct_magnet::TorqueMapOptions {
+                alpha_points: 3,
+                alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
+                ..Default::default()
+            };
+            Ok(Arc::new(rmct_magnet::TorqueMap::build(&net, &opts)?))
+        }
+    }
+}
+
+/// A dynamic run and the loss of synchronism detected in it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DynamicRun {
+    /// The time series.
+    pub series: TimeSeries,
+    /// The first slip (`rmct_core::slip`), if the coupling lost synchronism.
+    pub slip: Option<SlipEvent>,
+    /// With a propeller load: the closed-form `slip_margin` at the scenario's initial voltage,
+    /// the minimum over the α range of the scenario (`crate::model::hydro::min_slip_margin_over`).
+    pub slip_margin: Option<f64>,
+}
+
+/// Runs `scenario` on the dynamic model `kind` with the hydrodynamic `load` (or none) and
+/// checks the run for a loss of synchronism.
+pub fn run_dynamic_with(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+    load: Option<Arc<dyn PropellerLoad>>,
+) -> Result<DynamicRun, Error> {
+    let slip_margin = load.as_ref().and_then(|l| {
+        crate::model::hydro::min_slip_margin_over(
+            design,
+            Some(l.as_ref()),
+            coupling,
+            scenario,
+            scenario.voltage.at(f64::MAX),
+        )
+    });
+    let series = run_model(design, kind, coupling, scenario, options, load)?;
+    let slip = crate::model::hydro::slip_of_run(coupling, scenario, &series);
+    Ok(DynamicRun {
+        series,
+        slip,
+        slip_margin,
+    })
+}
+
+fn run_model(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+    load: Option<Arc<dyn PropellerLoad>>,
+) -> Result<TimeSeries, Error> {
+    check_alpha_range(coupling, scenario.alpha.max_abs_alpha_rad(), "alpha")?;
+    match kind {
+        DynamicKind::Reduced => {
+            let opts = match options.dt_s {
+                Some(dt) => rmct_reduced::ReducedOptions::rk4(dt),
+                None => rmct_reduced::ReducedOptions::default(),
+            };
+            let mut model = rmct_reduced::ReducedModel::new(design, opts)?;
+            if let Some(l) = load {
+                model = model.with_propeller_load(l);
+            }
+            Ok(model.simulate(coupling, scenario)?)
+        }
+        DynamicKind::Rigid => {
+            let mut opts = rmct_rigid::RigidOptions::default();
+            if let Some(dt) = options.dt_s {
+                opts.dt_s = dt;
+            }
+            if let Some(on) = options.bushing_load_friction {
+                opts.bushing_load_friction = on;
+            }
+            let mut model = rmct_rigid::RigidModel::new(design, opts)?;
+            if let Some(l) = load {
+                model = model.with_propeller_load(l);
+            }
+            Ok(model.simulate(coupling, scenario)?)
+        }
+    }
+}

@@ -1,0 +1,161 @@
+//! `plots/torque_twist.svg`: propeller torque vs twist (θh = 0, at the row's α) of up to three
+//! designs — the best by `slip_torque_nm` (one row per distinct value), else the first rows
+//! without error.
+//!
+//! The designs are rebuilt from `study.json` (the parsed base design) and the row's parameter
+//! cells, not from the study file, so a merge of shards draws the same bytes as a single run.
+
+use super::table::ResultsTable;
+use crate::error::Error;
+use crate::model::models::{build_coupling_for_alpha, CouplingKind};
+use plotters::prelude::*;
+use rmct_core::{AngleState, Design};
+use std::path::Path;
+
+/// Designs drawn.
+pub const CURVES: usize = 3;
+/// Samples over one twist period.
+const SAMPLES: usize = 181;
+
+/// One curve: label and (twist [deg], propeller torque [N·m]) samples.
+type Curve = (String, Vec<(f64, f64)>);
+
+/// Chooses the rows to draw (see the module doc).
+fn chosen_rows(t: &ResultsTable) -> Vec<usize> {
+    let err = t.column("error");
+    let ok = |r: usize| err.is_none_or(|c| t.rows[r][c].is_empty());
+    let mut rows: Vec<usize> = (0..t.rows.len()).filter(|&r| ok(r)).collect();
+    if let Some(c) = t.column("slip_torque_nm") {
+        rows.retain(|&r| t.number(r, c).is_some());
+        rows.sort_by(|&a, &b| {
+            t.number(b, c)
+                .unwrap()
+                .total_cmp(&t.number(a, c).unwrap())
+                .then(a.cmp(&b))
+        });
+        // parameters that do not change the coupling (inertias…) give the same curve: keep one
+        let mut seen = Vec::new();
+        rows.retain(|&r| {
+            let key = &t.rows[r][c];
+            let new = !seen.contains(key);
+            if new {
+                seen.push(key.clone());
+            }
+            new
+        });
+    }
+    rows.truncate(CURVES);
+    rows
+}
+
+/// The torque–twist curve of row `r`, or `None` if its design cannot be rebuilt.
+fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Curve> {
+    let base: Design = serde_json::from_value(study["base_design"]["design"].clone()).ok()?;
+    let base_text = toml::to_string(&base).ok()?;
+    let mut coupling: CouplingKind =
+        serde_json::from_value(study["models"]["coupling"].clone()).ok()?;
+    let mut alpha_deg: f64 = 0.0;
+    let mut overrides = Vec::new();
+    for c in t.param_columns() {
+        let (key, cell) = (&t.headers[c], &t.rows[r][c]);
+        match key.as_str() {
+            "operating.alpha_deg" => alpha_deg = cell.parse().ok()?,
+            "models.coupling" => coupling = cell.parse().ok()?,
+            k if k.starts_with("operating.") || k.starts_with("models.") => {}
+            k => overrides.push(rmct_core::design::parse_override(&format!("{k}={cell}")).ok()?),
+        }
+    }
+    let design = Design::from_toml_str_with(&base_text, &overrides).ok()?;
+    let alpha = alpha_deg.to_radians();
+    let law = build_coupling_for_alpha(&design, coupling, alpha).ok()?;
+    let period = law.twist_period_rad();
+    let pts = (0..SAMPLES)
+        .map(|i| {
+            let d = -0.5 * period + period * i as f64 / (SAMPLES - 1) as f64;
+            (
+                d.to_degrees(),
+                law.torques(&AngleState::from_twist(d, 0.0, alpha))
+                    .propeller_nm,
+            )
+        })
+        .collect();
+    Some((
+        format!("point {} (alpha {alpha_deg} deg)", t.rows[r][0]),
+        pts,
+    ))
+}
+
+/// Writes `plots/torque_twist.svg` into `plots_dir` (nothing if no row can be drawn).
+pub fn write_torque_curves(
+    plots_dir: &Path,
+    study_json: &str,
+    t: &ResultsTable,
+) -> Result<(), Error> {
+    let Ok(study) = serde_json::from_str::<serde_json::Value>(study_json) else {
+        return Ok(());
+    };
+    let curves: Vec<Curve> = chosen_rows(t)
+        .into_iter()
+        .filter_map(|r| curve_of(&study, t, r))
+        .collect();
+    if curves.is_empty() {
+        return Ok(());
+    }
+    let path = plots_dir.join("torque_twist.svg");
+    let svg = draw(&curves).map_err(|m| Error::Plot {
+        path: path.clone(),
+        message: m,
+    })?;
+    std::fs::create_dir_all(plots_dir).map_err(|e| Error::io(plots_dir, e))?;
+    std::fs::write(&path, svg).map_err(|e| Error::io(&path, e))
+}
+
+fn draw(curves: &[Curve]) -> Result<String, String> {
+    let mut out = String::new();
+    {
+        let root = SVGBackend::with_string(&mut out, (720, 460)).into_drawing_area();
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let all = curves.iter().flat_map(|c| c.1.iter());
+        let (x0, x1) = all
+            .clone()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+                (a.min(p.0), b.max(p.0))
+            });
+        let (y0, y1) = all.fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), p| {
+            (a.min(p.1), b.max(p.1))
+        });
+        let pad = 0.05 * (y1 - y0).max(1e-9);
+        let mut chart = ChartBuilder::on(&root)
+            .caption(
+                "propeller torque vs twist (theta_h = 0)",
+                ("sans-serif", 18),
+            )
+            .margin(12)
+            .x_label_area_size(40)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1, (y0 - pad)..(y1 + pad))
+            .map_err(|e| e.to_string())?;
+        chart
+            .configure_mesh()
+            .x_desc("twist_deg")
+            .y_desc("propeller_torque_nm")
+            .draw()
+            .map_err(|e| e.to_string())?;
+        for (i, (label, pts)) in curves.iter().enumerate() {
+            let color = Palette99::pick(i).to_rgba();
+            chart
+                .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
+                .map_err(|e| e.to_string())?
+                .label(label.as_str())
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+        }
+        chart
+            .configure_series_labels()
+            .background_style(WHITE.mix(0.8))
+            .border_style(BLACK)
+            .draw()
+            .map_err(|e| e.to_string())?;
+        root.present().map_err(|e| e.to_string())?;
+    }
+    Ok(out)
+}

@@ -1,0 +1,282 @@
+//! `studies merge DIR... --out DIR`: shard outputs → the files of a single-machine run.
+//!
+//! Every input must hold the same `study.json` (same study, base design and tool version);
+//! every design point 0..points must appear exactly once, in `results.csv` and in
+//! `results.jsonl`. Rows are text, written in point order, so the merged files are byte-identical
+//! to an unsharded run; the summary and plots are then drawn from the merged table.
+//!
+//! Merge takes shard directories only (they hold `shard.json`): a plain run's `results.csv`
+//! next to `shard-*` directories is refused rather than merged, and so is an output directory
+//! that is a shard, lies inside one, is a shard parent or is one of the inputs. Every input
+//! shard and the output are locked ([`crate::run::lock`]) while the merge runs.
+
+use crate::error::Error;
+use crate::output::export::{files, write_reports, ResultsTable};
+use crate::run::lock::DirLock;
+use crate::run::runner::point_of_csv;
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+/// What a merge did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MergeSummary {
+    /// Shard directories read.
+    pub inputs: Vec<PathBuf>,
+    /// Rows written.
+    pub points: usize,
+    /// Rows with an error.
+    pub failed: usize,
+}
+
+/// Whether `d` is a shard directory (written by `studies run --shard`: it holds `shard.json`).
+fn is_shard(d: &Path) -> bool {
+    d.join(files::SHARD_JSON).is_file()
+}
+
+/// The shard directories named by `inputs`: a shard directory is itself an input; otherwise
+/// its `shard-*` sub-directories are (sorted by name). A plain run (a `results.csv` without
+/// `shard.json`) is refused, alone or next to shards.
+pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
+    let mut out = Vec::new();
+    for d in inputs {
+        if is_shard(d) {
+            out.push(d.clone());
+            continue;
+        }
+        let rd = std::fs::read_dir(d).map_err(|e| Error::io(d, e))?;
+        let mut subs: Vec<PathBuf> = rd
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| {
+                p.is_dir()
+                    && p.file_name()
+                        .is_some_and(|n| n.to_string_lossy().starts_with("shard-"))
+            })
+            .collect();
+        subs.sort();
+        if let Some(s) = subs.iter().find(|s| !is_shard(s)) {
+            return Err(Error::Merge(format!(
+                "{}: not a shard directory (no shard.json)",
+                s.display()
+            )));
+        }
+        let plain = d.join(files::RESULTS_CSV).is_file();
+        match (plain, subs.is_empty()) {
+            (true, false) => {
+                return Err(Error::Merge(format!(
+                    "{}: holds a plain run's results.csv next to shard-* directories; merge takes shards only: move the plain run away (or remove the shards)",
+                    d.display()
+                )))
+            }
+            (true, true) => {
+                return Err(Error::Merge(format!(
+                    "{}: a plain run, not a shard (no shard.json): it needs no merge; merge takes the directories of `studies run --shard`",
+                    d.display()
+                )))
+            }
+            (false, true) => {
+                return Err(Error::Merge(format!(
+                    "{}: no shard.json and no shard-* directories",
+                    d.display()
+                )))
+            }
+            (false, false) => out.extend(subs),
+        }
+    }
+    Ok(out)
+}
+
+/// The absolute, symlink-free form of `p`, or of its nearest existing ancestor joined with
+/// the rest (for an output directory not created yet).
+fn resolved(p: &Path) -> PathBuf {
+    let mut rest = Vec::new();
+    let mut cur = p.to_path_buf();
+    loop {
+        if let Ok(c) = cur.canonicalize() {
+            return rest.into_iter().rev().fold(c, |acc, part| acc.join(part));
+        }
+        match (cur.file_name().map(|n| n.to_os_string()), cur.parent()) {
+            (Some(n), Some(parent)) => {
+                rest.push(n);
+                cur = if parent.as_os_str().is_empty() {
+                    PathBuf::from(".")
+                } else {
+                    parent.to_path_buf()
+                };
+            }
+            _ => return p.to_path_buf(),
+        }
+    }
+}
+
+/// Refuses an output directory that would overwrite an input or a shard.
+fn check_out(inputs: &[PathBuf], shards: &[PathBuf], out: &Path) -> Result<(), Error> {
+    let o = resolved(out);
+    let refuse = |why: String| {
+        Err(Error::Merge(format!(
+            "--out {}: {why}; write the merge elsewhere (e.g. DIR/merged)",
+            out.display()
+        )))
+    };
+    if let Some(s) = shards.iter().find(|s| o.starts_with(resolved(s))) {
+        return refuse(format!(
+            "would write into the shard {} (its shard.json would no longer match its rows)",
+            s.display()
+        ));
+    }
+    if let Some(d) = inputs.iter().find(|d| resolved(d) == o) {
+        return refuse(format!("is the input directory {}", d.display()));
+    }
+    if is_shard(out) {
+        return refuse("is a shard directory".into());
+    }
+    if out.is_dir() && expand_inputs(&[out.to_path_buf()]).is_ok() {
+        return refuse("holds shard-* directories".into());
+    }
+    Ok(())
+}
+
+fn read(p: &Path) -> Result<String, Error> {
+    std::fs::read_to_string(p).map_err(|e| Error::io(p, e))
+}
+
+/// Merges shard directories into `out`.
+pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
+    let dirs = expand_inputs(inputs)?;
+    if dirs.is_empty() {
+        return Err(Error::Merge("no input directories".into()));
+    }
+    check_out(inputs, &dirs, out)?;
+    // no run may write into a shard, nor a second merge into `out`, while this one reads
+    let mut unique: Vec<PathBuf> = dirs.iter().map(|d| resolved(d)).collect();
+    unique.sort();
+    unique.dedup();
+    let _locks = unique
+        .iter()
+        .map(|d| DirLock::acquire(d))
+        .collect::<Result<Vec<_>, _>>()?;
+    std::fs::create_dir_all(out).map_err(|e| Error::io(out, e))?;
+    let _out_lock = DirLock::acquire(out)?;
+    let study_json = read(&dirs[0].join(files::STUDY_JSON))?;
+    let meta: serde_json::Value = serde_json::from_str(&study_json).map_err(|e| {
+        Error::Merge(format!(
+            "{}: {e}",
+            dirs[0].join(files::STUDY_JSON).display()
+        ))
+    })?;
+    let total = meta["points"]
+        .as_u64()
+        .ok_or_else(|| Error::Merge("study.json has no `points`".into()))? as usize;
+    let name = meta["study"]["name"]
+        .as_str()
+        .unwrap_or("study")
+        .to_string();
+    let mut header: Option<String> = None;
+    let mut csv_rows: BTreeMap<usize, (String, usize)> = BTreeMap::new();
+    let mut json_rows: BTreeMap<usize, String> = BTreeMap::new();
+    for (di, d) in dirs.iter().enumerate() {
+        if read(&d.join(files::STUDY_JSON))? != study_json {
+            return Err(Error::Merge(format!(
+                "{} holds a different study than {} (study.json differs)",
+                d.display(),
+                dirs[0].display()
+            )));
+        }
+        let shard: crate::Shard =
+            serde_json::from_str::<serde_json::Value>(&read(&d.join(files::SHARD_JSON))?)
+                .ok()
+                .and_then(|v| {
+                    let (i, n) = (v["index"].as_u64()?, v["count"].as_u64()?);
+                    crate::Shard::parse(&format!("{i}/{n}")).ok()
+                })
+                .ok_or_else(|| Error::Merge(format!("{}: bad shard.json", d.display())))?;
+        let csv = read(&d.join(files::RESULTS_CSV))?;
+        let mut lines = csv.split_inclusive('\n');
+        let h = lines.next().unwrap_or("").to_string();
+        match &header {
+            None => header = Some(h),
+            Some(h0) if *h0 != h => {
+                return Err(Error::Merge(format!(
+                    "{}: results.csv header differs",
+                    d.display()
+                )))
+            }
+            _ => {}
+        }
+        for l in lines {
+            if !l.ends_with('\n') {
+                return Err(Error::Merge(format!("{}: results.csv ends with a partial row (interrupted shard? run it again with --resume)", d.display())));
+            }
+            let p = point_of_csv(l).ok_or_else(|| {
+                Error::Merge(format!("{}: row without a point index: {l}", d.display()))
+            })?;
+            if !shard.contains(p) {
+                return Err(Error::Merge(format!(
+                    "{}: design point {p} does not belong to shard {}/{} (shard.json does not match the rows)",
+                    d.display(),
+                    shard.index + 1,
+                    shard.count
+                )));
+            }
+            if let Some((_, other)) = csv_rows.insert(p, (l.to_string(), di)) {
+                return Err(Error::Merge(format!(
+                    "design point {p} appears twice: in {} and {}",
+                    dirs[other].display(),
+                    d.display()
+                )));
+            }
+        }
+        for l in read(&d.join(files::RESULTS_JSONL))?.split_inclusive('\n') {
+            let p = serde_json::from_str::<serde_json::Value>(l)
+                .ok()
+                .and_then(|v| v["point"].as_u64())
+                .ok_or_else(|| Error::Merge(format!("{}: bad results.jsonl line", d.display())))?
+                as usize;
+            if json_rows.insert(p, l.to_string()).is_some() {
+                return Err(Error::Merge(format!(
+                    "design point {p} appears twice in results.jsonl files"
+                )));
+            }
+        }
+    }
+    let missing: Vec<usize> = (0..total).filter(|p| !csv_rows.contains_key(p)).collect();
+    if !missing.is_empty() {
+        let list: Vec<String> = missing.iter().take(10).map(|p| p.to_string()).collect();
+        return Err(Error::Merge(format!(
+            "{} of {total} design points missing ({}{}): a shard is absent, failed or was interrupted",
+            missing.len(),
+            list.join(", "),
+            if missing.len() > 10 { ", …" } else { "" }
+        )));
+    }
+    if let Some(p) = csv_rows.keys().find(|&&p| p >= total) {
+        return Err(Error::Merge(format!(
+            "design point {p} is beyond the study's {total} points"
+        )));
+    }
+    if json_rows.len() != total || json_rows.keys().ne(csv_rows.keys()) {
+        return Err(Error::Merge(
+            "results.jsonl and results.csv hold different design points".into(),
+        ));
+    }
+    let _ = std::fs::remove_dir_all(out.join(files::PLOTS_DIR));
+    let csv_text: String = header
+        .into_iter()
+        .chain(csv_rows.into_values().map(|v| v.0))
+        .collect();
+    let jsonl_text: String = json_rows.into_values().collect();
+    for (f, text) in [
+        (files::STUDY_JSON, &study_json),
+        (files::RESULTS_CSV, &csv_text),
+        (files::RESULTS_JSONL, &jsonl_text),
+    ] {
+        let p = out.join(f);
+        std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
+    }
+    let table = ResultsTable::parse(&csv_text, &out.join(files::RESULTS_CSV))?;
+    write_reports(out, &name, &study_json, &table)?;
+    Ok(MergeSummary {
+        inputs: dirs,
+        points: total,
+        failed: table.failed_rows(),
+    })
+}

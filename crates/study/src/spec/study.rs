@@ -1,0 +1,444 @@
+//! The resolved study: base design loaded, sweep expanded into design points, metrics chosen.
+//!
+//! Stage two of two: [`Study::load`] reads a study file ([`StudyFile`]), checks every key and
+//! dotted parameter against the base design, and expands the sweep. Errors are one
+//! [`Error::StudyFile`] naming file, line and key.
+
+use crate::error::Error;
+use crate::model::metrics::{Metric, StaticOptions};
+use crate::model::models::CouplingKind;
+use crate::spec::limits::{self, Limits};
+use crate::spec::study_file::{
+    error_at, find_base_design, DynamicChoice, ModelsSection, StudyFile,
+};
+use crate::spec::sweep::{ParamSpec, Sweep};
+use rmct_core::Design;
+use serde::Serialize;
+use sha2::{Digest, Sha256};
+use std::path::{Path, PathBuf};
+
+pub use crate::number::as_f64;
+pub use crate::spec::study_file::OPERATING_KEYS;
+
+/// The column that carries α when it is not swept.
+pub const ALPHA_COLUMN: &str = "operating.alpha_deg";
+
+/// Operating point defaults of the dynamic runs.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Operating {
+    /// α values every design point is evaluated at [deg] (when α is not swept).
+    pub alpha_deg: Vec<f64>,
+    /// Motor voltage [V].
+    pub voltage_v: f64,
+    /// Load torque on the propeller [N·m].
+    pub load_torque_nm: f64,
+    /// Duration of each dynamic run [s].
+    pub duration_s: f64,
+    /// End window of the dynamic measurements [s].
+    pub window_s: f64,
+}
+
+/// One design point: values aligned with [`Study::columns`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignPoint {
+    /// Position in the study (0-based); rows are written in this order.
+    pub index: usize,
+    /// Parameter values.
+    pub values: Vec<toml::Value>,
+}
+
+/// A resolved study, ready to run.
+#[derive(Debug, Clone)]
+pub struct Study {
+    /// Study name.
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The study file.
+    pub path: PathBuf,
+    /// Its text.
+    pub source: String,
+    /// The base design file.
+    pub base_design_path: PathBuf,
+    /// Its text (overrides are applied to it for each point).
+    pub base_source: String,
+    /// The base design, validated.
+    pub base_design: Design,
+    /// Model choices (a sweep over `models.*` overrides them per point).
+    pub models: ModelsSection,
+    /// The sweep as parsed.
+    pub sweep: Sweep,
+    /// Metrics computed, in column order.
+    pub metrics: Vec<Metric>,
+    /// Operating point.
+    pub operating: Operating,
+    /// Static-metric sampling.
+    pub static_options: StaticOptions,
+    /// Parameter columns: the swept keys in file order, then `operating.alpha_deg` if not swept.
+    pub columns: Vec<String>,
+    /// `run --set KEY=VALUE` overrides applied to the base design (before the sweep's).
+    pub overrides: Vec<(String, toml::Value)>,
+    /// Number of design points.
+    point_count: usize,
+    /// α is not swept: each sweep point is evaluated at each `operating.alpha_deg`.
+    add_alpha: bool,
+}
+
+/// How a study is loaded: `--set` overrides of the base design, and `--force`.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct LoadOptions {
+    /// `KEY=VALUE` overrides of the base design (`studies run --set`), applied to every point.
+    pub overrides: Vec<String>,
+    /// Size limits ([`crate::spec::limits`]).
+    pub limits: Limits,
+}
+
+impl Study {
+    /// Reads and resolves the study file at `path`.
+    pub fn load(path: &Path) -> Result<Self, Error> {
+        Self::load_with(path, &LoadOptions::default())
+    }
+
+    /// Reads and resolves the study file at `path` with `--set` overrides and limits.
+    pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
+        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        Self::from_source_with(path, source, options)
+    }
+
+    /// Resolves study text (`path` locates the base design and names errors).
+    pub fn from_source(path: &Path, source: String) -> Result<Self, Error> {
+        Self::from_source_with(path, source, &LoadOptions::default())
+    }
+
+    /// Resolves study text with `--set` overrides and limits.
+    pub fn from_source_with(
+        path: &Path,
+        source: String,
+        options: &LoadOptions,
+    ) -> Result<Self, Error> {
+        let file = StudyFile::from_toml_str(&source, path)?;
+        let limits = options.limits;
+        let err = |key: &str, m: String| error_at(path, &source, key, m);
+        if file.name.trim().is_empty()
+            || file.name.contains(['/', '\\'])
+            || file.name.starts_with('.')
+        {
+            return Err(err(
+                "name",
+                format!(
+                    "must be a plain non-empty name (it names out/<name>/), got {:?}",
+                    file.name
+                ),
+            ));
+        }
+        let base_design_path = find_base_design(path, &file.base_design).ok_or_else(|| {
+            err(
+                "base_design",
+                format!(
+                    "design file `{}` not found next to the study file nor in geometry/",
+                    file.base_design
+                ),
+            )
+        })?;
+        let base_source = std::fs::read_to_string(&base_design_path)
+            .map_err(|e| Error::io(&base_design_path, e))?;
+        let overrides = options
+            .overrides
+            .iter()
+            .map(|o| rmct_core::design::parse_override(o))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|e| Error::argument("--set", e.to_string()))?;
+        let mut base_design =
+            Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
+                path: base_design_path.clone(),
+                error: e,
+            })?;
+        crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
+        let sweep = Sweep::parse_with(&file.sweep, &source, path, limits)?;
+        if let Some((k, _)) = overrides
+            .iter()
+            .find(|(k, _)| sweep.params.iter().any(|p| &p.key == k))
+        {
+            return Err(Error::argument(
+                "--set",
+                format!("`{k}` is swept by the study: set it there, or sweep another key"),
+            ));
+        }
+        for p in &sweep.params {
+            crate::spec::params::check_param(p, &base_source, &|k, m| err(k, m))?;
+        }
+        let m = &file.metrics;
+        let swept = |k: &str| sweep.params.iter().any(|p| p.key == k);
+        let alpha_deg = m.alpha_deg.to_vec();
+        if alpha_deg.is_empty() {
+            return Err(err("metrics.alpha_deg", "empty list".into()));
+        }
+        if let Some(a) = alpha_deg.iter().find(|a| !a.is_finite() || a.abs() >= 90.0) {
+            return Err(err(
+                "metrics.alpha_deg",
+                format!("|alpha| must be below 90 deg, got {a}"),
+            ));
+        }
+        if swept(ALPHA_COLUMN) && alpha_deg.len() > 1 {
+            return Err(err(
+                "metrics.alpha_deg",
+                "alpha is swept as operating.alpha_deg: give one value here or none".into(),
+            ));
+        }
+        if !(m.duration_s.is_finite() && m.duration_s > 0.0) {
+            return Err(err(
+                "metrics.duration_s",
+                format!("must be > 0, got {}", m.duration_s),
+            ));
+        }
+        if !(m.window_s > 0.0 && m.window_s <= m.duration_s) {
+            return Err(err(
+                "metrics.window_s",
+                format!(
+                    "must be in (0, duration_s = {}], got {}",
+                    m.duration_s, m.window_s
+                ),
+            ));
+        }
+        if m.theta_h_steps < 4 || m.twist_steps < 8 {
+            return Err(err(
+                "metrics",
+                "theta_h_steps must be >= 4 and twist_steps >= 8".into(),
+            ));
+        }
+        for (key, n, soft) in [
+            (
+                "metrics.theta_h_steps",
+                m.theta_h_steps,
+                limits::MAX_THETA_H_STEPS,
+            ),
+            (
+                "metrics.twist_steps",
+                m.twist_steps,
+                limits::MAX_TWIST_STEPS,
+            ),
+        ] {
+            limits
+                .count("steps", n as u64, soft, Some(limits::HARD_MAX_STATIC_STEPS))
+                .map_err(|msg| err(key, msg))?;
+        }
+        limits
+            .amount("a simulated time [s]", m.duration_s, limits::MAX_DURATION_S)
+            .map_err(|msg| err("metrics.duration_s", msg))?;
+        let dynamic_possible =
+            file.models.dynamic != DynamicChoice::None || swept("models.dynamic");
+        let metrics: Vec<Metric> = match &m.compute {
+            Some(list) => {
+                if list.is_empty() {
+                    return Err(err("metrics.compute", "empty list of metrics".into()));
+                }
+                if let Some(d) = list.iter().find(|x| x.is_dynamic()) {
+                    if !dynamic_possible {
+                        return Err(err(
+                            "metrics.compute",
+                            format!(
+                                "`{}` needs models.dynamic = \"reduced\" or \"rigid\"",
+                                d.name()
+                            ),
+                        ));
+                    }
+                }
+                Metric::ALL
+                    .into_iter()
+                    .filter(|x| list.contains(x))
+                    .collect()
+            }
+            None => Metric::ALL
+                .into_iter()
+                .filter(|x| !x.is_dynamic() || dynamic_possible)
+                .filter(|x| !x.is_hydro() || base_design.propeller.hydro.is_some())
+                .collect(),
+        };
+        let mut columns: Vec<String> = sweep.params.iter().map(|p| p.key.clone()).collect();
+        let add_alpha = !swept(ALPHA_COLUMN);
+        if add_alpha {
+            columns.push(ALPHA_COLUMN.to_string());
+        }
+        let sweep_points = sweep.count().unwrap_or(u64::MAX);
+        let alphas = if add_alpha { alpha_deg.len() as u64 } else { 1 };
+        let point_count = sweep_points.saturating_mul(alphas);
+        limits
+            .count(
+                "design points",
+                point_count,
+                limits::MAX_POINTS,
+                Some(limits::HARD_MAX_POINTS),
+            )
+            .map_err(|msg| err("metrics.alpha_deg", format!("with these angles, {msg}")))?;
+        Ok(Study {
+            name: file.name.clone(),
+            description: file.description.clone(),
+            path: path.to_path_buf(),
+            base_design_path,
+            base_design,
+            models: file.models.clone(),
+            sweep,
+            metrics,
+            operating: Operating {
+                alpha_deg,
+                voltage_v: m.voltage_v,
+                load_torque_nm: m.load_torque_nm,
+                duration_s: m.duration_s,
+                window_s: m.window_s,
+            },
+            static_options: StaticOptions {
+                theta_h_steps: m.theta_h_steps,
+                twist_steps: m.twist_steps,
+            },
+            columns,
+            overrides,
+            point_count: point_count as usize,
+            add_alpha,
+            source,
+            base_source,
+        })
+    }
+
+    /// Number of design points.
+    pub fn point_count(&self) -> usize {
+        self.point_count
+    }
+
+    /// Design point `i` (< [`Study::point_count`]), computed from its index.
+    pub fn point(&self, i: usize) -> DesignPoint {
+        let mut values;
+        if self.add_alpha {
+            let n = self.operating.alpha_deg.len();
+            values = self.sweep.point(i / n);
+            values.push(toml::Value::Float(self.operating.alpha_deg[i % n]));
+        } else {
+            values = self.sweep.point(i);
+        }
+        DesignPoint { index: i, values }
+    }
+
+    /// Every design point, in order, computed one at a time.
+    pub fn points(&self) -> impl ExactSizeIterator<Item = DesignPoint> + '_ {
+        (0..self.point_count).map(|i| self.point(i))
+    }
+
+    /// SHA-256 (hex) of the study text followed by the base design text (and, when the base
+    /// design has a `[coupling_table]`, the table file's bytes: a changed table is a new study).
+    pub fn input_sha256(&self) -> String {
+        let mut h = Sha256::new()
+            .chain_update(&self.source)
+            .chain_update(&self.base_source);
+        if let Some(t) = &self.base_design.coupling_table {
+            if let Ok(bytes) = std::fs::read(&t.file) {
+                h.update(&bytes);
+            }
+        }
+        hex(&h.finalize())
+    }
+
+    /// A human-readable account of the resolved study (for `studies check`).
+    pub fn describe(&self) -> String {
+        use crate::number::fmt_value;
+        let mut s = format!("study `{}`: {}\n", self.name, self.description);
+        s.push_str(&format!(
+            "base design: {} (`{}`)\n",
+            self.base_design_path.display(),
+            self.base_design.name
+        ));
+        s.push_str(&format!(
+            "models: coupling = {}, dynamic = {}\n",
+            self.models.coupling.as_str(),
+            self.models.dynamic.as_str()
+        ));
+        s.push_str(&format!(
+            "sweep: {}, {} design points\n",
+            self.sweep.mode.as_str(),
+            self.point_count
+        ));
+        for p in &self.sweep.params {
+            let vals = match &p.spec {
+                ParamSpec::List(v) => v.iter().map(fmt_value).collect::<Vec<_>>().join(", "),
+                ParamSpec::Uniform { min, max, integer } => format!(
+                    "uniform [{min}, {max}]{}",
+                    if *integer { " integers" } else { "" }
+                ),
+            };
+            s.push_str(&format!("  {} = [{vals}]\n", p.key));
+        }
+        s.push_str(&format!("columns: point, {}\n", self.columns.join(", ")));
+        s.push_str(&format!(
+            "metrics: {}\n",
+            self.metrics
+                .iter()
+                .map(|m| m.name())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ));
+        let o = &self.operating;
+        s.push_str(&format!(
+            "operating: alpha_deg = {:?}, voltage_v = {}, load_torque_nm = {}, duration_s = {}, window_s = {}\n",
+            o.alpha_deg, o.voltage_v, o.load_torque_nm, o.duration_s, o.window_s
+        ));
+        s
+    }
+
+    /// The default output directory `out/<name>/`.
+    pub fn default_out_dir(&self) -> PathBuf {
+        Path::new("out").join(&self.name)
+    }
+
+    /// The resolved inputs of design point `p`: design overrides, operating point and models.
+    pub fn point_inputs(&self, p: &DesignPoint) -> PointInputs {
+        let mut inputs = PointInputs {
+            overrides: self.overrides.clone(),
+            alpha_deg: self.operating.alpha_deg[0],
+            voltage_v: self.operating.voltage_v,
+            load_torque_nm: self.operating.load_torque_nm,
+            coupling: self.models.coupling,
+            dynamic: self.models.dynamic,
+        };
+        for (key, v) in self.columns.iter().zip(&p.values) {
+            let x = as_f64(v).unwrap_or(f64::NAN);
+            match key.as_str() {
+                "operating.alpha_deg" => inputs.alpha_deg = x,
+                "operating.voltage_v" => inputs.voltage_v = x,
+                "operating.load_torque_nm" => inputs.load_torque_nm = x,
+                "models.coupling" => {
+                    inputs.coupling = v
+                        .as_str()
+                        .and_then(|s| s.parse().ok())
+                        .unwrap_or(inputs.coupling)
+                }
+                "models.dynamic" => {
+                    inputs.dynamic = v
+                        .as_str()
+                        .and_then(DynamicChoice::parse)
+                        .unwrap_or(inputs.dynamic)
+                }
+                _ => inputs.overrides.push((key.clone(), v.clone())),
+            }
+        }
+        inputs
+    }
+}
+
+/// What one design point runs with.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PointInputs {
+    /// Dotted design overrides applied to the base design.
+    pub overrides: Vec<(String, toml::Value)>,
+    /// α [deg].
+    pub alpha_deg: f64,
+    /// Motor voltage [V].
+    pub voltage_v: f64,
+    /// Load torque [N·m].
+    pub load_torque_nm: f64,
+    /// Coupling model.
+    pub coupling: CouplingKind,
+    /// Dynamic model.
+    pub dynamic: DynamicChoice,
+}
+
+fn hex(bytes: &[u8]) -> String {
+    bytes.iter().map(|b| format!("{b:02x}")).collect()
+}

@@ -1,6 +1,7 @@
 //! The layout has no module cycle: within each crate, the graph of top-level modules (an edge
 //! m → n when code in m, outside comments, names `crate::n` or `super::n` at the top level)
-//! is acyclic. A submodule directory (`export/`) counts as one module.
+//! is acyclic. A submodule directory (`export/`, or a group of crates/study such as `spec/`)
+//! counts as one module. The study crate's groups are layered as ARCHITECTURE.md shows.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
@@ -132,4 +133,31 @@ fn the_cycle_check_finds_a_cycle() {
     assert!(cycle(&g).is_some());
     g.insert("b".to_string(), BTreeSet::new());
     assert!(cycle(&g).is_none());
+}
+
+/// crates/study's groups in layer order (ARCHITECTURE.md): each may use only those before it.
+const STUDY_LAYERS: [&str; 9] = [
+    "error", "number", "model", "spec", "evaluate", "output", "run", "commands", "lib",
+];
+
+#[test]
+fn the_study_groups_are_layered_as_documented() {
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/study/src");
+    let g = graph(&src);
+    let rank = |m: &str| STUDY_LAYERS.iter().position(|l| *l == m);
+    let mut wrong = Vec::new();
+    for (m, uses) in &g {
+        let r = rank(m).unwrap_or_else(|| panic!("module `{m}` is in no layer"));
+        for n in uses {
+            if rank(n).is_none_or(|k| k >= r) {
+                wrong.push(format!("{m} -> {n}"));
+            }
+        }
+    }
+    assert!(wrong.is_empty(), "edges against the layers: {wrong:?}");
+    // the check sees the groups' edges
+    assert!(
+        g["spec"].contains("model") && g["run"].contains("output"),
+        "{g:?}"
+    );
 }

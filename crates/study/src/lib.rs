@@ -13,12 +13,17 @@
 //! # Ok::<(), rmct_study::Error>(())
 //! ```
 //!
-//! - [`study_file`] (raw file) → [`study`] (resolved: base design, [`sweep`] expanded);
-//! - [`metrics`] (static, from any coupling law), [`dynamic`] (from a time series),
-//!   [`servo`] (servo sizing from an α move),
-//!   [`models`] (the one place models are built), [`health`], [`hydro`] (the propeller in
-//!   water: table file, load, slip check, hydro metrics), [`evaluate`] (one row);
-//! - [`runner`] (parallel, ordered, resumable), [`shard`], [`merge`], [`export`] (file formats).
+//! Grouped by concern, each group depending only on those before it (ARCHITECTURE.md):
+//! - [`model`]: [`models`] (the one place models are built), [`metrics`] (static, from any
+//!   coupling law), [`dynamic`] (from a time series), [`servo`] (servo sizing from an α move),
+//!   [`health`], [`hydro`] (the propeller in water: table file, load, slip check, hydro
+//!   metrics), [`precision`], [`table_file`];
+//! - [`spec`]: [`study_file`] (raw file) → [`study`] (resolved: base design, [`sweep`] expanded),
+//!   [`params`], [`limits`], [`design_file`], [`rng`];
+//! - [`evaluate`] (one row);
+//! - [`output`]: [`export`] (file formats), [`plot`];
+//! - [`run`]: [`runner`] (parallel, ordered, resumable), [`shard`], [`merge`], [`lock`];
+//! - [`commands`]: [`simulate`], [`torque`], [`compare`], [`csv_out`].
 //!
 //! This crate (with the binary) is the only one that reads and writes files; it never prints
 //! (progress goes to a [`runner::Observer`]).

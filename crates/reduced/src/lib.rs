@@ -1,7 +1,8 @@
 //! The paper's reduced state-space RMCT model (Chocron, Prieur & Pino 2014, eq. 14).
 //!
 //! - [`model`]: [`ReducedModel`], eq. 14 with eqs. 8–13 on any [`rmct_core::CouplingLaw`],
-//!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval.
+//!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval. Built
+//!   from a design or from plain [`ReducedParams`] (no design file needed).
 //! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4, Dormand–Prince 5(4) or 8(5,3)), locked motor.
 //! - [`rk4`], [`dopri`], [`dop853`], [`ode`]: the three deterministic integrators and what they
 //!   share.
@@ -19,6 +20,6 @@ pub mod options;
 pub mod rk4;
 
 pub use error::Error;
-pub use model::{ReducedModel, Run, State};
+pub use model::{ReducedModel, ReducedParams, Run, State};
 pub use ode::SolverStats;
 pub use options::{Integrator, ReducedOptions};

@@ -1,0 +1,179 @@
+//! CSV writers for time series and torque curves: one header line, units in the column names,
+//! numbers in Rust's shortest round-trip form (deterministic, full precision).
+
+use crate::commands::torque::TorqueRow;
+use rmct_core::units::{rad_per_s_to_rpm, rad_to_deg};
+use rmct_core::TimeSeries;
+use std::io::{self, Write};
+
+pub use crate::number::{fmt_f64, push_f64};
+
+/// Columns of `studies simulate` output.
+pub const TIMESERIES_COLUMNS: &[&str] = &[
+    "t_s",
+    "omega_m_rpm",
+    "omega_h_rpm",
+    "current_a",
+    "alpha_deg",
+    "twist_deg",
+    "coupling_torque_nm",
+    "propeller_torque_nm",
+    "servo_torque_nm",
+    "servo_torque_eq11_nm",
+    "bushing_radial_load_n",
+    "bushing_friction_nm",
+    "thrust_n",
+    "thrust_axial_n",
+    "thrust_lateral_n",
+    "hydro_torque_nm",
+];
+
+/// Writes a time series. `coupling_torque_nm` is the torque the coupling transmits from the motor
+/// (−T_m: positive when driving the propeller); `propeller_torque_nm` the torque on the propeller
+/// about z3; `servo_torque_nm` what the servo must deliver (holding torque included) and
+/// `servo_torque_eq11_nm` eq. 11 as printed on the same trajectory. Bushing columns are empty
+/// for models without a bushing.
+///
+/// The formatting (most of the time of a long series) runs on two threads, block by block:
+/// each block of [`BLOCK_LINES`] lines is formatted into its own buffer and the buffers are
+/// written in order, so the bytes are those of a single-threaded writer.
+pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
+    writeln!(w, "{}", TIMESERIES_COLUMNS.join(","))?;
+    let mut a = String::new();
+    let mut b = String::new();
+    for pair in ts.samples.chunks(2 * BLOCK_LINES) {
+        let (first, second) = pair.split_at(pair.len().min(BLOCK_LINES));
+        a.clear();
+        b.clear();
+        if second.is_empty() {
+            format_block(&mut a, first);
+        } else {
+            std::thread::scope(|scope| {
+                let other = scope.spawn(|| {
+                    format_block(&mut b, second);
+                });
+                format_block(&mut a, first);
+                // a panic in the formatter is a bug: re-raise it here
+                if let Err(panic) = other.join() {
+                    std::panic::resume_unwind(panic);
+                }
+            });
+        }
+        w.write_all(a.as_bytes())?;
+        w.write_all(b.as_bytes())?;
+    }
+    w.flush()
+}
+
+/// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
+pub const BLOCK_LINES: usize = 8192;
+
+/// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
+fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
+    out.reserve(samples.len() * 180);
+    for s in samples {
+        let values = [
+            Some(s.t_s),
+            Some(rad_per_s_to_rpm(s.omega_m_rad_per_s)),
+            Some(rad_per_s_to_rpm(s.omega_h_rad_per_s)),
+            Some(s.current_a),
+            Some(rad_to_deg(s.alpha_rad)),
+            Some(rad_to_deg(s.twist_rad())),
+            Some(-s.motor_coupling_torque_nm),
+            Some(s.propeller_coupling_torque_nm),
+            Some(s.servo_torque_nm),
+            Some(s.servo_torque_eq11_nm),
+            s.bushing_radial_load_n,
+            s.bushing_friction_nm,
+            Some(s.thrust_n),
+            Some(s.thrust_axial_n),
+            Some(s.thrust_lateral_n),
+            Some(s.hydro_torque_nm),
+        ];
+        debug_assert_eq!(values.len(), TIMESERIES_COLUMNS.len());
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            if let Some(v) = v {
+                push_f64(out, *v);
+            }
+        }
+        out.push('\n');
+    }
+}
+
+/// Columns of `studies torque` output.
+pub const TORQUE_COLUMNS: &[&str] = &[
+    "alpha_deg",
+    "theta_h_deg",
+    "twist_deg",
+    "motor_torque_nm",
+    "propeller_torque_nm",
+    "fork_torque_nm",
+];
+
+/// Writes torque–twist rows.
+pub fn write_torque<W: Write>(mut w: W, rows: &[TorqueRow]) -> io::Result<()> {
+    writeln!(w, "{}", TORQUE_COLUMNS.join(","))?;
+    for r in rows {
+        writeln!(
+            w,
+            "{},{},{},{},{},{}",
+            fmt_f64(r.alpha_deg),
+            fmt_f64(r.theta_h_deg),
+            fmt_f64(r.twist_deg),
+            fmt_f64(r.motor_torque_nm),
+            fmt_f64(r.propeller_torque_nm),
+            fmt_f64(r.fork_torque_nm)
+        )?;
+    }
+    w.flush()
+}
+
+#[cfg(test)]
+mod tests {
+    //! The block-parallel time-series writer gives the bytes of a one-pass writer, in order,
+    //! for every length around the block boundaries.
+    use super::*;
+    use rmct_core::Sample;
+
+    #[test]
+    fn block_writer_equals_one_pass_formatting() {
+        let sample = |k: usize| {
+            let t = k as f64 * 1e-3;
+            Sample {
+                t_s: t,
+                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
+                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
+                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
+                alpha_rad: 0.5,
+                theta_m_rad: 90.0 * t,
+                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
+                bushing_radial_load_n: k.is_multiple_of(3).then_some(k as f64),
+                ..Sample::default()
+            }
+        };
+        for n in [
+            0,
+            1,
+            BLOCK_LINES - 1,
+            BLOCK_LINES,
+            BLOCK_LINES + 1,
+            2 * BLOCK_LINES,
+            2 * BLOCK_LINES + 7,
+            5 * BLOCK_LINES + 3,
+        ] {
+            let ts = TimeSeries {
+                samples: (0..n).map(sample).collect(),
+            };
+            let mut got = Vec::new();
+            write_timeseries(&mut got, &ts).unwrap();
+            let mut expected = TIMESERIES_COLUMNS.join(",");
+            expected.push('\n');
+            format_block(&mut expected, &ts.samples);
+            assert!(got == expected.as_bytes(), "{n} samples");
+            assert_eq!(got.iter().filter(|&&c| c == b'\n').count(), n + 1);
+        }
+    }
+}

@@ -1,0 +1,286 @@
+//! The metrics (names exactly as they appear in results; definitions in `docs/metrics.md`) and
+//! the static ones, computed from any [`CouplingLaw`].
+//!
+//! With θh_j = 2π·j/M (j < M, M = `theta_h_steps`, one propeller revolution) and
+//! T_h(δ, θh, α) the propeller torque at twist δ:
+//! - `stiffness_nm_per_rad` = mean_j ∂T_h/∂δ (0, θh_j, α) (central difference, step 1e-5 rad);
+//! - pull-out torque at θh_j: P_j = max_δ T_h(δ, θh_j, α) over one twist period (scan of
+//!   `twist_steps` samples, then golden-section refinement to 1e-10 rad);
+//! - `slip_torque_nm` = min_j P_j, `pullout_twist_deg` = the maximising δ at that j, wrapped to
+//!   half a period around 0;
+//! - `torque_ripple_pct` = 100·(max_j P_j − min_j P_j)/mean_j P_j;
+//! - `natural_freq_hz` = √(K/I_z3)/2π with K = `stiffness_nm_per_rad` (eq. 19).
+
+use rmct_core::{AngleState, CouplingLaw};
+use serde::{Deserialize, Serialize};
+use std::f64::consts::PI;
+
+/// One result metric.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+pub enum Metric {
+    /// Slope of propeller torque vs twist at twist 0, averaged over θh [N·m/rad].
+    #[serde(rename = "stiffness_nm_per_rad")]
+    StiffnessNmPerRad,
+    /// Pull-out torque at the worst propeller angle [N·m].
+    #[serde(rename = "slip_torque_nm")]
+    SlipTorqueNm,
+    /// Twist where the pull-out torque is reached [deg].
+    #[serde(rename = "pullout_twist_deg")]
+    PulloutTwistDeg,
+    /// Peak-to-peak of the pull-out torque over a revolution, % of its mean [%].
+    #[serde(rename = "torque_ripple_pct")]
+    TorqueRipplePct,
+    /// Coupling natural frequency √(K/I_z3)/2π [Hz].
+    #[serde(rename = "natural_freq_hz")]
+    NaturalFreqHz,
+    /// Lowest flux density in a magnet (reluctance only) [T].
+    #[serde(rename = "magnet_min_b_t")]
+    MagnetMinBT,
+    /// Highest flux density in the steel (reluctance only) [T].
+    #[serde(rename = "steel_max_b_t")]
+    SteelMaxBT,
+    /// Mean propeller speed over the end window of a voltage step [r/min].
+    #[serde(rename = "speed_rpm")]
+    SpeedRpm,
+    /// Peak-to-peak propeller speed over the end window [r/min].
+    #[serde(rename = "speed_ripple_rpm")]
+    SpeedRippleRpm,
+    /// Speed at α = 0 minus speed at the row's α (same design, voltage, load) [r/min].
+    #[serde(rename = "speed_loss_rpm")]
+    SpeedLossRpm,
+    /// Largest |servo torque| over an α move 0 → α and the hold, holding included [N·m].
+    #[serde(rename = "servo_torque_peak_nm")]
+    ServoTorquePeakNm,
+    /// Pull-out torque over the steady propeller-axis load (hydro + friction + load) [-].
+    #[serde(rename = "slip_margin")]
+    SlipMargin,
+    /// 1 if the coupling loses synchronism in the scenario, else 0 [-].
+    #[serde(rename = "slips")]
+    Slips,
+    /// Steady speed at which the propeller-axis load reaches the pull-out torque [r/min].
+    #[serde(rename = "max_speed_before_slip_rpm")]
+    MaxSpeedBeforeSlipRpm,
+    /// Steady propeller thrust along z3 [N].
+    #[serde(rename = "thrust_n")]
+    ThrustN,
+    /// Steady thrust along z0, T·cos α [N].
+    #[serde(rename = "thrust_axial_n")]
+    ThrustAxialN,
+    /// Steady thrust along x0, T·sin α (the vectored thrust) [N].
+    #[serde(rename = "thrust_lateral_n")]
+    ThrustLateralN,
+    /// Steady hydrodynamic torque on the propeller [N·m].
+    #[serde(rename = "hydro_torque_nm")]
+    HydroTorqueNm,
+    /// |Mean servo torque| holding the final α against the field [N·m].
+    #[serde(rename = "servo_holding_torque_nm")]
+    ServoHoldingTorqueNm,
+    /// Servo torque limit over `servo_torque_peak_nm` [-].
+    #[serde(rename = "servo_margin")]
+    ServoMargin,
+}
+
+impl rmct_core::Named for Metric {
+    const ALL: &'static [Self] = &Metric::ALL;
+}
+
+impl Metric {
+    /// Every metric, in column order.
+    pub const ALL: [Metric; 20] = [
+        Metric::StiffnessNmPerRad,
+        Metric::SlipTorqueNm,
+        Metric::PulloutTwistDeg,
+        Metric::TorqueRipplePct,
+        Metric::NaturalFreqHz,
+        Metric::MagnetMinBT,
+        Metric::SteelMaxBT,
+        Metric::SpeedRpm,
+        Metric::SpeedRippleRpm,
+        Metric::SpeedLossRpm,
+        Metric::ServoTorquePeakNm,
+        Metric::SlipMargin,
+        Metric::Slips,
+        Metric::MaxSpeedBeforeSlipRpm,
+        Metric::ThrustN,
+        Metric::ThrustAxialN,
+        Metric::ThrustLateralN,
+        Metric::HydroTorqueNm,
+        Metric::ServoHoldingTorqueNm,
+        Metric::ServoMargin,
+    ];
+
+    /// Column name: the serde name above ([`rmct_core::names::variant_name`]).
+    pub fn name(&self) -> &'static str {
+        rmct_core::names::variant_name(self)
+    }
+
+    /// Needs a dynamic simulation.
+    pub fn is_dynamic(&self) -> bool {
+        matches!(
+            self,
+            Metric::SpeedRpm
+                | Metric::SpeedRippleRpm
+                | Metric::SpeedLossRpm
+                | Metric::ServoTorquePeakNm
+                | Metric::ServoHoldingTorqueNm
+                | Metric::ServoMargin
+        )
+    }
+
+    /// Measured on the α-move run (`servo` module) rather than the voltage step.
+    pub fn is_servo(&self) -> bool {
+        matches!(
+            self,
+            Metric::ServoTorquePeakNm | Metric::ServoHoldingTorqueNm | Metric::ServoMargin
+        )
+    }
+
+    /// A metric of the propeller in water (`[propeller.hydro]`): computed from the closed-form
+    /// steady state (and, for `slips`, from the dynamic run when there is one); left out of the
+    /// default metric list of a study whose base design has no `[propeller.hydro]`.
+    pub fn is_hydro(&self) -> bool {
+        matches!(
+            self,
+            Metric::SlipMargin
+                | Metric::Slips
+                | Metric::MaxSpeedBeforeSlipRpm
+                | Metric::ThrustN
+                | Metric::ThrustAxialN
+                | Metric::ThrustLateralN
+                | Metric::HydroTorqueNm
+        )
+    }
+
+    /// Which way is better, for the summary: `Some(true)` larger, `Some(false)` smaller.
+    pub fn larger_is_better(&self) -> Option<bool> {
+        match self {
+            Metric::StiffnessNmPerRad
+            | Metric::SlipTorqueNm
+            | Metric::NaturalFreqHz
+            | Metric::MagnetMinBT
+            | Metric::SpeedRpm
+            | Metric::SlipMargin
+            | Metric::MaxSpeedBeforeSlipRpm
+            | Metric::ThrustN
+            | Metric::ServoMargin => Some(true),
+            Metric::TorqueRipplePct
+            | Metric::SteelMaxBT
+            | Metric::SpeedRippleRpm
+            | Metric::SpeedLossRpm
+            | Metric::ServoTorquePeakNm
+            | Metric::Slips
+            | Metric::ServoHoldingTorqueNm => Some(false),
+            Metric::PulloutTwistDeg
+            | Metric::ThrustAxialN
+            | Metric::ThrustLateralN
+            | Metric::HydroTorqueNm => None,
+        }
+    }
+}
+
+/// Sampling of the static metrics.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct StaticOptions {
+    /// Propeller-angle samples over one revolution (default 72).
+    pub theta_h_steps: usize,
+    /// Twist samples over one period for the pull-out scan (default 64).
+    pub twist_steps: usize,
+}
+
+impl Default for StaticOptions {
+    fn default() -> Self {
+        Self {
+            theta_h_steps: 72,
+            twist_steps: 64,
+        }
+    }
+}
+
+/// The static metrics of one coupling at one α.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct StaticMetrics {
+    /// [N·m/rad]
+    pub stiffness_nm_per_rad: f64,
+    /// [N·m]
+    pub slip_torque_nm: f64,
+    /// [deg]
+    pub pullout_twist_deg: f64,
+    /// [%]
+    pub torque_ripple_pct: f64,
+}
+
+/// Static metrics of `law` at `alpha_rad` (definitions in the module doc).
+pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) -> StaticMetrics {
+    let m = o.theta_h_steps.max(1);
+    let mut k_sum = 0.0;
+    let mut pull = Vec::with_capacity(m);
+    for j in 0..m {
+        let th = 2.0 * PI * j as f64 / m as f64;
+        k_sum += law.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
+        pull.push(pullout(law, th, alpha_rad, o.twist_steps.max(4)));
+    }
+    let &(slip, twist) = pull
+        .iter()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("at least one sample");
+    let hi = pull.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let mean = pull.iter().map(|p| p.0).sum::<f64>() / m as f64;
+    StaticMetrics {
+        stiffness_nm_per_rad: k_sum / m as f64,
+        slip_torque_nm: slip,
+        pullout_twist_deg: twist.to_degrees(),
+        torque_ripple_pct: 100.0 * (hi - slip) / mean,
+    }
+}
+
+/// Natural frequency √(K/I)/2π [Hz] (eq. 19); 0 for K = 0 (a dead band), `None` unless K ≥ 0
+/// and I > 0.
+pub fn natural_freq_hz(stiffness_nm_per_rad: f64, inertia_kg_m2: f64) -> Option<f64> {
+    (stiffness_nm_per_rad >= 0.0 && inertia_kg_m2 > 0.0)
+        .then(|| (stiffness_nm_per_rad / inertia_kg_m2).sqrt() / (2.0 * PI))
+}
+
+/// (max_δ T_h, argmax δ wrapped to (−P/2, P/2]) at fixed θh and α.
+fn pullout(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> (f64, f64) {
+    let period = law.twist_period_rad();
+    let t = |d: f64| {
+        law.torques(&AngleState::from_twist(d, theta_h, alpha))
+            .propeller_nm
+    };
+    let h = period / steps as f64;
+    let (mut best_d, mut best) = (0.0, f64::NEG_INFINITY);
+    for i in 0..steps {
+        let d = -0.5 * period + (i as f64 + 0.5) * h;
+        let v = t(d);
+        if v > best {
+            (best_d, best) = (d, v);
+        }
+    }
+    // golden-section refinement on [best_d − h, best_d + h]
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (best_d - h, best_d + h);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (t(c), t(d));
+    while b - a > 1e-10 {
+        if fc > fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = t(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = t(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    let v = t(x);
+    let (x, v) = if v >= best { (x, v) } else { (best_d, best) };
+    let wrapped = x - period * ((x / period) + 0.5).floor();
+    (v, wrapped)
+}
+
+#[cfg(test)]
+mod tests;

@@ -48,6 +48,7 @@ use crate::material::MU0;
 use nalgebra::{Rotation3, Vector3};
 use parry3d_f64::math::Vector2;
 use rmct_core::units::wrap_pi;
+use std::cell::Cell;
 
 /// Strips of each magnet's inner face, a global constant of the model (docs/models.md): one per
 /// half-magnet, the lowest order. Not converged in it: 4 or 8 strips change the FEM geometry's
@@ -96,24 +97,269 @@ pub struct GapModel {
     pub faces: Vec<StatorFace>,
 }
 
-fn area(poly: &[Vector2]) -> f64 {
+/// A number carrying its derivatives along `K` directions (forward-mode differentiation, the
+/// chain rule applied step by step): the air-gap permeance computed in it carries ∂G/∂θm, ∂G/∂θh
+/// and ∂G/∂α exactly, the derivatives of the same closed form (module doc) rather than central
+/// differences of it. Branches (clipping, breakpoint ordering, pruning) follow the value, so on
+/// each smooth piece of G the derivative is that piece's; real parts are computed by the same
+/// operations in the same order as plain `f64` code.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dual<const K: usize> {
+    /// Value.
+    pub v: f64,
+    /// Derivatives.
+    pub d: [f64; K],
+}
+
+impl<const K: usize> Dual<K> {
+    /// A constant (zero derivatives).
+    #[inline]
+    pub fn c(v: f64) -> Self {
+        Self { v, d: [0.0; K] }
+    }
+    #[inline]
+    fn ln(self) -> Self {
+        let inv = 1.0 / self.v;
+        Self {
+            v: self.v.ln(),
+            d: self.d.map(|x| x * inv),
+        }
+    }
+    #[inline]
+    fn sqrt(self) -> Self {
+        let r = self.v.sqrt();
+        let k = if r > 0.0 { 0.5 / r } else { 0.0 };
+        Self {
+            v: r,
+            d: self.d.map(|x| x * k),
+        }
+    }
+    #[inline]
+    fn abs(self) -> Self {
+        if self.v < 0.0 {
+            -self
+        } else {
+            self
+        }
+    }
+    /// The larger by value (as `f64::max`).
+    #[inline]
+    fn max(self, o: Self) -> Self {
+        if o.v > self.v {
+            o
+        } else {
+            self
+        }
+    }
+    /// The smaller by value (as `f64::min`).
+    #[inline]
+    fn min(self, o: Self) -> Self {
+        if o.v < self.v {
+            o
+        } else {
+            self
+        }
+    }
+}
+
+macro_rules! dual_ops {
+    ($tr:ident, $f:ident, $body:expr, $sbody:expr) => {
+        impl<const K: usize> std::ops::$tr for Dual<K> {
+            type Output = Self;
+            #[inline]
+            fn $f(self, o: Self) -> Self {
+                $body(self, o)
+            }
+        }
+        impl<const K: usize> std::ops::$tr<f64> for Dual<K> {
+            type Output = Self;
+            #[inline]
+            fn $f(self, o: f64) -> Self {
+                $sbody(self, o)
+            }
+        }
+    };
+}
+
+dual_ops!(
+    Add,
+    add,
+    |a: Dual<K>, b: Dual<K>| {
+        let mut d = a.d;
+        for (x, y) in d.iter_mut().zip(&b.d) {
+            *x += y;
+        }
+        Dual { v: a.v + b.v, d }
+    },
+    |a: Dual<K>, b: f64| Dual { v: a.v + b, d: a.d }
+);
+dual_ops!(
+    Sub,
+    sub,
+    |a: Dual<K>, b: Dual<K>| {
+        let mut d = a.d;
+        for (x, y) in d.iter_mut().zip(&b.d) {
+            *x -= y;
+        }
+        Dual { v: a.v - b.v, d }
+    },
+    |a: Dual<K>, b: f64| Dual { v: a.v - b, d: a.d }
+);
+dual_ops!(
+    Mul,
+    mul,
+    |a: Dual<K>, b: Dual<K>| {
+        let d = std::array::from_fn(|i| a.d[i] * b.v + a.v * b.d[i]);
+        Dual { v: a.v * b.v, d }
+    },
+    |a: Dual<K>, b: f64| Dual {
+        v: a.v * b,
+        d: a.d.map(|x| x * b)
+    }
+);
+dual_ops!(
+    Div,
+    div,
+    |a: Dual<K>, b: Dual<K>| {
+        let q = a.v / b.v;
+        let inv = 1.0 / b.v;
+        let d = std::array::from_fn(|i| (a.d[i] - q * b.d[i]) * inv);
+        Dual { v: q, d }
+    },
+    |a: Dual<K>, b: f64| Dual {
+        v: a.v / b,
+        d: a.d.map(|x| x / b)
+    }
+);
+
+impl<const K: usize> std::ops::Neg for Dual<K> {
+    type Output = Self;
+    #[inline]
+    fn neg(self) -> Self {
+        Dual {
+            v: -self.v,
+            d: self.d.map(|x| -x),
+        }
+    }
+}
+impl<const K: usize> std::ops::Mul<Dual<K>> for f64 {
+    type Output = Dual<K>;
+    #[inline]
+    fn mul(self, o: Dual<K>) -> Dual<K> {
+        o * self
+    }
+}
+impl<const K: usize> std::ops::Add<Dual<K>> for f64 {
+    type Output = Dual<K>;
+    #[inline]
+    fn add(self, o: Dual<K>) -> Dual<K> {
+        o + self
+    }
+}
+
+/// A point of a chart with [`Dual`] coordinates.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DVec<const K: usize> {
+    /// u [m].
+    pub x: Dual<K>,
+    /// v [m].
+    pub y: Dual<K>,
+}
+
+impl<const K: usize> DVec<K> {
+    const ZERO: Self = Self {
+        x: Dual {
+            v: 0.0,
+            d: [0.0; K],
+        },
+        y: Dual {
+            v: 0.0,
+            d: [0.0; K],
+        },
+    };
+    #[inline]
+    fn new(x: Dual<K>, y: Dual<K>) -> Self {
+        Self { x, y }
+    }
+    /// A constant point.
+    #[inline]
+    pub fn c(p: Vector2) -> Self {
+        Self::new(Dual::c(p.x), Dual::c(p.y))
+    }
+    /// The value.
+    #[inline]
+    pub fn value(&self) -> Vector2 {
+        Vector2::new(self.x.v, self.y.v)
+    }
+    #[inline]
+    fn dot(self, o: Self) -> Dual<K> {
+        self.x * o.x + self.y * o.y
+    }
+    #[inline]
+    fn length(self) -> Dual<K> {
+        self.dot(self).sqrt()
+    }
+}
+impl<const K: usize> std::ops::Add for DVec<K> {
+    type Output = Self;
+    #[inline]
+    fn add(self, o: Self) -> Self {
+        Self::new(self.x + o.x, self.y + o.y)
+    }
+}
+impl<const K: usize> std::ops::Sub for DVec<K> {
+    type Output = Self;
+    #[inline]
+    fn sub(self, o: Self) -> Self {
+        Self::new(self.x - o.x, self.y - o.y)
+    }
+}
+impl<const K: usize> std::ops::Mul<Dual<K>> for DVec<K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: Dual<K>) -> Self {
+        Self::new(self.x * s, self.y * s)
+    }
+}
+impl<const K: usize> std::ops::Mul<f64> for DVec<K> {
+    type Output = Self;
+    #[inline]
+    fn mul(self, s: f64) -> Self {
+        Self::new(self.x * s, self.y * s)
+    }
+}
+impl<const K: usize> std::ops::Div<Dual<K>> for DVec<K> {
+    type Output = Self;
+    #[inline]
+    fn div(self, s: Dual<K>) -> Self {
+        Self::new(self.x / s, self.y / s)
+    }
+}
+
+fn area<const K: usize>(poly: &[DVec<K>]) -> Dual<K> {
     let n = poly.len();
     if n < 3 {
-        return 0.0;
+        return Dual::c(0.0);
     }
-    let mut s = 0.0;
+    let mut s = Dual::c(0.0);
     for i in 0..n {
         let (p, q) = (poly[i], poly[(i + 1) % n]);
-        s += p.x * q.y - q.x * p.y;
+        s = s + (p.x * q.y - q.x * p.y);
     }
     0.5 * s.abs()
 }
 
 /// Length of the segment p0→p1 inside the convex counter-clockwise polygon `poly`
 /// (Cyrus–Beck clipping).
-fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
+fn inside_length<const K: usize>(
+    p0: DVec<K>,
+    p1: DVec<K>,
+    poly: &[DVec<K>],
+    degenerate: &Cell<bool>,
+) -> Dual<K> {
     let d = p1 - p0;
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
+    let tol = 1e-12 * d.value().length();
+    let (mut t0, mut t1) = (Dual::c(0.0), Dual::c(1.0));
     let n = poly.len();
     for k in 0..n {
         let (v, w) = (poly[k], poly[(k + 1) % n]);
@@ -121,20 +367,29 @@ fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
         // inside: cross(e, x − v) ≥ 0
         let f0 = e.x * (p0.y - v.y) - e.y * (p0.x - v.x);
         let fd = e.x * d.y - e.y * d.x;
-        if fd.abs() < 1e-300 {
-            if f0 < 0.0 {
-                return 0.0;
+        if fd.v.abs() < 1e-300 {
+            if f0.v.abs() <= tol * e.value().length() {
+                degenerate.set(true);
+            }
+            if f0.v < 0.0 {
+                return Dual::c(0.0);
             }
             continue;
         }
         let t = -f0 / fd;
-        if fd > 0.0 {
+        if fd.v > 0.0 {
+            if (t.v - t0.v).abs() <= 1e-12 {
+                degenerate.set(true);
+            }
             t0 = t0.max(t);
         } else {
+            if (t.v - t1.v).abs() <= 1e-12 {
+                degenerate.set(true);
+            }
             t1 = t1.min(t);
         }
-        if t0 >= t1 {
-            return 0.0;
+        if t0.v >= t1.v {
+            return Dual::c(0.0);
         }
     }
     (t1 - t0) * d.length()
@@ -143,10 +398,17 @@ fn inside_length(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
 /// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc):
 /// with β = π/2, y = y₀ + βs and L·(1 − s/S) = c₀ + c₁s + c₂s² written as A/y + B + C·y,
 /// the integral is (1/β)·[A·ln(y₁/y₀′) + B·(y₁ − y₀′) + C·(y₁² − y₀′²)/2].
-fn tapered_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, y0: f64, s_cap: f64) -> f64 {
+fn tapered_over_tube<const K: usize>(
+    s0: Dual<K>,
+    s1: Dual<K>,
+    l0: Dual<K>,
+    l1: Dual<K>,
+    y0: f64,
+    s_cap: f64,
+) -> Dual<K> {
     let beta = 0.5 * std::f64::consts::PI;
-    if s1 <= s0 {
-        return 0.0;
+    if s1.v <= s0.v {
+        return Dual::c(0.0);
     }
     let k = (l1 - l0) / (s1 - s0);
     let d = l0 - k * s0;
@@ -165,14 +427,20 @@ fn tapered_over_tube(s0: f64, s1: f64, l0: f64, l1: f64, y0: f64, s_cap: f64) ->
 /// dilation). Edge by edge, Λ is linear between breakpoints (a moved vertex crossing a side line
 /// of `other`, a moved edge line passing a vertex of `other`), sampled at 1/4 and 3/4 of each
 /// interval and integrated exactly.
-fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f64) -> f64 {
-    let mut normal = [Vector2::ZERO; 4];
+fn contour_fringe_d<const K: usize>(
+    poly: &[DVec<K>; 4],
+    other: &[DVec<K>],
+    reach: [f64; 4],
+    y0: f64,
+    degenerate: &Cell<bool>,
+) -> Dual<K> {
+    let mut normal = [DVec::ZERO; 4];
     for k in 0..4 {
         let e = poly[(k + 1) % 4] - poly[k];
-        normal[k] = Vector2::new(e.y, -e.x) / e.length();
+        normal[k] = DVec::new(e.y, -e.x) / e.length();
     }
     // mitre directions: vertex k moves by s·m_k
-    let mut mitre = [Vector2::ZERO; 4];
+    let mut mitre = [DVec::ZERO; 4];
     for k in 0..4 {
         let (a, b) = (normal[(k + 3) % 4], normal[k]);
         mitre[k] = (a + b) / (1.0 + a.dot(b));
@@ -180,10 +448,10 @@ fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f
     let m = other.len();
     let (mut lo, mut hi) = (Vector2::splat(f64::MAX), Vector2::splat(f64::MIN));
     for p in other {
-        lo = lo.min(*p);
-        hi = hi.max(*p);
+        lo = lo.min(p.value());
+        hi = hi.max(p.value());
     }
-    let mut total = 0.0;
+    let mut total = Dual::c(0.0);
     for k in 0..4 {
         let s_max = reach[k];
         if s_max <= 0.0 {
@@ -193,7 +461,8 @@ fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f
         let (m0, m1) = (mitre[k], mitre[(k + 1) % 4]);
         // the region the edge sweeps is the quadrilateral v0, v1, v1 + s·m1, v0 + s·m0: skip
         // the edge when its bounding box misses the other face's
-        let sweep = [v0, v1, v1 + m1 * s_max, v0 + m0 * s_max];
+        let (v0r, v1r, m0r, m1r) = (v0.value(), v1.value(), m0.value(), m1.value());
+        let sweep = [v0r, v1r, v1r + m1r * s_max, v0r + m0r * s_max];
         let (slo, shi) = sweep.iter().fold(
             (Vector2::splat(f64::MAX), Vector2::splat(f64::MIN)),
             |(a, b), p| (a.min(*p), b.max(*p)),
@@ -202,10 +471,10 @@ fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f
             continue;
         }
         let n = normal[k];
-        let mut breaks = [0.0f64; 3 * 8];
+        let mut breaks = [Dual::c(0.0); 3 * 8];
         let mut nb = 0;
-        let mut push = |x: f64| {
-            if x > 0.0 && x < s_max && nb < breaks.len() {
+        let mut push = |x: Dual<K>| {
+            if x.v > 0.0 && x.v < s_max && nb < breaks.len() {
                 breaks[nb] = x;
                 nb += 1;
             }
@@ -214,51 +483,89 @@ fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f
             let (p, q) = (other[j], other[(j + 1) % m]);
             push(n.dot(p - v0));
             let e = q - p;
-            let nj = Vector2::new(e.y, -e.x);
+            let nj = DVec::new(e.y, -e.x);
             for (v, mv) in [(v0, m0), (v1, m1)] {
                 let den = nj.dot(mv);
-                if den.abs() > 1e-12 * nj.length() * mv.length() {
+                if den.v.abs() > 1e-12 * nj.value().length() * mv.value().length() {
                     push(nj.dot(p - v) / den);
                 }
             }
         }
         let br = &mut breaks[..nb];
-        br.sort_by(|a, b| a.total_cmp(b));
-        let length_at = |x: f64| inside_length(v0 + m0 * x, v1 + m1 * x, other);
-        let mut s_prev = 0.0;
-        for &x in br.iter().chain(std::iter::once(&s_max)) {
-            if x - s_prev <= 1e-12 * s_max {
+        br.sort_by(|a, b| a.v.total_cmp(&b.v));
+        let length_at = |x: Dual<K>| inside_length(v0 + m0 * x, v1 + m1 * x, other, degenerate);
+        let mut s_prev = Dual::c(0.0);
+        for &x in br.iter().chain(std::iter::once(&Dual::c(s_max))) {
+            if x.v - s_prev.v <= 1e-12 * s_max {
+                // two breakpoints coincide: G is the same whichever is kept, but its
+                // derivative depends on how they separate on either side of this pose (where
+                // a moved edge is parallel to a side of the other face, Λ jumps here); the
+                // derivative is not that of either breakpoint alone unless they move alike
+                if s_prev.v > 0.0
+                    && x.v < s_max
+                    && x.d
+                        .iter()
+                        .zip(&s_prev.d)
+                        .any(|(a, b)| (a - b).abs() > 1e-9 * (a.abs() + b.abs()) + 1e-15 * s_max)
+                {
+                    degenerate.set(true);
+                }
                 continue;
             }
             let w = x - s_prev;
             let (la, lb) = (length_at(s_prev + 0.25 * w), length_at(s_prev + 0.75 * w));
             let (l0, l1) = (1.5 * la - 0.5 * lb, 1.5 * lb - 0.5 * la);
-            total += tapered_over_tube(s_prev, x, l0, l1, y0, s_max);
+            total = total + tapered_over_tube(s_prev, x, l0, l1, y0, s_max);
             s_prev = x;
         }
     }
     total
 }
 
+/// [`contour_fringe_d`] of plain points.
+#[cfg(test)]
+fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f64) -> f64 {
+    let p: [DVec<0>; 4] = poly.map(DVec::c);
+    let o: Vec<DVec<0>> = other.iter().map(|&q| DVec::c(q)).collect();
+    contour_fringe_d(&p, &o, reach, y0, &Cell::new(false)).v
+}
+
+/// [`inside_length`] of plain points.
+#[cfg(test)]
+fn inside_length_f(p0: Vector2, p1: Vector2, poly: &[Vector2]) -> f64 {
+    let o: Vec<DVec<0>> = poly.iter().map(|&q| DVec::c(q)).collect();
+    inside_length(DVec::c(p0), DVec::c(p1), &o, &Cell::new(false)).v
+}
+
 /// The part of the convex polygon `q` inside the rectangle |x| ≤ a, |y| ≤ b (Sutherland–Hodgman
-/// against the rectangle's four sides), into `out`.
-fn clip_to_rect(q: &[Vector2; 4], a: f64, b: f64, out: &mut Vec<Vector2>) {
-    let mut cur: [Vector2; 8] = [Vector2::ZERO; 8];
+/// against the rectangle's four sides): up to 8 vertices and their count.
+fn clip_to_rect<const K: usize>(
+    q: &[DVec<K>; 4],
+    a: f64,
+    b: f64,
+    degenerate: &Cell<bool>,
+) -> ([DVec<K>; 8], usize) {
+    let tol = 1e-12 * (a + b);
+    let mut cur: [DVec<K>; 8] = [DVec::ZERO; 8];
     let mut n = 4;
     cur[..4].copy_from_slice(q);
     // half-planes s·x_axis ≤ lim: (axis, sign, limit)
     for (axis, sign, lim) in [(0, 1.0, a), (0, -1.0, a), (1, 1.0, b), (1, -1.0, b)] {
-        let mut next = [Vector2::ZERO; 8];
+        let mut next = [DVec::ZERO; 8];
         let mut m = 0;
-        let d = |p: Vector2| sign * if axis == 0 { p.x } else { p.y } - lim;
+        let d = |p: DVec<K>| (if axis == 0 { p.x } else { p.y }) * sign - lim;
         for i in 0..n {
             let (p, r) = (cur[i], cur[(i + 1) % n]);
             let (dp, dr) = (d(p), d(r));
-            if dp <= 0.0 {
+            if dp.v.abs() <= tol {
+                // a corner on a side: the overlap's derivative is one-sided here
+                degenerate.set(true);
+            }
+            if dp.v <= 0.0 {
                 next[m] = p;
                 m += 1;
             }
-            if (dp < 0.0 && dr > 0.0) || (dp > 0.0 && dr < 0.0) {
+            if (dp.v < 0.0 && dr.v > 0.0) || (dp.v > 0.0 && dr.v < 0.0) {
                 next[m] = p + (r - p) * (dp / (dp - dr));
                 m += 1;
             }
@@ -269,8 +576,7 @@ fn clip_to_rect(q: &[Vector2; 4], a: f64, b: f64, out: &mut Vec<Vector2>) {
             break;
         }
     }
-    out.clear();
-    out.extend_from_slice(&cur[..n]);
+    (cur, n)
 }
 
 fn rect(a: f64, b: f64) -> [Vector2; 4] {
@@ -405,36 +711,144 @@ impl GapModel {
         q: &[Vector2; 4],
         buf: &mut Vec<Vector2>,
     ) -> TubePermeance {
+        let qd: [DVec<0>; 4] = q.map(DVec::c);
+        let (t, clipped, n) = self.quad_permeance_d(f, &qd);
+        buf.clear();
+        buf.extend(clipped[..n].iter().map(|p| p.value()));
+        t_plain(&t)
+    }
+
+    /// [`GapModel::quad_permeance`] of a quad whose corners carry derivatives: the permeance
+    /// with its derivatives along the same directions, and the overlap polygon.
+    pub fn quad_permeance_d<const K: usize>(
+        &self,
+        f: &StatorFace,
+        q: &[DVec<K>; 4],
+    ) -> (TubeDual<K>, [DVec<K>; 8], usize) {
         let (a, b, g) = (f.a, f.b, self.gap);
         // reach of the fringes across the face's sides (u) and ends (v)
         let ru = f.reach[1].max(f.reach[3]).max(self.s_max_pole);
         let rv = f.reach[0].max(f.reach[2]).max(self.s_max_pole);
         let (mut umin, mut umax, mut vmin, mut vmax) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
         for p in q {
-            umin = umin.min(p.x);
-            umax = umax.max(p.x);
-            vmin = vmin.min(p.y);
-            vmax = vmax.max(p.y);
+            umin = umin.min(p.x.v);
+            umax = umax.max(p.x.v);
+            vmin = vmin.min(p.y.v);
+            vmax = vmax.max(p.y.v);
         }
         if umin > a + ru || umax < -a - ru || vmin > b + rv || vmax < -b - rv {
             let m = 1e-3 * self.rg;
             let (ru, rv) = (ru + m, rv + m);
-            return TubePermeance {
-                far: umin > a + ru || umax < -a - ru || vmin > b + rv || vmax < -b - rv,
-                ..Default::default()
-            };
+            let far = umin > a + ru || umax < -a - ru || vmin > b + rv || vmax < -b - rv;
+            return (
+                TubeDual {
+                    permeance: Dual::c(0.0),
+                    overlap_m2: 0.0,
+                    far,
+                    degenerate: false,
+                },
+                [DVec::ZERO; 8],
+                0,
+            );
         }
-        let p = rect(a, b);
-        clip_to_rect(q, a, b, buf);
-        let a0 = area(buf);
+        let p = rect(a, b).map(DVec::c);
+        let degenerate = Cell::new(false);
+        let (clipped, n) = clip_to_rect(q, a, b, &degenerate);
+        let a0 = area(&clipped[..n]);
         // limb-tip contours over the pole face, pole-face contours over the limb tip
-        let fringe = contour_fringe(q, &p, [self.s_max_pole; 4], 2.0 * g)
-            + contour_fringe(&p, q, f.reach, 2.0 * g);
-        TubePermeance {
-            permeance: MU0 * (a0 / g + fringe),
-            overlap_m2: a0,
-            far: false,
+        let fringe = contour_fringe_d(q, &p, [self.s_max_pole; 4], 2.0 * g, &degenerate)
+            + contour_fringe_d(&p, q, f.reach, 2.0 * g, &degenerate);
+        (
+            TubeDual {
+                permeance: MU0 * (a0 / g + fringe),
+                overlap_m2: a0.v,
+                far: false,
+                degenerate: degenerate.get(),
+            },
+            clipped,
+            n,
+        )
+    }
+
+    /// [`GapModel::limb_quad`] with the corners' derivatives along `K` directions: `axes[k]`
+    /// `None` is the motor angle θm (every azimuth of the carrier's chart moves by −1, so
+    /// ∂u/∂θm = −R_g), `Some(a)` a rotation of the propeller about the axis `a` of its own frame
+    /// R3 (θh: z3; α: R_z(−θh)·y0), for which a corner p = rel·w moves by rel·(a × w) and its
+    /// chart coordinates by R_g·∂atan2(p_y, p_x) and R_g·∂p_z.
+    pub fn limb_quad_d<const K: usize>(
+        &self,
+        rel: &Rotation3<f64>,
+        axes: &[Option<Vector3<f64>>; K],
+        pole_rad: f64,
+        limb_rad: f64,
+    ) -> Option<[DVec<K>; 4]> {
+        let c1 = rel * Vector3::new(limb_rad.cos(), limb_rad.sin(), 0.0);
+        let az_c = c1.y.atan2(c1.x);
+        let d = wrap_pi(az_c - pole_rad);
+        if d.abs() > std::f64::consts::PI - 1e-9 {
+            return None;
         }
+        let nz = self.limb_nz;
+        let cz = (1.0 - nz * nz).sqrt();
+        let rg = self.rg;
+        let corner = |da: f64, z: f64| {
+            let ang = limb_rad + da;
+            let w = Vector3::new(ang.cos() * cz, ang.sin() * cz, z);
+            let p = rel * w;
+            let u = d + wrap_pi(p.y.atan2(p.x) - az_c);
+            let r2 = p.x * p.x + p.y * p.y;
+            let (mut du, mut dv) = ([0.0; K], [0.0; K]);
+            for (k, axis) in axes.iter().enumerate() {
+                match axis {
+                    None => du[k] = -rg,
+                    Some(a) => {
+                        let dp = rel * a.cross(&w);
+                        du[k] = rg * (p.x * dp.y - p.y * dp.x) / r2;
+                        dv[k] = rg * dp.z;
+                    }
+                }
+            }
+            DVec::new(
+                Dual {
+                    v: self.rg * u,
+                    d: du,
+                },
+                Dual {
+                    v: self.rg * p.z,
+                    d: dv,
+                },
+            )
+        };
+        let h = self.limb_half_span;
+        Some([
+            corner(-h, -nz),
+            corner(h, -nz),
+            corner(h, nz),
+            corner(-h, nz),
+        ])
+    }
+}
+
+/// [`TubePermeance`] with the permeance's derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TubeDual<const K: usize> {
+    /// Permeance [Wb/A] and its derivatives.
+    pub permeance: Dual<K>,
+    /// Overlap area A₀ [m²].
+    pub overlap_m2: f64,
+    /// As [`TubePermeance::far`].
+    pub far: bool,
+    /// Two fringe breakpoints coincide while moving differently (a symmetric pose, e.g. an
+    /// edge parallel to a side of the other face): the derivatives are then not reliable and the
+    /// caller differentiates the permeance by central differences instead.
+    pub degenerate: bool,
+}
+
+fn t_plain<const K: usize>(t: &TubeDual<K>) -> TubePermeance {
+    TubePermeance {
+        permeance: t.permeance.v,
+        overlap_m2: t.overlap_m2,
+        far: t.far,
     }
 }
 
@@ -511,7 +925,7 @@ mod tests {
                 sq[3] + Vector2::new(-si, si),
             ];
             let li: f64 = (0..4)
-                .map(|k| inside_length(o[k], o[(k + 1) % 4], &tri))
+                .map(|k| inside_length_f(o[k], o[(k + 1) % 4], &tri))
                 .sum();
             q += li * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64;
         }

@@ -5,8 +5,13 @@
 //! F_c = Φ_r/G_m. Its derivative with respect to a body's angle at fixed sources involves only
 //! the elements whose permeance depends on that angle (the node potentials are stationary,
 //! Tellegen), the air gaps: T_m = ∂W′/∂θm = ½·Σ u²·∂G/∂θm and T_h = ∂W′/∂θh = ½·Σ u²·∂G/∂θh,
-//! valid with saturating steel too. ∂G/∂θm, ∂G/∂θh and ∂G/∂α are central differences (step 1e-6 rad)
-//! of the geometric permeance of [`crate::flux_tube`] — of the flux-tube geometry, not of the
+//! valid with saturating steel too. ∂G/∂θm, ∂G/∂θh and ∂G/∂α are exact derivatives
+//! (forward-mode differentiation, [`crate::flux_tube::Dual`]) of the geometric permeance of
+//! [`crate::flux_tube`], one evaluation per element instead of five; at the measure-zero poses
+//! where a branch of the construction is decided on a tie (a corner on a side, two fringe
+//! breakpoints coinciding: symmetric poses, which grid nodes hit) the exact derivative is
+//! one-sided, and those elements use central differences (step 10⁻⁶ rad) as before. These are
+//! derivatives of the flux-tube geometry, not of the
 //! network (at α = 0, ∂G/∂θh = −∂G/∂θm exactly, since G then depends on θm − θh only). Tests check the torques against the central difference of W′ itself.
 //!
 //! Sign convention (rmct-core): δ = θm − θh; the aligned position δ = 0 maximises the gap
@@ -14,12 +19,12 @@
 //! positive. The energy of [`rmct_core::CouplingLaw::energy_j`] is U = −W′.
 
 use crate::error::Error;
-use crate::flux_tube::GapModel;
+use crate::flux_tube::{DVec, GapModel};
 use crate::geometry::Geometry;
 use crate::material::MU0;
 use crate::network::{BranchKind, FixedNetwork};
 use crate::solve::{solve_network, SolveOptions};
-use nalgebra::Rotation3;
+use nalgebra::{Rotation3, Vector3};
 use parry3d_f64::math::Vector2;
 use rmct_core::design::{Design, MagneticsDesign};
 use rmct_core::frames::{motor_rotation, propeller_rotation};
@@ -80,6 +85,7 @@ struct GapElement {
     dg_a: f64,
 }
 
+/// Step of the central differences at degenerate poses [rad].
 const H_THETA: f64 = 1e-6;
 
 fn relative(tm: f64, th: f64, al: f64) -> Rotation3<f64> {
@@ -117,38 +123,40 @@ impl ReluctanceNetwork {
         self.geometry.pole_count
     }
 
-    /// The air-gap elements at `s` with their permeance derivatives. Central differences
-    /// (step 10⁻⁶ rad) of the geometric permeance along θm, θh and α; the limb quad of each
-    /// pole–limb pair is computed once per rotation and shifted in u for the other faces of the
-    /// pitch (a face at azimuth offset Δ sees it shifted by −R_g·Δ) and for the θm step (a
-    /// motor rotation by h shifts every azimuth in the carrier's chart by −h).
-    fn gap_elements(&self, s: &AngleState) -> Vec<GapElement> {
+    /// The air-gap elements at `s` with their permeance derivatives ∂G/∂θm, ∂G/∂θh, ∂G/∂α,
+    /// exact (forward-mode differentiation of the geometric permeance, [`crate::flux_tube::Dual`]); the limb quad
+    /// of each pole–limb pair is computed once and shifted in u for the other faces of the pitch
+    /// (a face at azimuth offset Δ sees it shifted by −R_g·Δ).
+    fn gap_elements(&self, s: &AngleState, out: &mut Vec<GapElement>) {
+        out.clear();
+        if s.alpha_rad != 0.0 {
+            let (sh, ch) = s.theta_h_rad.sin_cos();
+            // θm; θh about z3; α about y0, which is R_z(−θh)·y0 in R3
+            let axes = [None, Some(Vector3::z()), Some(Vector3::new(sh, ch, 0.0))];
+            self.gap_elements_k(s, &axes, out);
+        } else {
+            self.gap_elements_k(s, &[None], out);
+        }
+    }
+
+    fn gap_elements_k<const K: usize>(
+        &self,
+        s: &AngleState,
+        axes: &[Option<Vector3<f64>>; K],
+        out: &mut Vec<GapElement>,
+    ) {
         let n = self.geometry.pole_count;
         let p = self.geometry.pitch_rad;
         let rg = self.geometry.gap_mid_radius_m();
-        let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
-        let tilted = al != 0.0;
-        let rels = [
-            relative(tm, th, al),
-            relative(tm, th + H_THETA, al),
-            relative(tm, th - H_THETA, al),
-            relative(tm, th, al + H_THETA),
-            relative(tm, th, al - H_THETA),
-        ];
-        let used = if tilted { 5 } else { 1 };
-        let shift = |q: &[Vector2; 4], du: f64| q.map(|v| Vector2::new(v.x + du, v.y));
-        let mut buf = Vec::with_capacity(16);
-        let mut out = Vec::with_capacity(4 * n);
+        let rel = relative(s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
         for pole in 0..n {
             for limb in 0..n {
                 let (pa, la) = (pole as f64 * p, limb as f64 * p);
-                let mut quads = [None; 5];
-                for (q, rel) in quads.iter_mut().zip(&rels).take(used) {
-                    *q = self.gap.limb_quad(rel, pa, la);
-                }
-                let Some(q0) = quads[0] else { continue };
+                let Some(q0) = self.gap.limb_quad_d(&rel, axes, pa, la) else {
+                    continue;
+                };
                 // azimuth of the limb centre in the pole's chart
-                let dc = 0.25 * q0.iter().map(|v| v.x).sum::<f64>() / rg;
+                let dc = 0.25 * q0.iter().map(|v| v.x.v).sum::<f64>() / rg;
                 for (face, f) in self.gap.faces.iter().enumerate() {
                     // into the face's chart, wrapped to (−π, π] about its centre
                     let df = wrap_pi(dc - f.offset_rad);
@@ -156,37 +164,53 @@ impl ReluctanceNetwork {
                         continue; // centred opposite the face: far (see GapModel::limb_quad)
                     }
                     let d0 = rg * (df - dc);
-                    let qc = shift(&q0, d0);
-                    let centre = self.gap.quad_permeance(f, &qc, &mut buf);
-                    if centre.far {
+                    let qc = q0.map(|v| DVec {
+                        x: v.x + d0,
+                        y: v.y,
+                    });
+                    let (t, _, _) = self.gap.quad_permeance_d(f, &qc);
+                    if t.far {
                         continue;
                     }
-                    let g0 = centre.permeance;
-                    let mut perm =
-                        |q: &[Vector2; 4]| self.gap.quad_permeance(f, q, &mut buf).permeance;
-                    let gp = perm(&shift(&qc, -rg * H_THETA));
-                    let gn = perm(&shift(&qc, rg * H_THETA));
-                    let dg_m = (gp - gn) / (2.0 * H_THETA);
-                    let (dg_h, dg_a) = if tilted {
-                        let mut g = [0.0; 4];
-                        for (gi, q) in g.iter_mut().zip(&quads[1..]) {
-                            *gi = q.map_or(0.0, |q| perm(&shift(&q, d0)));
+                    let g = t.permeance;
+                    let (dg_m, dg_h, dg_a) = if t.degenerate {
+                        // a symmetric pose where the exact derivative is one-sided: central
+                        // differences (step 10⁻⁶ rad), as the network of issue 8 did everywhere
+                        let mut buf = Vec::with_capacity(8);
+                        let mut perm =
+                            |q: &[Vector2; 4]| self.gap.quad_permeance(f, q, &mut buf).permeance;
+                        let shift =
+                            |q: &[Vector2; 4], du: f64| q.map(|v| Vector2::new(v.x + du, v.y));
+                        let qv = qc.map(|v| v.value());
+                        let dg_m = (perm(&shift(&qv, -rg * H_THETA))
+                            - perm(&shift(&qv, rg * H_THETA)))
+                            / (2.0 * H_THETA);
+                        if K == 3 {
+                            let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
+                            let mut at = |dth: f64, dal: f64| {
+                                self.gap
+                                    .limb_quad(&relative(tm, th + dth, al + dal), pa, la)
+                                    .map_or(0.0, |q| perm(&shift(&q, d0)))
+                            };
+                            let dg_h = (at(H_THETA, 0.0) - at(-H_THETA, 0.0)) / (2.0 * H_THETA);
+                            let dg_a = (at(0.0, H_THETA) - at(0.0, -H_THETA)) / (2.0 * H_THETA);
+                            (dg_m, dg_h, dg_a)
+                        } else {
+                            (dg_m, -dg_m, 0.0)
                         }
-                        (
-                            (g[0] - g[1]) / (2.0 * H_THETA),
-                            (g[2] - g[3]) / (2.0 * H_THETA),
-                        )
+                    } else if K == 3 {
+                        (g.d[0], g.d[1], g.d[2])
                     } else {
                         // at α = 0 the permeance depends on θm − θh only (∂G/∂θh = −∂G/∂θm) and
                         // is even in α (mirror z → −z of faces symmetric in z): ∂G/∂α = 0
-                        (-dg_m, 0.0)
+                        (g.d[0], -g.d[0], 0.0)
                     };
-                    if g0 > 0.0 || dg_m != 0.0 || dg_h != 0.0 || dg_a != 0.0 {
+                    if g.v > 0.0 || dg_m != 0.0 || dg_h != 0.0 || dg_a != 0.0 {
                         out.push(GapElement {
                             face,
                             pole,
                             limb,
-                            g: g0,
+                            g: g.v,
                             dg_m,
                             dg_h,
                             dg_a,
@@ -195,7 +219,6 @@ impl ReluctanceNetwork {
                 }
             }
         }
-        out
     }
 
     /// Solves the network at `s`: torques, co-energy, fluxes. Errors (never NaN) for a singular
@@ -208,7 +231,8 @@ impl ReluctanceNetwork {
         }
         let fixed = &self.fixed;
         let nodes = fixed.nodes;
-        let gaps = self.gap_elements(s);
+        let mut gaps = Vec::with_capacity(4 * nodes.n * self.gap.faces.len());
+        self.gap_elements(s, &mut gaps);
         let mut linear: Vec<(usize, usize, f64)> =
             Vec::with_capacity(fixed.linear.len() + gaps.len() + nodes.n);
         linear.extend(fixed.linear.iter().map(|b| (b.from, b.to, b.permeance)));
@@ -336,5 +360,91 @@ impl ReluctanceNetwork {
             source_flux_wb: fixed.magnet_source_wb * nodes.n as f64,
             iterations: sol.iterations,
         })
+    }
+}
+#[cfg(test)]
+mod tests {
+    //! The exact permeance derivatives (forward-mode) against central differences of the
+    //! geometric permeance, over random poses of three geometries.
+    use super::*;
+
+    /// ∂G/∂θm, ∂G/∂θh, ∂G/∂α of one element by central differences (step 10⁻⁶ rad), the
+    /// method of issue 8's network.
+    fn central(net: &ReluctanceNetwork, s: &AngleState, e: &GapElement) -> [f64; 3] {
+        let h = 1e-6;
+        let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
+        let p = net.geometry.pitch_rad;
+        let rg = net.geometry.gap_mid_radius_m();
+        let f = &net.gap.faces[e.face];
+        let (pa, la) = (e.pole as f64 * p, e.limb as f64 * p);
+        // the face's chart shift, from the unperturbed limb centre
+        let q0 = net.gap.limb_quad(&relative(tm, th, al), pa, la).unwrap();
+        let dc = 0.25 * q0.iter().map(|v| v.x).sum::<f64>() / rg;
+        let d0 = rg * (wrap_pi(dc - f.offset_rad) - dc);
+        let mut buf = Vec::new();
+        let mut g = |tm: f64, th: f64, al: f64| {
+            net.gap
+                .limb_quad(&relative(tm, th, al), pa, la)
+                .map_or(0.0, |q| {
+                    let q = q.map(|v| Vector2::new(v.x + d0, v.y));
+                    net.gap.quad_permeance(f, &q, &mut buf).permeance
+                })
+        };
+        [
+            (g(tm + h, th, al) - g(tm - h, th, al)) / (2.0 * h),
+            (g(tm, th + h, al) - g(tm, th - h, al)) / (2.0 * h),
+            (g(tm, th, al + h) - g(tm, th, al - h)) / (2.0 * h),
+        ]
+    }
+
+    #[test]
+    fn exact_permeance_derivatives_match_central_differences() {
+        let proto = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml"))
+            .unwrap()
+            .magnetics
+            .unwrap();
+        let fem = Design::from_toml_str(include_str!("../../../geometry/fem_n4.toml"))
+            .unwrap()
+            .magnetics
+            .unwrap();
+        let mut twelve = proto.clone();
+        twelve.pole_count = 12;
+        twelve.magnet_thickness_mm.value = 4.0;
+        twelve.limb_span_deg.value = 18.0;
+        let mut x = 0x9e37_79b9_7f4a_7c15u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut checked = 0;
+        for m in [proto, fem, twelve] {
+            let net = ReluctanceNetwork::new(&m).unwrap();
+            for _ in 0..150 {
+                let s = AngleState::from_twist(
+                    (next() - 0.5) * 4.0 * std::f64::consts::PI,
+                    (next() - 0.5) * 4.0 * std::f64::consts::PI,
+                    (next() - 0.5) * 80f64.to_radians(),
+                );
+                let mut els = Vec::new();
+                net.gap_elements(&s, &mut els);
+                let scale = els
+                    .iter()
+                    .map(|e| e.dg_m.abs().max(e.dg_h.abs()).max(e.dg_a.abs()))
+                    .fold(0.0f64, f64::max);
+                for e in &els {
+                    let c = central(&net, &s, e);
+                    for (got, want) in [e.dg_m, e.dg_h, e.dg_a].iter().zip(c) {
+                        assert!(
+                            (got - want).abs() <= 1e-6 * scale,
+                            "{s:?} {e:?}: {got:e} vs central {want:e}"
+                        );
+                        checked += 1;
+                    }
+                }
+            }
+        }
+        assert!(checked > 3000, "{checked}");
     }
 }

@@ -90,7 +90,7 @@ fn cholesky_solve(k: &mut [f64], n: usize, rhs: &mut [f64]) -> Result<(), f64> {
         let (above, rest) = k.split_at_mut(j * n);
         let (row_j, below) = rest.split_at_mut(n);
         let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
-        if !(d > 0.0) {
+        if d.is_nan() || d <= 0.0 {
             return Err(d);
         }
         let ljj = d.sqrt();

@@ -92,6 +92,27 @@ impl Steel {
         }
     }
 
+    /// d ln μr / d|B| [1/T] at flux density `b_t` (0 for linear steel): with b = |B|/B_μmax,
+    /// N = μi − 1 + c_a·b, D = 1 + c_b·b + bⁿ, dμr/db = (c_a·D − N·(c_b + n·bⁿ⁻¹))/D².
+    pub fn dln_mu_r_d_abs_b(&self, b_t: f64) -> f64 {
+        match *self {
+            Steel::Constant { .. } => 0.0,
+            Steel::Roschke {
+                mu_i,
+                b_mu_max_t,
+                c_a,
+                c_b,
+                n,
+            } => {
+                let b = b_t.abs() / b_mu_max_t;
+                let num = mu_i - 1.0 + c_a * b;
+                let den = 1.0 + c_b * b + b.powf(n);
+                let dmu = (c_a * den - num * (c_b + n * b.powf(n - 1.0))) / (den * den);
+                dmu / (self.relative_permeability(b_t) * b_mu_max_t)
+            }
+        }
+    }
+
     /// Field strength H(B) = B/(μ0·μr(B)) [A/m].
     pub fn field_a_per_m(&self, b_t: f64) -> f64 {
         b_t / (MU0 * self.relative_permeability(b_t))
@@ -127,6 +148,23 @@ mod tests {
             let got = s.relative_permeability(b);
             assert!((got - mu).abs() / mu < 0.02, "B = {b}: {got} vs {mu}");
         }
+    }
+
+    #[test]
+    fn log_permeability_slope_is_the_derivative_of_ln_mu_r() {
+        let s = Steel::aisi_430();
+        for b in [0.05f64, 0.3, 1.0, 1.6, 2.2, -1.3] {
+            let h = 1e-6;
+            let fd = (s.relative_permeability(b.abs() + h).ln()
+                - s.relative_permeability(b.abs() - h).ln())
+                / (2.0 * h);
+            let got = s.dln_mu_r_d_abs_b(b);
+            assert!(
+                (got - fd).abs() < 1e-6 * fd.abs().max(1e-3),
+                "B = {b}: {got} vs {fd}"
+            );
+        }
+        assert_eq!(Steel::Constant { mu_r: 1000.0 }.dln_mu_r_d_abs_b(1.0), 0.0);
     }
 
     #[test]

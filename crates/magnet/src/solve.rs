@@ -1,11 +1,13 @@
 //! Solving the network: nodal equations K·ψ = Φ_inj with a dense Cholesky factorisation (K is symmetric
 //! positive definite for a connected network with positive permeances, so a failed factorisation
-//! means a singular network), and the steel's saturation by a damped fixed point on μr(B).
+//! means a singular network), and the steel's saturation: Newton's method on ln μr with the
+//! analytic tangent ([`solve_network`]; 4 linear solves at the bench state against the damped
+//! fixed point's 20), falling back to the damped fixed point on μr(B) if a step does not reduce
+//! the residual. Both stop on the same residual, so they agree to its tolerance.
 
 use crate::error::Error;
 use crate::material::Steel;
 use crate::network::SteelBranch;
-use faer::linalg::solvers::Solve;
 
 /// Options of the saturation iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -61,10 +63,6 @@ pub fn solve_linear(
     Ok(w.psi)
 }
 
-/// Largest system solved by [`cholesky_solve`] (N ≤ 6); beyond it faer's blocked, vectorised
-/// Cholesky is faster (measured by instruction counts, N = 12: 48 unknowns).
-const SMALL_SYSTEM: usize = 24;
-
 /// In-place dense Cholesky factorisation K = L·Lᵀ of the row-major `n`×`n` matrix `k` (lower
 /// triangle used and overwritten by L), then L·Lᵀ·x = `rhs` in place. `Err` when a pivot is not
 /// positive (K not positive definite). The matrices are small (4N nodes) and dense enough that
@@ -100,9 +98,19 @@ fn cholesky_solve(k: &mut [f64], n: usize, rhs: &mut [f64]) -> Result<(), f64> {
             row_i[j] = (row_i[j] - dot(&row_i[..j], &row_j[..j])) / ljj;
         }
     }
+    factor_solve(k, n, rhs);
+    Ok(())
+}
+
+/// L·Lᵀ·x = `rhs` in place, with L the factor [`cholesky_solve`] left in `k`.
+fn factor_solve(k: &[f64], n: usize, rhs: &mut [f64]) {
     for i in 0..n {
         let row = &k[i * n..i * n + n];
-        rhs[i] = (rhs[i] - dot(&row[..i], &rhs[..i])) / row[i];
+        let mut s = rhs[i];
+        for p in 0..i {
+            s -= row[p] * rhs[p];
+        }
+        rhs[i] = s / row[i];
     }
     for i in (0..n).rev() {
         let mut s = rhs[i];
@@ -111,7 +119,43 @@ fn cholesky_solve(k: &mut [f64], n: usize, rhs: &mut [f64]) -> Result<(), f64> {
         }
         rhs[i] = s / k[i * n + i];
     }
-    Ok(())
+}
+
+/// Solves the dense `n`×`n` system A·x = b in place (Gaussian elimination, partial pivoting);
+/// `false` if A is singular.
+fn gauss_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
+    for c in 0..n {
+        let p = (c..n)
+            .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
+            .unwrap_or(c);
+        if a[p * n + c] == 0.0 || !a[p * n + c].is_finite() {
+            return false;
+        }
+        if p != c {
+            for j in 0..n {
+                a.swap(c * n + j, p * n + j);
+            }
+            b.swap(c, p);
+        }
+        let d = a[c * n + c];
+        for i in c + 1..n {
+            let f = a[i * n + c] / d;
+            if f != 0.0 {
+                for j in c..n {
+                    a[i * n + j] -= f * a[c * n + j];
+                }
+                b[i] -= f * b[c];
+            }
+        }
+    }
+    for c in (0..n).rev() {
+        let mut s = b[c];
+        for j in c + 1..n {
+            s -= a[c * n + j] * b[j];
+        }
+        b[c] = s / a[c * n + c];
+    }
+    true
 }
 
 fn solve_linear_in(
@@ -145,23 +189,11 @@ fn solve_linear_in(
     }
     w.psi.clear();
     w.psi.extend_from_slice(&inj[..nf]);
-    if nf <= SMALL_SYSTEM {
-        cholesky_solve(k, nf, &mut w.psi).map_err(|pivot| Error::Singular {
-            detail: format!(
-                "nodal matrix not positive definite (pivot {pivot:e}): a node is not connected"
-            ),
-        })?;
-    } else {
-        let m = faer::MatRef::from_row_major_slice(k, nf, nf);
-        let llt = m.llt(faer::Side::Lower).map_err(|e| Error::Singular {
-            detail: format!("nodal matrix not positive definite ({e:?}): a node is not connected"),
-        })?;
-        let mut rhs = faer::Mat::<f64>::from_fn(nf, 1, |i, _| inj[i]);
-        llt.solve_in_place(rhs.as_mut());
-        for (i, p) in w.psi.iter_mut().enumerate() {
-            *p = rhs[(i, 0)];
-        }
-    }
+    cholesky_solve(k, nf, &mut w.psi).map_err(|pivot| Error::Singular {
+        detail: format!(
+            "nodal matrix not positive definite (pivot {pivot:e}): a node is not connected"
+        ),
+    })?;
     w.psi.push(0.0);
     let psi = &w.psi;
     // a near-singular matrix passes the factorisation with a tiny pivot: check the residual
@@ -187,7 +219,9 @@ fn solve_linear_in(
 }
 
 /// Solves the network with steel branches of law `steel`: linear steel in one solve, saturating
-/// steel by the damped fixed point of [`SolveOptions`], starting from `mu_start` (or μr(0)).
+/// steel by Newton steps on ln μr ([`newton_step`]) until max |ln(μr(B)/μr)| < `tolerance`;
+/// from the first step that does not reduce that residual on, the damped fixed point of
+/// [`SolveOptions`]. Starts from `mu_start` (or μr(0)).
 pub fn solve_network(
     n_nodes: usize,
     linear: &[(usize, usize, f64)],
@@ -206,6 +240,7 @@ pub fn solve_network(
     let mut work = Work::default();
     let mut step = vec![0.0; ns];
     let mut omega = opts.damping;
+    let mut newton = true;
     let mut prev = f64::INFINITY;
     let mut residual = f64::INFINITY;
     for iter in 1..=opts.max_iterations.max(1) {
@@ -245,17 +280,86 @@ pub fn solve_network(
             });
         }
         if residual > prev {
+            // the last step did not reduce the residual: damped fixed-point steps from here
+            newton = false;
             omega = (0.5 * omega).max(0.05);
         }
         prev = residual;
-        for (m, s) in mu.iter_mut().zip(&step) {
-            *m *= (omega * s).exp();
+        if newton && newton_step(n_nodes, steel_branches, steel, &mu, &work, &mut step) {
+            for (m, s) in mu.iter_mut().zip(&step) {
+                *m *= s.exp();
+            }
+        } else {
+            for (m, s) in mu.iter_mut().zip(&step) {
+                *m *= (omega * s).exp();
+            }
         }
     }
     Err(Error::NotConverged {
         iters: opts.max_iterations.max(1),
         residual,
     })
+}
+
+/// One Newton step on x = ln μ for F(x) = ln μr(B(x)) − x = 0 (the fixed point's residual, in
+/// `step` on entry), with the analytic tangent: for steel branches i, j (incidence vectors e,
+/// permeance G = c·μ, MMF u, flux Φ = G·u, Z = Eᵀ·K⁻¹·E from the factor in `work`),
+/// ∂Φ_i/∂x_j = δ_ij·Φ_i − G_i·G_j·u_j·Z_ij, and J = diag(∂ln μr/∂|B|·sign B / A)·∂Φ/∂x − I.
+/// Writes the step δx = −J⁻¹F into `step`; `false` (step untouched) if J is singular.
+fn newton_step(
+    n_nodes: usize,
+    branches: &[SteelBranch],
+    steel: &Steel,
+    mu: &[f64],
+    work: &Work,
+    step: &mut [f64],
+) -> bool {
+    let (nf, ns) = (n_nodes - 1, branches.len());
+    let psi = &work.psi;
+    let incidence = |b: &SteelBranch, v: &[f64]| {
+        let at = |i: usize| if i < nf { v[i] } else { 0.0 };
+        at(b.from) - at(b.to)
+    };
+    // column j of Z: Eᵀ·K⁻¹·e_j
+    let mut z = vec![0.0; ns * ns];
+    let mut col = vec![0.0; nf];
+    for (j, bj) in branches.iter().enumerate() {
+        col.iter_mut().for_each(|x| *x = 0.0);
+        if bj.from < nf {
+            col[bj.from] += 1.0;
+        }
+        if bj.to < nf {
+            col[bj.to] -= 1.0;
+        }
+        factor_solve(&work.k, nf, &mut col);
+        for (i, bi) in branches.iter().enumerate() {
+            z[i * ns + j] = incidence(bi, &col);
+        }
+    }
+    let g: Vec<f64> = branches
+        .iter()
+        .zip(mu)
+        .map(|(b, m)| b.element.permeance(*m))
+        .collect();
+    let u: Vec<f64> = branches.iter().map(|b| psi[b.from] - psi[b.to]).collect();
+    let mut jac = vec![0.0; ns * ns];
+    for i in 0..ns {
+        let b = g[i] * u[i] / branches[i].element.area_m2;
+        let slope = steel.dln_mu_r_d_abs_b(b) * b.signum() / branches[i].element.area_m2;
+        for j in 0..ns {
+            let mut dphi = -g[i] * g[j] * u[j] * z[i * ns + j];
+            if i == j {
+                dphi += g[i] * u[i];
+            }
+            jac[i * ns + j] = slope * dphi - if i == j { 1.0 } else { 0.0 };
+        }
+    }
+    let mut rhs: Vec<f64> = step.iter().map(|f| -f).collect();
+    if !gauss_solve(&mut jac, ns, &mut rhs) || rhs.iter().any(|x| !x.is_finite()) {
+        return false;
+    }
+    step.copy_from_slice(&rhs);
+    true
 }
 
 #[cfg(test)]

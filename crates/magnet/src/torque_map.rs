@@ -30,9 +30,10 @@ pub struct TorqueMapOptions {
     pub twist_points: usize,
     /// θh nodes per pitch (≥ 4).
     pub theta_h_points: usize,
-    /// α nodes from 0 to `alpha_max_rad` (≥ 3).
+    /// α nodes from 0 to `alpha_max_rad` (≥ 3), or 1: a single slice at |α| = `alpha_max_rad`
+    /// (see [`TorqueMap::slice`]).
     pub alpha_points: usize,
-    /// Largest |α| tabulated [rad] (< π/2).
+    /// Largest |α| tabulated [rad] (< π/2; with one α node, the slice's |α|, which may be 0).
     pub alpha_max_rad: f64,
 }
 
@@ -94,11 +95,19 @@ impl TorqueMap {
         if opts.theta_h_points < 4 {
             return bad("theta_h_points", "must be >= 4");
         }
-        if opts.alpha_points < 3 {
-            return bad("alpha_points", "must be >= 3");
+        if opts.alpha_points < 3 && opts.alpha_points != 1 {
+            return bad("alpha_points", "must be 1 (one slice) or >= 3");
         }
-        if !(opts.alpha_max_rad > 0.0 && opts.alpha_max_rad < 0.5 * std::f64::consts::PI) {
-            return bad("alpha_max_rad", "must be in (0, pi/2)");
+        let alpha_ok = if opts.alpha_points == 1 {
+            opts.alpha_max_rad >= 0.0
+        } else {
+            opts.alpha_max_rad > 0.0
+        };
+        if !(alpha_ok && opts.alpha_max_rad < 0.5 * std::f64::consts::PI) {
+            return bad(
+                "alpha_max_rad",
+                "must be in (0, pi/2) ([0, pi/2) for one slice)",
+            );
         }
         let n = net.pole_count();
         let pitch = 2.0 * std::f64::consts::PI / n as f64;
@@ -112,12 +121,16 @@ impl TorqueMap {
         );
         let reference = net.evaluate(&AngleState::default())?.coenergy_j;
         for m in 0..na {
-            let alpha = opts.alpha_max_rad * m as f64 / (na - 1) as f64;
+            let alpha = if na == 1 {
+                opts.alpha_max_rad
+            } else {
+                opts.alpha_max_rad * m as f64 / (na - 1) as f64
+            };
             for k in 0..nh {
                 let th = pitch * k as f64 / nh as f64;
                 for i in 0..nd {
                     let idx = (m * nh + k) * nd + i;
-                    if m == 0 && k > 0 {
+                    if alpha == 0.0 && k > 0 {
                         let src = i;
                         motor[idx] = motor[src];
                         propeller[idx] = propeller[src];
@@ -155,6 +168,28 @@ impl TorqueMap {
         self.options.alpha_max_rad
     }
 
+    /// A map of one α slice: `twist_points` × `theta_h_points` nodes at |α| = `alpha_rad`
+    /// (one θh column at α = 0), interpolated in twist and θh only. It answers every α with its
+    /// slice (the fork torque's sign follows α's), so it is for callers that evaluate the law at
+    /// ±`alpha_rad` only: the static metrics of a study row at one α. Exact in α there, and
+    /// `alpha_points`× cheaper than a map over an α range.
+    pub fn slice(
+        net: &ReluctanceNetwork,
+        alpha_rad: f64,
+        twist_points: usize,
+        theta_h_points: usize,
+    ) -> Result<Self, Error> {
+        Self::build(
+            net,
+            &TorqueMapOptions {
+                twist_points,
+                theta_h_points,
+                alpha_points: 1,
+                alpha_max_rad: alpha_rad.abs(),
+            },
+        )
+    }
+
     /// Interpolated (motor, propeller, fork at |α|, energy) at `s`.
     fn interpolate(&self, s: &AngleState) -> [f64; 4] {
         let (nd, nh, na) = (
@@ -169,11 +204,27 @@ impl TorqueMap {
         };
         let (id, td) = locate(s.twist_rad(), nd);
         let (ih, thh) = locate(s.theta_h_rad, nh);
+        let (wd, wh) = (weights(td), weights(thh));
+        if na == 1 {
+            let mut out = [0.0; 4];
+            for (jh, wh_j) in wh.iter().enumerate() {
+                let k = (ih + nh + jh - 1) % nh;
+                for (jd, wd_j) in wd.iter().enumerate() {
+                    let idx = k * nd + (id + nd + jd - 1) % nd;
+                    let w = wh_j * wd_j;
+                    out[0] += w * self.motor[idx];
+                    out[1] += w * self.propeller[idx];
+                    out[2] += w * self.fork[idx];
+                    out[3] += w * self.energy[idx];
+                }
+            }
+            return out;
+        }
         let a = s.alpha_rad.abs().min(self.options.alpha_max_rad);
         let ua = a / self.options.alpha_max_rad * (na - 1) as f64;
         let ia = (ua.floor() as usize).min(na - 2);
         let ta = ua - ia as f64;
-        let (wd, wh, wa) = (weights(td), weights(thh), weights(ta));
+        let wa = weights(ta);
         let mut out = [0.0; 4];
         for (ja, wa_j) in wa.iter().enumerate() {
             // α node index ia − 1 + ja: reflect below 0, extrapolate above the last

@@ -2,8 +2,11 @@
 
 use crate::dynamic::speed_metrics;
 use crate::error::Error;
-use crate::metrics::{natural_freq_hz, static_metrics, Metric};
-use crate::models::{build_coupling_for_alpha, run_dynamic_with, DynamicOptions};
+use crate::metrics::{natural_freq_hz, static_metrics, static_metrics_refined, Metric};
+use crate::models::{
+    build_coupling_for_alpha, build_coupling_static, run_dynamic_with, CouplingKind,
+    DynamicOptions, NetworkLaw,
+};
 use crate::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
 use rmct_core::units::deg_to_rad;
@@ -78,9 +81,16 @@ pub fn metrics_of(
         ));
     }
     let alpha = deg_to_rad(inp.alpha_deg);
-    let coupling = build_coupling_for_alpha(&design, inp.coupling, alpha)?;
-    crate::models::check_alpha_range(coupling.as_ref(), alpha, "operating.alpha_deg")?;
     let want = |m: Metric| study.metrics.contains(&m);
+    let dynamic_slips = want(Metric::Slips) && inp.dynamic.model().is_some();
+    let needs_dynamic = study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips;
+    // a row without a dynamic run evaluates the coupling at ±α only: one α slice suffices
+    let coupling = if needs_dynamic {
+        build_coupling_for_alpha(&design, inp.coupling, alpha)?
+    } else {
+        build_coupling_static(&design, inp.coupling, alpha)?
+    };
+    crate::models::check_alpha_range(coupling.as_ref(), alpha, "operating.alpha_deg")?;
     let mut out = BTreeMap::new();
     let needs_static = [
         Metric::StiffnessNmPerRad,
@@ -94,11 +104,19 @@ pub fn metrics_of(
     let hydro_wanted = study.metrics.iter().any(|m| m.is_hydro());
     let mut pull_out_nm = None;
     if needs_static || hydro_wanted {
-        let s = crate::precision::clean(static_metrics(
-            coupling.as_ref(),
-            alpha,
-            &study.static_options,
-        ));
+        let raw = if inp.coupling == CouplingKind::Reluctance && !needs_dynamic {
+            // the map only finds the peaks; stiffness and pull-out come from the network
+            let direct = NetworkLaw::new(&design)?;
+            let s =
+                static_metrics_refined(coupling.as_ref(), &direct, alpha, &study.static_options);
+            if let Some(e) = direct.error() {
+                return Err(Error::Magnet(e));
+            }
+            s
+        } else {
+            static_metrics(coupling.as_ref(), alpha, &study.static_options)
+        };
+        let s = crate::precision::clean(raw);
         pull_out_nm = Some(s.slip_torque_nm);
         out.insert(Metric::StiffnessNmPerRad, Some(s.stiffness_nm_per_rad));
         out.insert(Metric::SlipTorqueNm, Some(s.slip_torque_nm));
@@ -119,8 +137,7 @@ pub fn metrics_of(
     }
     let load = crate::hydro::propeller_load(&design, Some(&study.base_design_path))?;
     let mut run_slipped: Option<bool> = None;
-    let dynamic_slips = want(Metric::Slips) && inp.dynamic.model().is_some();
-    if study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips {
+    if needs_dynamic {
         let kind = inp.dynamic.model().ok_or_else(|| {
             Error::Unavailable(
                 "dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"".into(),

@@ -250,6 +250,86 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
     }
 }
 
+/// The static metrics (same definitions, module doc) of a law that is expensive to evaluate
+/// (`direct`: the reluctance network solved at each query), with a cheap interpolant of it
+/// (`map`: a torque map) used only to find where the pull-out torque is:
+/// - the law's θh-periodicity P = 2π/N at fixed twist (exact for the network: both rotors turn
+///   one pitch) maps the M samples θh_j onto M/gcd-many distinct ones; each is evaluated once
+///   (at α = 0 the network does not depend on θh: one);
+/// - stiffness: `direct`'s central difference at twist 0;
+/// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, then on
+///   `direct` the parabola through the map's argmax δ* and δ* ± h (h = P/64), its vertex
+///   (clamped to [δ* − h, δ* + h]) evaluated; the largest of the four direct values.
+///
+/// So stiffness, pull-out torque and ripple are the direct law's, to the parabola's error at
+/// the peak (not the map's interpolation error); tested against [`static_metrics`] of the
+/// direct law in `crates/study/tests/map_accuracy.rs`.
+pub fn static_metrics_refined(
+    map: &dyn CouplingLaw,
+    direct: &dyn CouplingLaw,
+    alpha_rad: f64,
+    o: &StaticOptions,
+) -> StaticMetrics {
+    let m = o.theta_h_steps.max(1);
+    let n = direct.pole_count().max(1) as usize;
+    let period = direct.twist_period_rad();
+    let mut cache: std::collections::BTreeMap<usize, (f64, (f64, f64))> = Default::default();
+    let mut k_sum = 0.0;
+    let mut pull = Vec::with_capacity(m);
+    for j in 0..m {
+        // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
+        let key = if alpha_rad == 0.0 { 0 } else { (j * n) % m };
+        let &mut (k, p) = cache.entry(key).or_insert_with(|| {
+            let th = 2.0 * PI * key as f64 / (m * n) as f64;
+            let k = direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
+            let (_, d0) = pullout(map, th, alpha_rad, o.twist_steps.max(4));
+            (k, refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+        });
+        k_sum += k;
+        pull.push(p);
+    }
+    let &(slip, twist) = pull
+        .iter()
+        .min_by(|a, b| a.0.total_cmp(&b.0))
+        .expect("at least one sample");
+    let hi = pull.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
+    let mean = pull.iter().map(|p| p.0).sum::<f64>() / m as f64;
+    StaticMetrics {
+        stiffness_nm_per_rad: k_sum / m as f64,
+        slip_torque_nm: slip,
+        pullout_twist_deg: twist.to_degrees(),
+        torque_ripple_pct: 100.0 * (hi - slip) / mean,
+    }
+}
+
+/// (max T_h, its twist wrapped to (−P/2, P/2]) from `law` near `d0`: the parabola through
+/// d0 − h, d0, d0 + h and its vertex (clamped to that interval), the best of the four.
+fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64) -> (f64, f64) {
+    let t = |d: f64| {
+        law.torques(&AngleState::from_twist(d, theta_h, alpha))
+            .propeller_nm
+    };
+    let (fm, f0, fp) = (t(d0 - h), t(d0), t(d0 + h));
+    let mut best =
+        [(fm, d0 - h), (f0, d0), (fp, d0 + h)]
+            .into_iter()
+            .fold(
+                (f64::NEG_INFINITY, d0),
+                |a, b| if b.0 > a.0 { b } else { a },
+            );
+    let curv = fm - 2.0 * f0 + fp;
+    if curv < 0.0 {
+        let dv = d0 + (0.5 * h * (fm - fp) / curv).clamp(-h, h);
+        let fv = t(dv);
+        if fv > best.0 {
+            best = (fv, dv);
+        }
+    }
+    let period = law.twist_period_rad();
+    let wrapped = best.1 - period * ((best.1 / period) + 0.5).floor();
+    (best.0, wrapped)
+}
+
 /// Natural frequency √(K/I)/2π [Hz] (eq. 19); 0 for K = 0 (a dead band), `None` unless K ≥ 0
 /// and I > 0.
 pub fn natural_freq_hz(stiffness_nm_per_rad: f64, inertia_kg_m2: f64) -> Option<f64> {

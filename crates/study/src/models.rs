@@ -2,7 +2,7 @@
 
 use crate::Error;
 use rmct_core::slip::SlipEvent;
-use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, Simulator, TimeSeries};
+use rmct_core::{AngleState, CouplingLaw, Design, PropellerLoad, Scenario, Simulator, TimeSeries};
 use std::str::FromStr;
 use std::sync::Arc;
 
@@ -157,6 +157,110 @@ pub fn build_coupling_for_alpha(
             };
             Ok(Arc::new(rmct_magnet::TorqueMap::build(&net, &opts)?))
         }
+    }
+}
+
+/// Twist nodes per pitch of the one-α map behind a study row's static metrics
+/// ([`build_coupling_static`]; error figures in docs/models.md, tested in
+/// `crates/study/tests/map_accuracy.rs`).
+pub const STATIC_TWIST_POINTS: usize = 36;
+/// θh nodes per pitch of that map.
+pub const STATIC_THETA_H_POINTS: usize = 4;
+
+/// The coupling law of `design` for `kind`, for a study row that evaluates it at ±`alpha_rad`
+/// only (static metrics, magnet health, hydro steady state, torque curves; no dynamic run). For
+/// the reluctance network it is one α slice of the torque map,
+/// [`STATIC_TWIST_POINTS`] × [`STATIC_THETA_H_POINTS`] nodes (one θh column at α = 0): exact in
+/// α, and `STATIC_TWIST_POINTS · STATIC_THETA_H_POINTS` network solves instead of the
+/// 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`].
+pub fn build_coupling_static(
+    design: &Design,
+    kind: CouplingKind,
+    alpha_rad: f64,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
+    match kind {
+        CouplingKind::FemFit | CouplingKind::Table => build_coupling(design, kind),
+        CouplingKind::Reluctance => {
+            let net = match rmct_magnet::ReluctanceNetwork::from_design(design) {
+                Ok(net) => net,
+                // the same messages as the full map
+                Err(_) => return build_coupling(design, kind),
+            };
+            Ok(Arc::new(rmct_magnet::TorqueMap::slice(
+                &net,
+                alpha_rad,
+                STATIC_TWIST_POINTS,
+                STATIC_THETA_H_POINTS,
+            )?))
+        }
+    }
+}
+
+/// The reluctance network solved directly at every query, as a [`CouplingLaw`] (for the
+/// static metrics' refinement, [`crate::metrics::static_metrics_refined`]). A failed solve gives
+/// NaN torques and keeps the first error, for [`NetworkLaw::error`].
+#[derive(Debug)]
+pub struct NetworkLaw {
+    net: rmct_magnet::ReluctanceNetwork,
+    error: std::sync::Mutex<Option<rmct_magnet::Error>>,
+}
+
+impl NetworkLaw {
+    /// The network of `design` (its `[magnetics]` section).
+    pub fn new(design: &Design) -> Result<Self, Error> {
+        Ok(Self {
+            net: rmct_magnet::ReluctanceNetwork::from_design(design)?,
+            error: Default::default(),
+        })
+    }
+
+    /// The network.
+    pub fn network(&self) -> &rmct_magnet::ReluctanceNetwork {
+        &self.net
+    }
+
+    /// The first error of a solve, if any.
+    pub fn error(&self) -> Option<rmct_magnet::Error> {
+        self.error.lock().map(|e| e.clone()).unwrap_or(None)
+    }
+
+    fn solve(&self, s: &AngleState) -> Option<rmct_magnet::NetworkSolution> {
+        match self.net.evaluate(s) {
+            Ok(sol) => Some(sol),
+            Err(e) => {
+                if let Ok(mut slot) = self.error.lock() {
+                    slot.get_or_insert(e);
+                }
+                None
+            }
+        }
+    }
+}
+
+impl CouplingLaw for NetworkLaw {
+    fn name(&self) -> &str {
+        "reluctance"
+    }
+    fn pole_count(&self) -> u32 {
+        self.net.pole_count() as u32
+    }
+    fn torques(&self, s: &AngleState) -> rmct_core::CouplingTorques {
+        self.solve(s).map_or(
+            rmct_core::CouplingTorques {
+                motor_nm: f64::NAN,
+                propeller_nm: f64::NAN,
+                fork_nm: f64::NAN,
+                rotor_force_n: [0.0; 3],
+            },
+            |sol| sol.torques,
+        )
+    }
+    fn energy_j(&self, s: &AngleState) -> f64 {
+        self.solve(s).map_or(f64::NAN, |sol| -sol.coenergy_j)
+    }
+    /// Torques are the exact derivatives of the co-energy (Tellegen, `rmct_magnet::torque`).
+    fn energy_consistent(&self) -> bool {
+        true
     }
 }
 

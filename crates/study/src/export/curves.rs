@@ -7,7 +7,7 @@
 
 use super::table::ResultsTable;
 use crate::error::Error;
-use crate::models::{build_coupling_for_alpha, CouplingKind};
+use crate::models::{build_coupling_static, CouplingKind};
 use plotters::prelude::*;
 use rmct_core::{AngleState, Design};
 use std::path::Path;
@@ -67,7 +67,7 @@ fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Cur
     }
     let design = Design::from_toml_str_with(&base_text, &overrides).ok()?;
     let alpha = alpha_deg.to_radians();
-    let law = build_coupling_for_alpha(&design, coupling, alpha).ok()?;
+    let law = build_coupling_static(&design, coupling, alpha).ok()?;
     let period = law.twist_period_rad();
     let pts = (0..SAMPLES)
         .map(|i| {

@@ -213,3 +213,62 @@ fn alpha_enters_through_geometry_nonhomokinetic_ripple() {
         assert!(t(th, 0.0).abs() < 1e-7);
     }
 }
+
+/// Issue 9: the direct network and the TorqueMaps agree within their documented error
+/// (docs/models.md, "Reluctance network", map error) over 1 000 random states (fixed seed): the
+/// default map (72 × 8 × 10 nodes, |α| ≤ 45°) over any twist, θh and |α| ≤ 40°, and the one-α
+/// slice of the static metrics (36 × 4 nodes at α = 30°) over any twist and θh at α = 30°.
+#[test]
+fn torque_maps_agree_with_the_network_over_1000_random_states() {
+    let n = network();
+    let pk = peak(&n, 0.0, 0.0);
+    let full = TorqueMap::build(&n, &TorqueMapOptions::default()).unwrap();
+    let alpha = 30f64.to_radians();
+    let slice = TorqueMap::slice(&n, alpha, 36, 4).unwrap();
+    let mut x = 0x853c_49e6_748f_ea9bu64;
+    let mut next = || {
+        x ^= x << 13;
+        x ^= x >> 7;
+        x ^= x << 17;
+        (x >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let err = |map: &TorqueMap, s: &AngleState| {
+        let d = n.evaluate(s).unwrap().torques;
+        let t = map.torques(s);
+        [
+            (t.motor_nm - d.motor_nm).abs(),
+            (t.propeller_nm - d.propeller_nm).abs(),
+            (t.fork_nm - d.fork_nm).abs(),
+        ]
+    };
+    let (mut worst, mut sum2) = ([[0.0f64; 3]; 2], [[0.0f64; 3]; 2]);
+    for _ in 0..1000 {
+        let (d, th, a) = (
+            (next() - 0.5) * 4.0 * PI,
+            (next() - 0.5) * 4.0 * PI,
+            (next() - 0.5) * 80f64.to_radians(),
+        );
+        for (m, (map, s)) in [
+            (&full, AngleState::from_twist(d, th, a)),
+            (&slice, AngleState::from_twist(d, th, alpha)),
+        ]
+        .into_iter()
+        .enumerate()
+        {
+            let e = err(map, &s);
+            for c in 0..3 {
+                worst[m][c] = worst[m][c].max(e[c] / pk);
+                sum2[m][c] += (e[c] / pk).powi(2);
+            }
+        }
+    }
+    let rms = sum2.map(|r| r.map(|s| (s / 1000.0).sqrt()));
+    eprintln!("default map: worst (motor, propeller, fork) {:?}, RMS {:?} of the peak", worst[0], rms[0]);
+    eprintln!("static slice: worst {:?}, RMS {:?} of the peak", worst[1], rms[1]);
+    // documented (docs/models.md): default map worst 6.5 %, RMS 0.43 % of the peak; the slice
+    // (4 θh nodes: it only locates the pull-out peaks) worst 9.9 %, RMS 1.3 %
+    for c in 0..3 {
+        assert!(worst[0][c] < 0.07 && rms[0][c] < 0.005, "default map {c}: {worst:?} {rms:?}");
+        assert!(worst[1][c] < 0.10 && rms[1][c] < 0.014, "slice {c}: {worst:?} {rms:?}");
+    }
+}

@@ -1,5 +1,7 @@
-//! Criterion benches of the reluctance network (issue 3): one evaluation (linear and saturating
-//! steel) for N = 4 and N = 12, a 4 α × 361 twist map of direct evaluations, a TorqueMap build.
+//! Criterion benches of the reluctance network (issues 3, 9): one evaluation (linear and
+//! saturating steel) for N = 4 and N = 12, a 4 α × 361 twist map of direct evaluations, the
+//! default TorqueMap build and the one-α slice a static study row builds (36 × 4 nodes at 30°).
+//! Instruction counts (load-independent): `benches/magnet_instructions.rs`.
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::design::{magnetics::SteelModel, Design, MagneticsDesign};
 use rmct_core::AngleState;
@@ -64,6 +66,9 @@ fn maps(c: &mut Criterion) {
     let net = ReluctanceNetwork::new(&proto()).unwrap();
     g.bench_function("torque_map_build_default", |b| {
         b.iter(|| TorqueMap::build(&net, &TorqueMapOptions::default()).unwrap())
+    });
+    g.bench_function("torque_map_slice_static_36x4_alpha30", |b| {
+        b.iter(|| TorqueMap::slice(&net, 30f64.to_radians(), 36, 4).unwrap())
     });
     let map = TorqueMap::build(&net, &TorqueMapOptions::default()).unwrap();
     g.finish();

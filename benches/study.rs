@@ -5,6 +5,9 @@
 //! - `fem_fit_1000`: FEM-fit law, 1000 points (10 × 10 × 10 grid over amplitude, exponent, I_z3).
 //! - `reluctance_100`: the reluctance network (torque map per point + magnet health), 10 gaps ×
 //!   10 limb spans at α = 30°.
+//! - `gap_limb_magnet_1000_jobs2`: `studies/gap_limb_magnet_1000.toml` (issue 9's 1 000-design
+//!   reluctance sweep; about 10–25 s an iteration, so `cargo bench --bench study -- gap_limb`
+//!   takes minutes); `magnet_count_jobs2`: `studies/magnet_count.toml` (12 rows).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_study::{Runner, Study};
 use std::path::PathBuf;
@@ -51,6 +54,20 @@ fn bench(c: &mut Criterion) {
             b.iter(|| {
                 let s = Runner::new(&rel, &out).jobs(jobs).run().unwrap();
                 assert!(s.complete() && s.failed == 0);
+            })
+        });
+    }
+    g.finish();
+    let root = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("studies");
+    let mut g = c.benchmark_group("study_files");
+    g.sample_size(10);
+    for name in ["magnet_count", "gap_limb_magnet_1000"] {
+        let s = Study::load(&root.join(format!("{name}.toml"))).unwrap();
+        let out = tmp.path().join(name);
+        g.bench_function(format!("{name}_jobs2"), |b| {
+            b.iter(|| {
+                let r = Runner::new(&s, &out).jobs(2).run().unwrap();
+                assert!(r.complete() && r.failed == 0);
             })
         });
     }

@@ -447,4 +447,47 @@ mod tests {
         }
         assert!(checked > 3000, "{checked}");
     }
+
+    /// The symmetric poses a torque map's grid hits (twist and θh on the grid, α on its nodes)
+    /// are where the construction decides branches on ties: there the exact derivatives fall back
+    /// to central differences (`TubeDual::degenerate`); everywhere on the default grid they must
+    /// agree with central differences as at random poses.
+    #[test]
+    fn derivatives_at_the_map_grid_nodes_match_central_differences() {
+        for src in [
+            include_str!("../../../geometry/chocron2014.toml"),
+            include_str!("../../../geometry/fem_n4.toml"),
+        ] {
+            let net = ReluctanceNetwork::from_design(&Design::from_toml_str(src).unwrap()).unwrap();
+            let pitch = net.geometry.pitch_rad;
+            let mut els = Vec::new();
+            for m in 0..10 {
+                for k in 0..8 {
+                    for i in 0..72 {
+                        let s = AngleState::from_twist(
+                            pitch * i as f64 / 72.0,
+                            pitch * k as f64 / 8.0,
+                            45f64.to_radians() * m as f64 / 9.0,
+                        );
+                        net.gap_elements(&s, &mut els);
+                        let scale = els
+                            .iter()
+                            .map(|e| e.dg_m.abs().max(e.dg_h.abs()).max(e.dg_a.abs()))
+                            .fold(0.0f64, f64::max);
+                        for e in &els {
+                            let c = central(&net, &s, e);
+                            // at α = 0, ∂G/∂α = 0 by the z-mirror symmetry (as in issue 8)
+                            let n = if m == 0 { 2 } else { 3 };
+                            for (got, want) in [e.dg_m, e.dg_h, e.dg_a].iter().zip(c).take(n) {
+                                assert!(
+                                    (got - want).abs() <= 1e-6 * scale,
+                                    "{s:?} {e:?}: {got:e} vs central {want:e}"
+                                );
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }
 }

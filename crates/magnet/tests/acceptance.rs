@@ -263,12 +263,24 @@ fn torque_maps_agree_with_the_network_over_1000_random_states() {
         }
     }
     let rms = sum2.map(|r| r.map(|s| (s / 1000.0).sqrt()));
-    eprintln!("default map: worst (motor, propeller, fork) {:?}, RMS {:?} of the peak", worst[0], rms[0]);
-    eprintln!("static slice: worst {:?}, RMS {:?} of the peak", worst[1], rms[1]);
+    eprintln!(
+        "default map: worst (motor, propeller, fork) {:?}, RMS {:?} of the peak",
+        worst[0], rms[0]
+    );
+    eprintln!(
+        "static slice: worst {:?}, RMS {:?} of the peak",
+        worst[1], rms[1]
+    );
     // documented (docs/models.md): default map worst 6.5 %, RMS 0.43 % of the peak; the slice
     // (4 θh nodes: it only locates the pull-out peaks) worst 9.9 %, RMS 1.3 %
     for c in 0..3 {
-        assert!(worst[0][c] < 0.07 && rms[0][c] < 0.005, "default map {c}: {worst:?} {rms:?}");
-        assert!(worst[1][c] < 0.10 && rms[1][c] < 0.014, "slice {c}: {worst:?} {rms:?}");
+        assert!(
+            worst[0][c] < 0.07 && rms[0][c] < 0.005,
+            "default map {c}: {worst:?} {rms:?}"
+        );
+        assert!(
+            worst[1][c] < 0.10 && rms[1][c] < 0.014,
+            "slice {c}: {worst:?} {rms:?}"
+        );
     }
 }

@@ -102,6 +102,19 @@ fn cholesky_solve(k: &mut [f64], n: usize, rhs: &mut [f64]) -> Result<(), f64> {
     Ok(())
 }
 
+/// L·y = `rhs` in place (L the factor [`cholesky_solve`] left in `k`), for a `rhs` whose entries
+/// before `start` are zero (so are y's).
+fn forward_solve(k: &[f64], n: usize, rhs: &mut [f64], start: usize) {
+    for i in start..n {
+        let row = &k[i * n..i * n + n];
+        let mut s = rhs[i];
+        for p in start..i {
+            s -= row[p] * rhs[p];
+        }
+        rhs[i] = s / row[i];
+    }
+}
+
 /// L·Lᵀ·x = `rhs` in place, with L the factor [`cholesky_solve`] left in `k`.
 fn factor_solve(k: &[f64], n: usize, rhs: &mut [f64]) {
     for i in 0..n {
@@ -316,24 +329,27 @@ fn newton_step(
 ) -> bool {
     let (nf, ns) = (n_nodes - 1, branches.len());
     let psi = &work.psi;
-    let incidence = |b: &SteelBranch, v: &[f64]| {
-        let at = |i: usize| if i < nf { v[i] } else { 0.0 };
-        at(b.from) - at(b.to)
-    };
-    // column j of Z: Eᵀ·K⁻¹·e_j
-    let mut z = vec![0.0; ns * ns];
-    let mut col = vec![0.0; nf];
+    // Z = Eᵀ·K⁻¹·E = (L⁻¹E)ᵀ·(L⁻¹E): one forward substitution per steel branch (from the first
+    // non-zero of its incidence vector), then the Gram matrix of the columns
+    let mut w = vec![0.0; ns * nf];
     for (j, bj) in branches.iter().enumerate() {
-        col.iter_mut().for_each(|x| *x = 0.0);
+        let col = &mut w[j * nf..(j + 1) * nf];
         if bj.from < nf {
             col[bj.from] += 1.0;
         }
         if bj.to < nf {
             col[bj.to] -= 1.0;
         }
-        factor_solve(&work.k, nf, &mut col);
-        for (i, bi) in branches.iter().enumerate() {
-            z[i * ns + j] = incidence(bi, &col);
+        let start = bj.from.min(bj.to).min(nf);
+        forward_solve(&work.k, nf, col, start);
+    }
+    let mut z = vec![0.0; ns * ns];
+    for i in 0..ns {
+        for j in i..ns {
+            let (a, b) = (&w[i * nf..(i + 1) * nf], &w[j * nf..(j + 1) * nf]);
+            let v: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
+            z[i * ns + j] = v;
+            z[j * ns + i] = v;
         }
     }
     let g: Vec<f64> = branches

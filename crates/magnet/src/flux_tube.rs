@@ -395,6 +395,54 @@ fn inside_length<const K: usize>(
     (t1 - t0) * d.length()
 }
 
+/// [`inside_length`] for the rectangle |x| ≤ a, |y| ≤ b (Liang–Barsky: each side's half-plane
+/// is one coordinate bound), with the same tie flags.
+fn inside_length_rect<const K: usize>(
+    p0: DVec<K>,
+    p1: DVec<K>,
+    a: f64,
+    b: f64,
+    degenerate: &Cell<bool>,
+) -> Dual<K> {
+    let d = p1 - p0;
+    let tol = 1e-12 * d.value().length();
+    let (mut t0, mut t1) = (Dual::c(0.0), Dual::c(1.0));
+    // (signed distance of p0 inside the side, its rate along d): bottom, right, top, left
+    let sides = [
+        (p0.y + b, d.y),
+        (-p0.x + a, -d.x),
+        (-p0.y + b, -d.y),
+        (p0.x + a, d.x),
+    ];
+    for (g0, gd) in sides {
+        if gd.v.abs() < 1e-300 {
+            if g0.v.abs() <= tol {
+                degenerate.set(true);
+            }
+            if g0.v < 0.0 {
+                return Dual::c(0.0);
+            }
+            continue;
+        }
+        let t = -g0 / gd;
+        if gd.v > 0.0 {
+            if (t.v - t0.v).abs() <= 1e-12 {
+                degenerate.set(true);
+            }
+            t0 = t0.max(t);
+        } else {
+            if (t.v - t1.v).abs() <= 1e-12 {
+                degenerate.set(true);
+            }
+            t1 = t1.min(t);
+        }
+        if t0.v >= t1.v {
+            return Dual::c(0.0);
+        }
+    }
+    (t1 - t0) * d.length()
+}
+
 /// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc):
 /// with β = π/2, y = y₀ + βs and L·(1 − s/S) = c₀ + c₁s + c₂s² written as A/y + B + C·y,
 /// the integral is (1/β)·[A·ln(y₁/y₀′) + B·(y₁ − y₀′) + C·(y₁² − y₀′²)/2].
@@ -432,6 +480,7 @@ fn contour_fringe_d<const K: usize>(
     other: &[DVec<K>],
     reach: [f64; 4],
     y0: f64,
+    rect: Option<(f64, f64)>,
     degenerate: &Cell<bool>,
 ) -> Dual<K> {
     let mut normal = [DVec::ZERO; 4];
@@ -493,7 +542,10 @@ fn contour_fringe_d<const K: usize>(
         }
         let br = &mut breaks[..nb];
         br.sort_by(|a, b| a.v.total_cmp(&b.v));
-        let length_at = |x: Dual<K>| inside_length(v0 + m0 * x, v1 + m1 * x, other, degenerate);
+        let length_at = |x: Dual<K>| match rect {
+            Some((a, b)) => inside_length_rect(v0 + m0 * x, v1 + m1 * x, a, b, degenerate),
+            None => inside_length(v0 + m0 * x, v1 + m1 * x, other, degenerate),
+        };
         let mut s_prev = Dual::c(0.0);
         for &x in br.iter().chain(std::iter::once(&Dual::c(s_max))) {
             if x.v - s_prev.v <= 1e-12 * s_max {
@@ -527,7 +579,7 @@ fn contour_fringe_d<const K: usize>(
 fn contour_fringe(poly: &[Vector2; 4], other: &[Vector2], reach: [f64; 4], y0: f64) -> f64 {
     let p: [DVec<0>; 4] = poly.map(DVec::c);
     let o: Vec<DVec<0>> = other.iter().map(|&q| DVec::c(q)).collect();
-    contour_fringe_d(&p, &o, reach, y0, &Cell::new(false)).v
+    contour_fringe_d(&p, &o, reach, y0, None, &Cell::new(false)).v
 }
 
 /// [`inside_length`] of plain points.
@@ -756,8 +808,14 @@ impl GapModel {
         let (clipped, n) = clip_to_rect(q, a, b, &degenerate);
         let a0 = area(&clipped[..n]);
         // limb-tip contours over the pole face, pole-face contours over the limb tip
-        let fringe = contour_fringe_d(q, &p, [self.s_max_pole; 4], 2.0 * g, &degenerate)
-            + contour_fringe_d(&p, q, f.reach, 2.0 * g, &degenerate);
+        let fringe = contour_fringe_d(
+            q,
+            &p,
+            [self.s_max_pole; 4],
+            2.0 * g,
+            Some((a, b)),
+            &degenerate,
+        ) + contour_fringe_d(&p, q, f.reach, 2.0 * g, None, &degenerate);
         (
             TubeDual {
                 permeance: MU0 * (a0 / g + fringe),
@@ -930,6 +988,29 @@ mod tests {
             q += li * (1.0 - si / s) / (g + pi * si / 2.0) * s / n as f64;
         }
         assert!((exact - q).abs() < 1e-6 * q, "{exact} vs {q}");
+    }
+
+    #[test]
+    fn rectangle_clip_equals_general_clip() {
+        let (a, b) = (0.7, 0.4);
+        let r: Vec<DVec<0>> = rect(a, b).iter().map(|&p| DVec::c(p)).collect();
+        let mut x = 0x1234_5678_9abc_def1u64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64 * 3.0 - 1.5
+        };
+        for _ in 0..2000 {
+            let (p0, p1) = (
+                DVec::c(Vector2::new(next(), next())),
+                DVec::c(Vector2::new(next(), next())),
+            );
+            let f = Cell::new(false);
+            let g = inside_length(p0, p1, &r, &f).v;
+            let h = inside_length_rect(p0, p1, a, b, &f).v;
+            assert!((g - h).abs() < 1e-12, "{g} vs {h}");
+        }
     }
 
     #[test]

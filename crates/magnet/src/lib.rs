@@ -16,7 +16,8 @@
 //! - [`flux_tube`]: 3-D air-gap permeances between the stator faces (pole faces and the magnets'
 //!   inner faces) and the limb tips (overlap by clipping,
 //!   fringe tubes over the edge-to-edge distances), so α enters through the geometry;
-//! - [`network`], [`solve`]: the circuit and its solution (faer Cholesky, saturation iteration);
+//! - [`network`], [`solve`]: the circuit and its solution (dense Cholesky; saturation by Newton
+//!   steps with the analytic tangent);
 //! - [`torque`]: torques from co-energy, ½·Σ u²·∂G/∂θ over the air gaps, about z1, z3 and the
 //!   fork axis y0 (T_α = ∂W′/∂α); the net force on the rotor is zero by the N-fold symmetry of a
 //!   concentric coupling (eccentricity is not modelled);

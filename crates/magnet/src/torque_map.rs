@@ -15,9 +15,11 @@
 //! ([`CouplingLaw::energy_consistent`] is false; a model that needs an exact energy balance uses
 //! the direct network or the FEM fit). With the default grid (72 × 8 × 10 nodes over one pitch ×
 //! one pitch × 0–45°) the prototype's interpolation error (any of the three torques) against
-//! direct evaluation at 200 random states is RMS < 1 % and worst < 3 % of its 0.162 N·m peak; the
-//! worst points sit at the steep onset of limb bridging (twist ≈ 28°). Tested in
-//! `tests/acceptance.rs`.
+//! direct evaluation is RMS 0.43 % and worst 6.5 % of its peak over 1 000 random states (worst
+//! < 3 % at the 200 states of the older test); the worst points sit at the steep onset of limb
+//! bridging (twist ≈ 28°) and at the torque steps where a limb edge crosses a face boundary.
+//! [`TorqueMap::slice`] (one α) at 36 × 4 nodes: RMS 1.3 %, worst 9.9 % at α = 30°. Tested in
+//! `tests/acceptance.rs`; docs/models.md, "Reluctance network".
 
 use crate::error::Error;
 use crate::torque::ReluctanceNetwork;

@@ -295,11 +295,17 @@ mod tests {
             let p = BSeries::new(z, pd, ae);
             if let Some(e) = kt {
                 let g = p.kt(j);
-                assert!(within(g, e, 0.01), "B{z}-{ae} P/D {pd} J {j}: K_T {g} against {e}");
+                assert!(
+                    within(g, e, 0.01),
+                    "B{z}-{ae} P/D {pd} J {j}: K_T {g} against {e}"
+                );
             }
             if let Some(e) = kq10 {
                 let g = 10.0 * p.kq(j);
-                assert!(within(g, e, 0.01), "B{z}-{ae} P/D {pd} J {j}: 10·K_Q {g} against {e}");
+                assert!(
+                    within(g, e, 0.01),
+                    "B{z}-{ae} P/D {pd} J {j}: 10·K_Q {g} against {e}"
+                );
             }
         }
     }

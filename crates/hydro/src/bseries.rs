@@ -270,8 +270,9 @@ mod tests {
     /// MARIN publication 92-001, pp. 128 and 111 (`docs/models.md`, "Propeller in water").
     #[test]
     fn kuiper_tables_for_b6_65_and_b2_30_within_1_percent() {
-        // (Z, A_E/A_0, P/D, J, K_T or None, 10·K_Q or None)
-        let rows: &[(u32, f64, f64, f64, Option<f64>, Option<f64>)] = &[
+        /// (Z, A_E/A_0, P/D, J, K_T or None, 10·K_Q or None)
+        type Row = (u32, f64, f64, f64, Option<f64>, Option<f64>);
+        let rows: &[Row] = &[
             (6, 0.65, 1.4, 0.0, Some(0.6034), Some(1.2095)),
             (6, 0.65, 1.4, 0.1, Some(0.5890), Some(1.1769)),
             (6, 0.65, 1.4, 0.2, Some(0.5692), Some(1.1386)),

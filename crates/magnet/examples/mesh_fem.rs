@@ -8,11 +8,22 @@ use std::time::Instant;
 fn main() {
     let d = Design::from_toml_str(include_str!("../../../geometry/fem_n4.toml")).unwrap();
     let g = Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap();
-    let res = match std::env::args().nth(1).as_deref() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let mut res = match args.first().map(String::as_str) {
         Some("medium") => MeshResolution::medium(),
         Some("fine") => MeshResolution::fine(),
         _ => MeshResolution::coarse(),
     };
+    // optional overrides: gap_cells radial_step_mm polar_step_deg azimuth_cells graded
+    // (graded: 0 or 1)
+    let o: Vec<f64> = args.iter().skip(1).map(|x| x.parse().unwrap()).collect();
+    if o.len() == 5 {
+        res.gap_cells = o[0] as usize;
+        res.radial_step_m = o[1] * 1e-3;
+        res.polar_step_rad = o[2].to_radians();
+        res.azimuth_cells = o[3] as usize;
+        res.graded = o[4] != 0.0;
+    }
     let m = MeshModel::new(g, res).unwrap();
     let csv = include_str!("../../../tests/data/fem/coupling3d_n4_linear.csv");
     println!("# cells {}", m.grid().cells());

@@ -99,6 +99,10 @@ fn energy_balance_maxwell_stress_against_coenergy() {
             w.push(r.coenergy_j);
         }
         let dw = w[n] - w[0];
+        eprintln!(
+            "α {a} twist {tw}: ΔW′ against ∫T dθh {:+.2} %",
+            100.0 * (dw / integral - 1.0)
+        );
         assert!(integral > 0.01, "{integral}");
         assert!(
             (dw - integral).abs() < 0.08 * integral,
@@ -277,7 +281,6 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
         eprintln!("θh {}: {:.4} (FEM {:.4})", r.0[1], r.3, r.1);
         assert!((r.3 - r.1).abs() <= 0.02, "θh point {r:?}");
     }
-    let mut missed = Vec::new();
     for r in rows.iter().filter(|r| r.0[0] != 0.0) {
         let err = (r.4 - r.2) / r.2;
         eprintln!(
@@ -289,16 +292,7 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
             r.2,
             100.0 * err
         );
-        // the sign and the order of magnitude everywhere (the field pulls back toward α = 0)
-        assert!(r.4 < 0.0 && err.abs() < 1.0, "fork {r:?}");
-        if err.abs() > 0.2 {
-            missed.push(r.0);
-        }
+        // issue 8: within 20 % at every α = 10, 20 and 30° pose
+        assert!(err.abs() <= 0.2, "fork {r:?}: {:+.1} %", 100.0 * err);
     }
-    // issue 8's 20 % holds at every α = 30° pose; at α = 10° and 20° (one pose each) the mesh
-    // level misses it (docs/models.md, "Mesh reluctance network"): those are reported, not hidden
-    assert!(
-        missed.iter().all(|p| p[0] < 30.0),
-        "fork torque beyond 20 % at α = 30°: {missed:?}"
-    );
 }

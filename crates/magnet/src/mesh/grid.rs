@@ -4,13 +4,20 @@
 //! The core sphere (r < r_c), the limb-tip sphere R_s and the bore R_i are concentric with the
 //! grid at every pose, so the gap shell R_s < r < R_i is a whole number of cell layers and is all
 //! air; only the limbs, the pole pieces and the magnets cut cells. Radial faces: the core in
-//! cells of about r_c/4, the limb flanks and the carrier in cells of `radial_step`, the gap in
-//! `gap_cells` equal layers, then air in layers growing by [`FAR_GROWTH`] out to the far boundary
+//! cells of about r_c/4, the limb flanks and the carrier in cells of `radial_step` (graded, see
+//! below), the gap in `gap_cells` equal layers, then air in layers growing by [`FAR_GROWTH`] out to the far boundary
 //! R_far = [`FAR_FACTOR`]·R_max (R_max the carrier's outermost point), where ψ = 0. Polar faces:
 //! equal cells of `polar_step` in the band of latitudes that the pole pieces, the magnets and the
 //! limbs (tilted by up to [`ALPHA_MAX_RAD`]) occupy, plus [`POLAR_MARGIN_RAD`], and cells growing
 //! by [`FAR_GROWTH`] from there to the poles; the grid is symmetric about the equator. Azimuth:
 //! `azimuth_cells` equal cells starting at φ = 0 (symmetric about the x–z plane).
+//!
+//! Grading (`graded`, the default of every preset): the fringe field at the gap's edges varies
+//! over the gap's length, so the cells there are as small as a gap layer t_g = (R_i − R_s)/
+//! `gap_cells`: radially on both sides of the gap (the limb tips under R_s, the pole pieces and
+//! magnets over R_i), and in latitude at the carrier's ends on the bore (asin(h/(2·R_i)), the
+//! pole pieces' and magnets' top and bottom edges, fixed in R0: polar size t_g/R_i). From there
+//! the cells grow by at most [`EDGE_GROWTH`] per cell to `radial_step` and `polar_step`.
 
 use crate::geometry::Geometry;
 
@@ -22,6 +29,9 @@ pub const FAR_FACTOR: f64 = 3.0;
 pub const ALPHA_MAX_RAD: f64 = 30.0 * std::f64::consts::PI / 180.0;
 /// Margin of the refined polar band beyond the parts it covers [rad].
 pub const POLAR_MARGIN_RAD: f64 = 5.0 * std::f64::consts::PI / 180.0;
+
+/// Largest ratio of two neighbouring cell sizes in a graded region.
+pub const EDGE_GROWTH: f64 = 1.25;
 
 /// Resolution of the mesh.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -38,10 +48,16 @@ pub struct MeshResolution {
     /// Sample lines per cell along r and along θ for the material fractions (each line is cut
     /// exactly along φ).
     pub samples: usize,
+    /// Grading at the gap's edges: the cells next to the gap (radially, on both sides of it) and
+    /// at the latitudes of the carrier's ends on the bore ([`edge_latitudes`]) are as small as
+    /// a gap layer, t_g = (R_i − R_s)/`gap_cells` (polar size t_g/R_i), and grow by at most
+    /// [`EDGE_GROWTH`] per cell to `radial_step_m` and `polar_step_rad`. `false`: uniform.
+    pub graded: bool,
 }
 
 impl MeshResolution {
-    /// Coarse mesh for the fast physics tests: 3 gap layers, 2 mm, 4°, 60 azimuthal cells.
+    /// Coarse mesh for the fast physics tests: 3 gap layers, 2 mm, 4°, 60 azimuthal cells, graded
+    /// to 0.5 mm at the gap's edges.
     pub fn coarse() -> Self {
         Self {
             gap_cells: 3,
@@ -49,9 +65,11 @@ impl MeshResolution {
             polar_step_rad: 4f64.to_radians(),
             azimuth_cells: 60,
             samples: 3,
+            graded: true,
         }
     }
-    /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells.
+    /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells, graded to 0.375 mm at the
+    /// gap's edges.
     pub fn medium() -> Self {
         Self {
             gap_cells: 4,
@@ -59,6 +77,7 @@ impl MeshResolution {
             polar_step_rad: 2.5f64.to_radians(),
             azimuth_cells: 120,
             samples: 3,
+            graded: true,
         }
     }
     /// The default resolution of the mesh level (`studies compare`), chosen from the convergence
@@ -66,7 +85,8 @@ impl MeshResolution {
     pub fn default_level() -> Self {
         Self::medium()
     }
-    /// Fine mesh: 5 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells.
+    /// Fine mesh: 5 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells, graded to 0.3 mm at the gap's
+    /// edges.
     pub fn fine() -> Self {
         Self {
             gap_cells: 5,
@@ -74,6 +94,7 @@ impl MeshResolution {
             polar_step_rad: 1.6f64.to_radians(),
             azimuth_cells: 180,
             samples: 3,
+            graded: true,
         }
     }
 }
@@ -92,6 +113,41 @@ pub struct Grid {
     pub gap_first: usize,
     /// Gap layers.
     pub gap_cells: usize,
+}
+
+/// Faces from the last of `v` to `to` with the local size `h(x)`: the cell count is the
+/// integral of dx/h rounded up, and the faces are equally spaced in that integral (a smooth
+/// grading).
+fn push_graded(v: &mut Vec<f64>, to: f64, h: impl Fn(f64) -> f64) {
+    const SUB: usize = 4000;
+    let from = *v.last().expect("start");
+    let dx = (to - from) / SUB as f64;
+    let mut s = vec![0.0; SUB + 1];
+    for k in 0..SUB {
+        let xm = from + (k as f64 + 0.5) * dx;
+        s[k + 1] = s[k] + dx / h(xm);
+    }
+    let n = (s[SUB] - 1e-9).ceil().max(1.0) as usize;
+    let mut k = 0;
+    for i in 1..n {
+        let target = s[SUB] * i as f64 / n as f64;
+        while s[k + 1] < target {
+            k += 1;
+        }
+        let w = (target - s[k]) / (s[k + 1] - s[k]);
+        v.push(from + (k as f64 + w) * dx);
+    }
+    v.push(to);
+}
+
+/// Local size: `fine` at the distance 0 from the nearest of `keys`, growing by `EDGE_GROWTH`
+/// per cell (linearly in the distance), at most `coarse`.
+fn edge_size(x: f64, keys: &[f64], fine: f64, coarse: f64) -> f64 {
+    let d = keys
+        .iter()
+        .map(|k| (x - k).abs())
+        .fold(f64::INFINITY, f64::min);
+    (fine + (EDGE_GROWTH - 1.0) * d).min(coarse)
 }
 
 fn push_uniform(v: &mut Vec<f64>, to: f64, step: f64) {
@@ -127,14 +183,27 @@ impl Grid {
         let r_max = carrier_max_radius(g);
         let mut r = vec![0.0];
         push_uniform(&mut r, rc, 0.25 * rc);
-        push_uniform(&mut r, rs, res.radial_step_m);
-        let gap_first = r.len() - 1;
         let gap_cells = res.gap_cells.max(2);
+        let edge_r = (ri - rs) / gap_cells as f64;
+        if res.graded {
+            push_graded(&mut r, rs, |x| {
+                edge_size(x, &[rs], edge_r, res.radial_step_m)
+            });
+        } else {
+            push_uniform(&mut r, rs, res.radial_step_m);
+        }
+        let gap_first = r.len() - 1;
         for i in 1..gap_cells {
             r.push(rs + (ri - rs) * i as f64 / gap_cells as f64);
         }
         r.push(ri);
-        push_uniform(&mut r, r_max, res.radial_step_m);
+        if res.graded {
+            push_graded(&mut r, r_max, |x| {
+                edge_size(x, &[ri], edge_r, res.radial_step_m)
+            });
+        } else {
+            push_uniform(&mut r, r_max, res.radial_step_m);
+        }
         let far = FAR_FACTOR * r_max;
         let first = r[r.len() - 1] - r[r.len() - 2];
         for s in growing(far - r_max, first * FAR_GROWTH, FAR_GROWTH) {
@@ -149,12 +218,20 @@ impl Grid {
             .asin();
         let lat_limb = (0.5 * g.limb_height_m / rs).min(1.0).asin() + ALPHA_MAX_RAD;
         let band = (lat_carrier.max(lat_limb) + POLAR_MARGIN_RAD).min(half_pi);
-        let n_band = (band / res.polar_step_rad).ceil().max(1.0) as usize;
-        let step = band / n_band as f64;
         let mut lat = vec![0.0];
-        for i in 1..=n_band {
-            lat.push(step * i as f64);
+        if res.graded {
+            let keys = edge_latitudes(g);
+            let fine = (edge_r / ri).min(res.polar_step_rad);
+            push_graded(&mut lat, band, |x| {
+                edge_size(x, &keys, fine, res.polar_step_rad)
+            });
+        } else {
+            let n_band = (band / res.polar_step_rad).ceil().max(1.0) as usize;
+            for i in 1..=n_band {
+                lat.push(band * i as f64 / n_band as f64);
+            }
         }
+        let step = lat[lat.len() - 1] - lat[lat.len() - 2];
         if band < half_pi - 1e-12 {
             for s in growing(half_pi - band, step * FAR_GROWTH, FAR_GROWTH) {
                 let last = *lat.last().expect("lat");
@@ -204,6 +281,18 @@ impl Grid {
     pub fn tc(&self, it: usize) -> f64 {
         0.5 * (self.theta[it] + self.theta[it + 1])
     }
+}
+
+/// Latitudes (≥ 0) of the edges the polar grading refines: the pole pieces' and the magnets'
+/// ends on the bore, asin(h/(2·R_i)) [rad].
+pub fn edge_latitudes(g: &Geometry) -> Vec<f64> {
+    let ri = g.pole_face_radius_m;
+    let mut keys = vec![
+        (0.5 * g.pole_height_m / ri).min(1.0).asin(),
+        (0.5 * g.magnet_height_m / ri).min(1.0).asin(),
+    ];
+    keys.retain(|k| k.is_finite());
+    keys
 }
 
 /// Outermost radius of the carrier: the pole pieces' outer cylinder at their top and bottom, or

@@ -1,5 +1,5 @@
 //! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh, and issue
-//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 3 s
+//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 2.5 s
 //! each, on two threads).
 use rmct_core::design::Design;
 use rmct_core::AngleState;

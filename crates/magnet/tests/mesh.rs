@@ -142,6 +142,50 @@ fn torque_is_the_same_on_every_sphere_in_the_gap() {
 }
 
 #[test]
+fn grid_is_graded_to_a_gap_layer_at_the_gap_edges() {
+    // the cells next to the gap (both sides) and at the carrier's ends on the bore are as small
+    // as a gap layer t_g, and the sizes change smoothly (docs/models.md, "Grid")
+    for res in [
+        MeshResolution::coarse(),
+        MeshResolution::medium(),
+        MeshResolution::fine(),
+    ] {
+        let g = geometry();
+        let m = model(res);
+        let gr = m.grid();
+        let (rs, ri) = (g.sphere_radius_m, g.pole_face_radius_m);
+        let tg = (ri - rs) / res.gap_cells as f64;
+        let (k, n) = (gr.gap_first, gr.gap_cells);
+        assert!((gr.r[k] - rs).abs() < 1e-12 && (gr.r[k + n] - ri).abs() < 1e-12);
+        let below = gr.r[k] - gr.r[k - 1];
+        let above = gr.r[k + n + 1] - gr.r[k + n];
+        assert!(
+            below < 1.15 * tg && above < 1.15 * tg,
+            "{below} {above} vs {tg}"
+        );
+        // smooth: neighbouring cells between the core sphere and the carrier's outer radius
+        let rc = g.core_radius_m;
+        let r_max = rmct_magnet::mesh::grid::carrier_max_radius(&g);
+        let sizes: Vec<f64> =
+            gr.r.windows(2)
+                .filter(|w| w[0] >= rc - 1e-12 && w[1] <= r_max + 1e-12)
+                .map(|w| w[1] - w[0])
+                .collect();
+        for w in sizes.windows(2) {
+            let q = w[1] / w[0];
+            assert!((1.0 / 1.3..1.3).contains(&q), "radial ratio {q}");
+        }
+        // polar: the cell at the pole pieces' top edge on the bore
+        let lat_p = (0.5 * g.pole_height_m / ri).asin();
+        let theta_p = 0.5 * std::f64::consts::PI - lat_p;
+        let it = gr.theta.partition_point(|&t| t <= theta_p) - 1;
+        let dt = gr.theta[it + 1] - gr.theta[it];
+        assert!(dt < 1.15 * tg / ri, "polar cell {dt} vs {}", tg / ri);
+        assert!(dt < 0.6 * res.polar_step_rad, "{dt}");
+    }
+}
+
+#[test]
 fn deterministic() {
     let m = model(MeshResolution::coarse());
     let a = m.evaluate(&pose(30.0, 22.5, 10.0)).unwrap();

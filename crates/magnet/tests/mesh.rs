@@ -1,5 +1,5 @@
 //! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh, and issue
-//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 3 s
+//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 2.5 s
 //! each, on two threads).
 use rmct_core::design::Design;
 use rmct_core::AngleState;
@@ -99,6 +99,10 @@ fn energy_balance_maxwell_stress_against_coenergy() {
             w.push(r.coenergy_j);
         }
         let dw = w[n] - w[0];
+        eprintln!(
+            "α {a} twist {tw}: ΔW′ against ∫T dθh {:+.2} %",
+            100.0 * (dw / integral - 1.0)
+        );
         assert!(integral > 0.01, "{integral}");
         assert!(
             (dw - integral).abs() < 0.08 * integral,
@@ -134,6 +138,50 @@ fn torque_is_the_same_on_every_sphere_in_the_gap() {
                 assert!((q[k] - t[k]).abs() < 0.01 * scale, "α {a}: {q:?} vs {t:?}");
             }
         }
+    }
+}
+
+#[test]
+fn grid_is_graded_to_a_gap_layer_at_the_gap_edges() {
+    // the cells next to the gap (both sides) and at the carrier's ends on the bore are as small
+    // as a gap layer t_g, and the sizes change smoothly (docs/models.md, "Grid")
+    for res in [
+        MeshResolution::coarse(),
+        MeshResolution::medium(),
+        MeshResolution::fine(),
+    ] {
+        let g = geometry();
+        let m = model(res);
+        let gr = m.grid();
+        let (rs, ri) = (g.sphere_radius_m, g.pole_face_radius_m);
+        let tg = (ri - rs) / res.gap_cells as f64;
+        let (k, n) = (gr.gap_first, gr.gap_cells);
+        assert!((gr.r[k] - rs).abs() < 1e-12 && (gr.r[k + n] - ri).abs() < 1e-12);
+        let below = gr.r[k] - gr.r[k - 1];
+        let above = gr.r[k + n + 1] - gr.r[k + n];
+        assert!(
+            below < 1.15 * tg && above < 1.15 * tg,
+            "{below} {above} vs {tg}"
+        );
+        // smooth: neighbouring cells between the core sphere and the carrier's outer radius
+        let rc = g.core_radius_m;
+        let r_max = rmct_magnet::mesh::grid::carrier_max_radius(&g);
+        let sizes: Vec<f64> =
+            gr.r.windows(2)
+                .filter(|w| w[0] >= rc - 1e-12 && w[1] <= r_max + 1e-12)
+                .map(|w| w[1] - w[0])
+                .collect();
+        for w in sizes.windows(2) {
+            let q = w[1] / w[0];
+            assert!((1.0 / 1.3..1.3).contains(&q), "radial ratio {q}");
+        }
+        // polar: the cell at the pole pieces' top edge on the bore
+        let lat_p = (0.5 * g.pole_height_m / ri).asin();
+        let theta_p = 0.5 * std::f64::consts::PI - lat_p;
+        let it = gr.theta.partition_point(|&t| t <= theta_p) - 1;
+        let dt = gr.theta[it + 1] - gr.theta[it];
+        assert!(dt < 1.15 * tg / ri, "polar cell {dt} vs {}", tg / ri);
+        assert!(dt < 0.6 * res.polar_step_rad, "{dt}");
     }
 }
 
@@ -277,7 +325,6 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
         eprintln!("θh {}: {:.4} (FEM {:.4})", r.0[1], r.3, r.1);
         assert!((r.3 - r.1).abs() <= 0.02, "θh point {r:?}");
     }
-    let mut missed = Vec::new();
     for r in rows.iter().filter(|r| r.0[0] != 0.0) {
         let err = (r.4 - r.2) / r.2;
         eprintln!(
@@ -289,16 +336,7 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
             r.2,
             100.0 * err
         );
-        // the sign and the order of magnitude everywhere (the field pulls back toward α = 0)
-        assert!(r.4 < 0.0 && err.abs() < 1.0, "fork {r:?}");
-        if err.abs() > 0.2 {
-            missed.push(r.0);
-        }
+        // issue 8: within 20 % at every α = 10, 20 and 30° pose
+        assert!(err.abs() <= 0.2, "fork {r:?}: {:+.1} %", 100.0 * err);
     }
-    // issue 8's 20 % holds at every α = 30° pose; at α = 10° and 20° (one pose each) the mesh
-    // level misses it (docs/models.md, "Mesh reluctance network"): those are reported, not hidden
-    assert!(
-        missed.iter().all(|p| p[0] < 30.0),
-        "fork torque beyond 20 % at α = 30°: {missed:?}"
-    );
 }

@@ -178,6 +178,15 @@ fn any_table() -> impl Strategy<Value = String> {
     proptest::strategy::Union::new(TABLES.iter().map(|s| mutated_csv(s).boxed()))
 }
 
+/// Inputs that once failed a target (fuzz/seeds/*/regression_*), replayed every run.
+#[test]
+fn fuzz_regressions() {
+    // a lone CR ended a CSV record but not a line: two rows were reported at one line
+    harness::table_csv(include_bytes!(
+        "../fuzz/seeds/table_csv/regression_lone_cr.csv"
+    ));
+}
+
 proptest! {
     #![proptest_config(config())]
 

@@ -51,9 +51,12 @@ pub fn read_table(path: &Path) -> Result<TableFile, Error> {
 
 /// [`read_table`] on text (`path` for messages).
 pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
+    // Records end at \n only (a \r\n's \r is trimmed): a lone \r would otherwise end a record
+    // without ending a line, and two rows would be reported at one line.
     let mut reader = csv::ReaderBuilder::new()
         .flexible(true)
         .trim(csv::Trim::All)
+        .terminator(csv::Terminator::Any(b'\n'))
         .from_reader(text.as_bytes());
     let headers = reader
         .headers()
@@ -211,5 +214,27 @@ pub fn resolve_table_path(design: &mut rmct_core::Design, design_path: &Path) {
                 t.file = dir.join(file).to_string_lossy().into_owned();
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const GRID: &str = include_str!("../../../../tests/data/fem/coupling3d_n4_linear_grid.csv");
+
+    #[test]
+    fn crlf_reads_as_lf_and_a_lone_cr_does_not_merge_lines() {
+        let p = Path::new("t.csv");
+        let lf = parse_table(GRID, p).unwrap();
+        let crlf = parse_table(&GRID.replace('\n', "\r\n"), p).unwrap();
+        assert_eq!(lf, crlf);
+        assert!(lf.lines.windows(2).all(|w| w[0] < w[1]));
+        // a lone CR inside row 7 (line 8): one bad cell on that line, not two rows on one line
+        let mut lines: Vec<&str> = GRID.lines().collect();
+        let joined = format!("{}\r{}", lines[7], lines[8]);
+        lines.splice(7..9, [joined.as_str()]);
+        let e = parse_table(&lines.join("\n"), p).unwrap_err();
+        assert!(e.to_string().contains("t.csv:8:"), "{e}");
     }
 }

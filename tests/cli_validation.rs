@@ -94,6 +94,22 @@ fn limbs_wider_than_the_pole_faces_are_refused() {
 }
 
 #[test]
+fn a_fork_lighter_than_the_propeller_it_carries_is_refused() {
+    // I_y23 = fork + propeller: at or below I_x3 the fork body itself would have no inertia
+    let text = with_value(&original(), "inertia_y_kg_m2", "1.0e-5");
+    let (file, err) = refused(&text, &["check"]);
+    assert!(
+        err.contains(&file) && err.contains("`fork.inertia_y_kg_m2`"),
+        "{err}"
+    );
+    assert!(
+        err.contains(&format!("line {}:", line_of(&text, "inertia_y_kg_m2 ="))),
+        "{err}"
+    );
+    assert!(err.contains("propeller.inertia_x_kg_m2"), "{err}");
+}
+
+#[test]
 fn huge_resistance_is_refused_by_check() {
     let text = with_value(&original(), "resistance_ohm", "1e308");
     let (file, err) = refused(&text, &["check"]);

@@ -103,6 +103,17 @@ impl Design {
         self.motor.validate()?;
         self.propeller.validate()?;
         self.fork.validate()?;
+        // I_y23 is the fork's own inertia plus the propeller's transverse inertia I_x3: the
+        // fork body alone (I_y23 − I_x3, as the rigid model builds it) must have a positive one
+        if self.fork.inertia_y_kg_m2.value <= self.propeller.inertia_x_kg_m2.value {
+            return Err(Error::invalid(
+                "fork.inertia_y_kg_m2",
+                format!(
+                    "{} kg·m² must exceed propeller.inertia_x_kg_m2 = {} kg·m²: I_y23 is the fork's own inertia plus the propeller's transverse inertia",
+                    self.fork.inertia_y_kg_m2.value, self.propeller.inertia_x_kg_m2.value
+                ),
+            ));
+        }
         self.servo.validate()?;
         self.bushing.validate()?;
         self.friction.validate()?;

@@ -235,26 +235,8 @@ impl ReducedModel {
                     rtol,
                     atol,
                     h_max_s,
-                } => {
-                    let tol = Tolerances {
-                        rtol,
-                        atol,
-                        h_max: h_max_s,
-                        absolute_only: [true, true, false, false, false],
-                    };
-                    dopri::integrate_segment(
-                        &f,
-                        t0,
-                        t1,
-                        y,
-                        &tol,
-                        &mut step,
-                        &mut cursor,
-                        &mut out,
-                        &mut stats,
-                    )?
                 }
-                Integrator::Dop853 {
+                | Integrator::Dop853 {
                     rtol,
                     atol,
                     h_max_s,
@@ -265,7 +247,12 @@ impl ReducedModel {
                         h_max: h_max_s,
                         absolute_only: [true, true, false, false, false],
                     };
-                    dop853::integrate_segment(
+                    let pair = if matches!(self.options.integrator, Integrator::Dop853 { .. }) {
+                        dop853::integrate_segment
+                    } else {
+                        dopri::integrate_segment
+                    };
+                    pair(
                         &f,
                         t0,
                         t1,

@@ -358,41 +358,18 @@ fn inside_length<const K: usize>(
     degenerate: &Cell<bool>,
 ) -> Dual<K> {
     let d = p1 - p0;
-    let tol = 1e-12 * d.value().length();
-    let (mut t0, mut t1) = (Dual::c(0.0), Dual::c(1.0));
     let n = poly.len();
-    for k in 0..n {
+    // inside edge v→w: cross(w − v, x − v) ≥ 0, at p0 and its rate along d
+    let sides = (0..n).map(|k| {
         let (v, w) = (poly[k], poly[(k + 1) % n]);
         let e = w - v;
-        // inside: cross(e, x − v) ≥ 0
-        let f0 = e.x * (p0.y - v.y) - e.y * (p0.x - v.x);
-        let fd = e.x * d.y - e.y * d.x;
-        if fd.v.abs() < 1e-300 {
-            if f0.v.abs() <= tol * e.value().length() {
-                degenerate.set(true);
-            }
-            if f0.v < 0.0 {
-                return Dual::c(0.0);
-            }
-            continue;
-        }
-        let t = -f0 / fd;
-        if fd.v > 0.0 {
-            if (t.v - t0.v).abs() <= 1e-12 {
-                degenerate.set(true);
-            }
-            t0 = t0.max(t);
-        } else {
-            if (t.v - t1.v).abs() <= 1e-12 {
-                degenerate.set(true);
-            }
-            t1 = t1.min(t);
-        }
-        if t0.v >= t1.v {
-            return Dual::c(0.0);
-        }
-    }
-    (t1 - t0) * d.length()
+        (
+            e.x * (p0.y - v.y) - e.y * (p0.x - v.x),
+            e.x * d.y - e.y * d.x,
+            e.value().length_squared(),
+        )
+    });
+    clip_length(d, sides, degenerate)
 }
 
 /// [`inside_length`] for the rectangle |x| ≤ a, |y| ≤ b (Liang–Barsky: each side's half-plane
@@ -405,18 +382,30 @@ fn inside_length_rect<const K: usize>(
     degenerate: &Cell<bool>,
 ) -> Dual<K> {
     let d = p1 - p0;
-    let tol = 1e-12 * d.value().length();
-    let (mut t0, mut t1) = (Dual::c(0.0), Dual::c(1.0));
     // (signed distance of p0 inside the side, its rate along d): bottom, right, top, left
     let sides = [
-        (p0.y + b, d.y),
-        (-p0.x + a, -d.x),
-        (-p0.y + b, -d.y),
-        (p0.x + a, d.x),
+        (p0.y + b, d.y, 1.0),
+        (-p0.x + a, -d.x, 1.0),
+        (-p0.y + b, -d.y, 1.0),
+        (p0.x + a, d.x, 1.0),
     ];
-    for (g0, gd) in sides {
+    clip_length(d, sides, degenerate)
+}
+
+/// Length of the segment of direction `d` inside the half-planes g0 + t·gd ≥ 0, t ∈ [0, 1], each
+/// given as (g0, gd, squared scale of g); flags a tie (a side through an end, or parallel and on it), where
+/// the exact derivative is one-sided.
+#[inline(always)]
+fn clip_length<const K: usize>(
+    d: DVec<K>,
+    sides: impl IntoIterator<Item = (Dual<K>, Dual<K>, f64)>,
+    degenerate: &Cell<bool>,
+) -> Dual<K> {
+    let tol = 1e-12 * d.value().length();
+    let (mut t0, mut t1) = (Dual::c(0.0), Dual::c(1.0));
+    for (g0, gd, scale2) in sides {
         if gd.v.abs() < 1e-300 {
-            if g0.v.abs() <= tol {
+            if g0.v.abs() <= tol * scale2.sqrt() {
                 degenerate.set(true);
             }
             if g0.v < 0.0 {

@@ -241,8 +241,9 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 ///   (at α = 0 the network does not depend on θh: one);
 /// - stiffness: `direct`'s central difference at twist 0;
 /// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, then on
-///   `direct` the parabola through the map's argmax δ* and δ* ± h (h = P/64), its vertex
-///   (clamped to [δ* − h, δ* + h]) evaluated; the largest of the four direct values.
+///   `direct` the parabola through the map's argmax δ* and δ* ± h (h = P/64), first walked
+///   uphill by steps of h while an end value beats the middle one, its vertex (clamped to
+///   [δ* − h, δ* + h]) evaluated; the largest of the four direct values.
 ///
 /// So stiffness, pull-out torque and ripple are the direct law's, to the parabola's error at
 /// the peak (not the map's interpolation error); tested against [`static_metrics`] of the
@@ -256,19 +257,23 @@ pub fn static_metrics_refined(
     let m = o.theta_h_steps.max(1);
     let n = direct.pole_count().max(1) as usize;
     let period = direct.twist_period_rad();
-    let mut cache: std::collections::BTreeMap<usize, (f64, (f64, f64))> = Default::default();
+    let mut peaks: std::collections::BTreeMap<usize, (f64, f64)> = Default::default();
+    let mut stiffness: std::collections::BTreeMap<usize, f64> = Default::default();
     let mut k_sum = 0.0;
     let mut pull = Vec::with_capacity(m);
     for j in 0..m {
         // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
         let key = if alpha_rad == 0.0 { 0 } else { (j * n) % m };
-        let &mut (k, p) = cache.entry(key).or_insert_with(|| {
-            let th = 2.0 * PI * key as f64 / (m * n) as f64;
-            let k = direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
-            let (_, d0) = pullout(map, th, alpha_rad, o.twist_steps.max(4));
-            (k, refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+        let k_key = key;
+        k_sum += *stiffness.entry(k_key).or_insert_with(|| {
+            let th = 2.0 * PI * k_key as f64 / (m * n) as f64;
+            direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad))
         });
-        k_sum += k;
+        let &mut p = peaks.entry(key).or_insert_with(|| {
+            let th = 2.0 * PI * key as f64 / (m * n) as f64;
+            let (_, d0) = pullout(map, th, alpha_rad, o.twist_steps.max(4));
+            refine_peak(direct, th, alpha_rad, d0, period / 64.0)
+        });
         pull.push(p);
     }
     let &(slip, twist) = pull
@@ -285,14 +290,32 @@ pub fn static_metrics_refined(
     }
 }
 
+/// Most steps of h that [`refine_peak`] walks uphill from the map's peak.
+const MAX_PEAK_WALK: usize = 4;
+
 /// (max T_h, its twist wrapped to (−P/2, P/2]) from `law` near `d0`: the parabola through
-/// d0 − h, d0, d0 + h and its vertex (clamped to that interval), the best of the four.
+/// d0 − h, d0, d0 + h (first moved by steps of h, at most [`MAX_PEAK_WALK`], while an end
+/// value exceeds the middle one) and its vertex (clamped to that interval), the best of the
+/// four.
 fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64) -> (f64, f64) {
     let t = |d: f64| {
         law.torques(&AngleState::from_twist(d, theta_h, alpha))
             .propeller_nm
     };
-    let (fm, f0, fp) = (t(d0 - h), t(d0), t(d0 + h));
+    let (mut fm, mut f0, mut fp) = (t(d0 - h), t(d0), t(d0 + h));
+    // the map's peak may sit more than h from the law's: walk uphill (a few steps at most)
+    let mut d0 = d0;
+    for _ in 0..MAX_PEAK_WALK {
+        if fp > f0 && fp >= fm {
+            d0 += h;
+            (fm, f0, fp) = (f0, fp, t(d0 + h));
+        } else if fm > f0 && fm > fp {
+            d0 -= h;
+            (fm, f0, fp) = (t(d0 - h), fm, f0);
+        } else {
+            break;
+        }
+    }
     let mut best =
         [(fm, d0 - h), (f0, d0), (fp, d0 + h)]
             .into_iter()

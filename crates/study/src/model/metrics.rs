@@ -271,8 +271,15 @@ pub fn static_metrics_refined(
         });
         let &mut p = peaks.entry(key).or_insert_with(|| {
             let th = 2.0 * PI * key as f64 / (m * n) as f64;
-            let (_, d0) = pullout(map, th, alpha_rad, o.twist_steps.max(4));
-            refine_peak(direct, th, alpha_rad, d0, period / 64.0)
+            // every local peak of the map's scan near its highest (two humps of nearly equal
+            // height are common, and the map's error can swap them) is refined on `direct`
+            map_peaks(map, th, alpha_rad, o.twist_steps.max(4))
+                .into_iter()
+                .map(|d0| refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+                .fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |a, b| if b.0 > a.0 { b } else { a },
+                )
         });
         pull.push(p);
     }
@@ -341,6 +348,73 @@ fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64)
 pub fn natural_freq_hz(stiffness_nm_per_rad: f64, inertia_kg_m2: f64) -> Option<f64> {
     (stiffness_nm_per_rad >= 0.0 && inertia_kg_m2 > 0.0)
         .then(|| (stiffness_nm_per_rad / inertia_kg_m2).sqrt() / (2.0 * PI))
+}
+
+/// Fraction of the scan's highest |T_h| within which a local peak of the map's scan is refined
+/// on the direct law ([`static_metrics_refined`]): above the slice map's worst interpolation
+/// error (9.9 % of the peak, docs/models.md), so the true highest peak is among them.
+const PEAK_CANDIDATE_FRACTION: f64 = 0.12;
+
+/// The twists of the local maxima of `law`'s T_h scan (`steps` samples over a period, circular)
+/// within [`PEAK_CANDIDATE_FRACTION`] of the highest, each refined by golden section on `law`
+/// (as in [`pullout`]), highest first.
+fn map_peaks(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> Vec<f64> {
+    let period = law.twist_period_rad();
+    let t = |d: f64| {
+        law.torques(&AngleState::from_twist(d, theta_h, alpha))
+            .propeller_nm
+    };
+    let h = period / steps as f64;
+    let ds: Vec<f64> = (0..steps)
+        .map(|i| -0.5 * period + (i as f64 + 0.5) * h)
+        .collect();
+    let vs: Vec<f64> = ds.iter().map(|&d| t(d)).collect();
+    let best = vs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let floor = best - PEAK_CANDIDATE_FRACTION * best.abs();
+    let mut cand: Vec<(f64, f64)> = (0..steps)
+        .filter(|&i| {
+            let (l, r) = (vs[(i + steps - 1) % steps], vs[(i + 1) % steps]);
+            vs[i] >= floor && vs[i] >= l && vs[i] > r
+        })
+        .map(|i| golden_max(&t, ds[i] - h, ds[i] + h, (vs[i], ds[i])))
+        .collect();
+    if cand.is_empty() {
+        // a flat scan: the first highest sample
+        let i = vs.iter().position(|&v| v == best).unwrap_or(0);
+        cand.push((vs[i], ds[i]));
+    }
+    cand.sort_by(|a, b| b.0.total_cmp(&a.0));
+    cand.into_iter().map(|c| c.1).collect()
+}
+
+/// Golden-section maximisation of `t` on [a, b] to 1e-10 rad: (value, twist), or `start`
+/// (value, twist) when that is higher.
+fn golden_max(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64, f64) {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (a, b);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (t(c), t(d));
+    while b - a > 1e-10 {
+        if fc > fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = t(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = t(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    let v = t(x);
+    if v >= start.0 {
+        (v, x)
+    } else {
+        start
+    }
 }
 
 /// (max_δ T_h, argmax δ wrapped to (−P/2, P/2]) at fixed θh and α.

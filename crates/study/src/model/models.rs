@@ -162,7 +162,7 @@ pub fn build_coupling_for_alpha(
 /// Twist nodes per pitch of the one-α map behind a study row's static metrics
 /// ([`build_coupling_static`]; error figures in docs/models.md, tested in
 /// `crates/study/tests/map_accuracy.rs`).
-pub const STATIC_TWIST_POINTS: usize = 24;
+pub const STATIC_TWIST_POINTS: usize = 36;
 /// θh nodes per pitch of that map.
 pub const STATIC_THETA_H_POINTS: usize = 4;
 

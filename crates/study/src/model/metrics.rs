@@ -240,10 +240,11 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 ///   one pitch) maps the M samples θh_j onto M/gcd-many distinct ones; each is evaluated once
 ///   (at α = 0 the network does not depend on θh: one);
 /// - stiffness: `direct`'s central difference at twist 0;
-/// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, then on
-///   `direct` the parabola through the map's argmax δ* and δ* ± h (h = P/64), first walked
-///   uphill by steps of h while an end value beats the middle one, its vertex (clamped to
-///   [δ* − h, δ* + h]) evaluated; the largest of the four direct values.
+/// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, at every
+///   local peak of the scan within 12 % (`PEAK_CANDIDATE_FRACTION`) of its highest; for each, on
+///   `direct`, the parabola through δ* and δ* ± h (h = P/64), first walked uphill by steps of h
+///   while an end value beats the middle one, its vertex (clamped to [δ* − h, δ* + h])
+///   evaluated; the largest direct value over all of them.
 ///
 /// So stiffness, pull-out torque and ripple are the direct law's, to the parabola's error at
 /// the peak (not the map's interpolation error); tested against [`static_metrics`] of the

@@ -240,9 +240,11 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 ///   one pitch) maps the M samples θh_j onto M/gcd-many distinct ones; each is evaluated once
 ///   (at α = 0 the network does not depend on θh: one);
 /// - stiffness: `direct`'s central difference at twist 0;
-/// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, then on
-///   `direct` the parabola through the map's argmax δ* and δ* ± h (h = P/64), its vertex
-///   (clamped to [δ* − h, δ* + h]) evaluated; the largest of the four direct values.
+/// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, at every
+///   local peak of the scan within 12 % (`PEAK_CANDIDATE_FRACTION`) of its highest; for each, on
+///   `direct`, the parabola through δ* and δ* ± h (h = P/64), first walked uphill by steps of h
+///   while an end value beats the middle one, its vertex (clamped to [δ* − h, δ* + h])
+///   evaluated; the largest direct value over all of them.
 ///
 /// So stiffness, pull-out torque and ripple are the direct law's, to the parabola's error at
 /// the peak (not the map's interpolation error); tested against [`static_metrics`] of the
@@ -256,19 +258,30 @@ pub fn static_metrics_refined(
     let m = o.theta_h_steps.max(1);
     let n = direct.pole_count().max(1) as usize;
     let period = direct.twist_period_rad();
-    let mut cache: std::collections::BTreeMap<usize, (f64, (f64, f64))> = Default::default();
+    let mut peaks: std::collections::BTreeMap<usize, (f64, f64)> = Default::default();
+    let mut stiffness: std::collections::BTreeMap<usize, f64> = Default::default();
     let mut k_sum = 0.0;
     let mut pull = Vec::with_capacity(m);
     for j in 0..m {
         // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
         let key = if alpha_rad == 0.0 { 0 } else { (j * n) % m };
-        let &mut (k, p) = cache.entry(key).or_insert_with(|| {
-            let th = 2.0 * PI * key as f64 / (m * n) as f64;
-            let k = direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
-            let (_, d0) = pullout(map, th, alpha_rad, o.twist_steps.max(4));
-            (k, refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+        let k_key = key;
+        k_sum += *stiffness.entry(k_key).or_insert_with(|| {
+            let th = 2.0 * PI * k_key as f64 / (m * n) as f64;
+            direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad))
         });
-        k_sum += k;
+        let &mut p = peaks.entry(key).or_insert_with(|| {
+            let th = 2.0 * PI * key as f64 / (m * n) as f64;
+            // every local peak of the map's scan near its highest (two humps of nearly equal
+            // height are common, and the map's error can swap them) is refined on `direct`
+            map_peaks(map, th, alpha_rad, o.twist_steps.max(4))
+                .into_iter()
+                .map(|d0| refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+                .fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |a, b| if b.0 > a.0 { b } else { a },
+                )
+        });
         pull.push(p);
     }
     let &(slip, twist) = pull
@@ -285,14 +298,32 @@ pub fn static_metrics_refined(
     }
 }
 
+/// Most steps of h that [`refine_peak`] walks uphill from the map's peak.
+const MAX_PEAK_WALK: usize = 4;
+
 /// (max T_h, its twist wrapped to (−P/2, P/2]) from `law` near `d0`: the parabola through
-/// d0 − h, d0, d0 + h and its vertex (clamped to that interval), the best of the four.
+/// d0 − h, d0, d0 + h (first moved by steps of h, at most [`MAX_PEAK_WALK`], while an end
+/// value exceeds the middle one) and its vertex (clamped to that interval), the best of the
+/// four.
 fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64) -> (f64, f64) {
     let t = |d: f64| {
         law.torques(&AngleState::from_twist(d, theta_h, alpha))
             .propeller_nm
     };
-    let (fm, f0, fp) = (t(d0 - h), t(d0), t(d0 + h));
+    let (mut fm, mut f0, mut fp) = (t(d0 - h), t(d0), t(d0 + h));
+    // the map's peak may sit more than h from the law's: walk uphill (a few steps at most)
+    let mut d0 = d0;
+    for _ in 0..MAX_PEAK_WALK {
+        if fp > f0 && fp >= fm {
+            d0 += h;
+            (fm, f0, fp) = (f0, fp, t(d0 + h));
+        } else if fm > f0 && fm > fp {
+            d0 -= h;
+            (fm, f0, fp) = (t(d0 - h), fm, f0);
+        } else {
+            break;
+        }
+    }
     let mut best =
         [(fm, d0 - h), (f0, d0), (fp, d0 + h)]
             .into_iter()
@@ -318,6 +349,73 @@ fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64)
 pub fn natural_freq_hz(stiffness_nm_per_rad: f64, inertia_kg_m2: f64) -> Option<f64> {
     (stiffness_nm_per_rad >= 0.0 && inertia_kg_m2 > 0.0)
         .then(|| (stiffness_nm_per_rad / inertia_kg_m2).sqrt() / (2.0 * PI))
+}
+
+/// Fraction of the scan's highest |T_h| within which a local peak of the map's scan is refined
+/// on the direct law ([`static_metrics_refined`]): above the slice map's worst interpolation
+/// error (9.9 % of the peak, docs/models.md), so the true highest peak is among them.
+const PEAK_CANDIDATE_FRACTION: f64 = 0.12;
+
+/// The twists of the local maxima of `law`'s T_h scan (`steps` samples over a period, circular)
+/// within [`PEAK_CANDIDATE_FRACTION`] of the highest, each refined by golden section on `law`
+/// (as in [`pullout`]), highest first.
+fn map_peaks(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> Vec<f64> {
+    let period = law.twist_period_rad();
+    let t = |d: f64| {
+        law.torques(&AngleState::from_twist(d, theta_h, alpha))
+            .propeller_nm
+    };
+    let h = period / steps as f64;
+    let ds: Vec<f64> = (0..steps)
+        .map(|i| -0.5 * period + (i as f64 + 0.5) * h)
+        .collect();
+    let vs: Vec<f64> = ds.iter().map(|&d| t(d)).collect();
+    let best = vs.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let floor = best - PEAK_CANDIDATE_FRACTION * best.abs();
+    let mut cand: Vec<(f64, f64)> = (0..steps)
+        .filter(|&i| {
+            let (l, r) = (vs[(i + steps - 1) % steps], vs[(i + 1) % steps]);
+            vs[i] >= floor && vs[i] >= l && vs[i] > r
+        })
+        .map(|i| golden_max(&t, ds[i] - h, ds[i] + h, (vs[i], ds[i])))
+        .collect();
+    if cand.is_empty() {
+        // a flat scan: the first highest sample
+        let i = vs.iter().position(|&v| v == best).unwrap_or(0);
+        cand.push((vs[i], ds[i]));
+    }
+    cand.sort_by(|a, b| b.0.total_cmp(&a.0));
+    cand.into_iter().map(|c| c.1).collect()
+}
+
+/// Golden-section maximisation of `t` on [a, b] to 1e-10 rad: (value, twist), or `start`
+/// (value, twist) when that is higher.
+fn golden_max(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64, f64) {
+    let g = (5f64.sqrt() - 1.0) / 2.0;
+    let (mut a, mut b) = (a, b);
+    let mut c = b - g * (b - a);
+    let mut d = a + g * (b - a);
+    let (mut fc, mut fd) = (t(c), t(d));
+    while b - a > 1e-10 {
+        if fc > fd {
+            b = d;
+            (d, fd) = (c, fc);
+            c = b - g * (b - a);
+            fc = t(c);
+        } else {
+            a = c;
+            (c, fc) = (d, fd);
+            d = a + g * (b - a);
+            fd = t(d);
+        }
+    }
+    let x = 0.5 * (a + b);
+    let v = t(x);
+    if v >= start.0 {
+        (v, x)
+    } else {
+        start
+    }
 }
 
 /// (max_δ T_h, argmax δ wrapped to (−P/2, P/2]) at fixed θh and α.

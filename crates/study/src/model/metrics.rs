@@ -435,27 +435,7 @@ fn pullout(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> (f6
         }
     }
     // golden-section refinement on [best_d − h, best_d + h]
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (best_d - h, best_d + h);
-    let mut c = b - g * (b - a);
-    let mut d = a + g * (b - a);
-    let (mut fc, mut fd) = (t(c), t(d));
-    while b - a > 1e-10 {
-        if fc > fd {
-            b = d;
-            (d, fd) = (c, fc);
-            c = b - g * (b - a);
-            fc = t(c);
-        } else {
-            a = c;
-            (c, fc) = (d, fd);
-            d = a + g * (b - a);
-            fd = t(d);
-        }
-    }
-    let x = 0.5 * (a + b);
-    let v = t(x);
-    let (x, v) = if v >= best { (x, v) } else { (best_d, best) };
+    let (v, x) = golden_max(&t, best_d - h, best_d + h, (best, best_d));
     let wrapped = x - period * ((x / period) + 0.5).floor();
     (v, wrapped)
 }

@@ -141,21 +141,31 @@ pub fn build_coupling_for_alpha(
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
+    reluctance_map_or(design, kind, |net| {
+        let opts = rmct_magnet::TorqueMapOptions {
+            alpha_points: 3,
+            alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
+            ..Default::default()
+        };
+        rmct_magnet::TorqueMap::build(net, &opts)
+    })
+}
+
+/// `build(network)` for the reluctance network of `design`, [`build_coupling`] for the other
+/// kinds (and for a design whose network cannot be built, so that its errors are the full map's).
+fn reluctance_map_or(
+    design: &Design,
+    kind: CouplingKind,
+    build: impl FnOnce(
+        &rmct_magnet::ReluctanceNetwork,
+    ) -> Result<rmct_magnet::TorqueMap, rmct_magnet::Error>,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit | CouplingKind::Table => build_coupling(design, kind),
-        CouplingKind::Reluctance => {
-            let net = match rmct_magnet::ReluctanceNetwork::from_design(design) {
-                Ok(net) => net,
-                // the same messages as the full map
-                Err(_) => return build_coupling(design, kind),
-            };
-            let opts = rmct_magnet::TorqueMapOptions {
-                alpha_points: 3,
-                alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
-                ..Default::default()
-            };
-            Ok(Arc::new(rmct_magnet::TorqueMap::build(&net, &opts)?))
-        }
+        CouplingKind::Reluctance => match rmct_magnet::ReluctanceNetwork::from_design(design) {
+            Ok(net) => Ok(Arc::new(build(&net)?)),
+            Err(_) => build_coupling(design, kind),
+        },
     }
 }
 
@@ -177,22 +187,9 @@ pub fn build_coupling_static(
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
-    match kind {
-        CouplingKind::FemFit | CouplingKind::Table => build_coupling(design, kind),
-        CouplingKind::Reluctance => {
-            let net = match rmct_magnet::ReluctanceNetwork::from_design(design) {
-                Ok(net) => net,
-                // the same messages as the full map
-                Err(_) => return build_coupling(design, kind),
-            };
-            Ok(Arc::new(rmct_magnet::TorqueMap::slice(
-                &net,
-                alpha_rad,
-                STATIC_TWIST_POINTS,
-                STATIC_THETA_H_POINTS,
-            )?))
-        }
-    }
+    reluctance_map_or(design, kind, |net| {
+        rmct_magnet::TorqueMap::slice(net, alpha_rad, STATIC_TWIST_POINTS, STATIC_THETA_H_POINTS)
+    })
 }
 
 /// The reluctance network solved directly at every query, as a [`CouplingLaw`] (for the

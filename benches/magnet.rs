@@ -39,6 +39,16 @@ fn evaluation(c: &mut Criterion) {
         let net = ReluctanceNetwork::new(&m).unwrap();
         c.bench_function(name, |b| b.iter(|| net.evaluate(black_box(&s)).unwrap()));
     }
+    // the propeller torque alone (what the static metrics of a sweep need)
+    for (name, m) in [
+        ("propeller_torque_n4_saturating", proto()),
+        ("propeller_torque_n12_saturating", twelve()),
+    ] {
+        let net = ReluctanceNetwork::new(&m).unwrap();
+        c.bench_function(name, |b| {
+            b.iter(|| net.propeller_torque_nm(black_box(&s)).unwrap())
+        });
+    }
 }
 
 fn maps(c: &mut Criterion) {

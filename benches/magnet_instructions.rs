@@ -1,8 +1,9 @@
 //! Fixed-work driver for instruction counts (deterministic on a shared machine, unlike wall
 //! time): `perf stat -e instructions target/release/deps/magnet_instructions-* CASE COUNT`, or
 //! `valgrind --tool=callgrind`. CASE: `n4_linear`, `n4_saturating`, `n12_saturating` (COUNT
-//! evaluations at the bench state of `benches/magnet.rs`) or `map` (COUNT default TorqueMap
-//! builds of the prototype). Without arguments (as `cargo bench` runs it) it does nothing.
+//! evaluations at the bench state of `benches/magnet.rs`), `n4_propeller` (COUNT saturating
+//! `ReluctanceNetwork::propeller_torque_nm`, the propeller torque alone) or `map` (COUNT
+//! default TorqueMap builds of the prototype). Without arguments (as `cargo bench` runs it) it does nothing.
 use rmct_core::design::{magnetics::SteelModel, Design, MagneticsDesign};
 use rmct_core::AngleState;
 use rmct_magnet::{ReluctanceNetwork, TorqueMap, TorqueMapOptions};
@@ -29,7 +30,7 @@ fn main() {
             m.steel.model = SteelModel::Constant;
             m.steel.relative_permeability.value = 800.0;
         }
-        "n4_saturating" | "map" => {}
+        "n4_saturating" | "map" | "n4_propeller" => {}
         "n12_saturating" => {
             m.pole_count = 12;
             m.magnet_thickness_mm.value = 4.0;
@@ -44,6 +45,8 @@ fn main() {
         if case == "map" {
             let map = TorqueMap::build(&net, &TorqueMapOptions::default()).unwrap();
             acc += rmct_core::CouplingLaw::torques(&map, &s).motor_nm;
+        } else if case == "n4_propeller" {
+            acc += net.propeller_torque_nm(black_box(&s)).unwrap();
         } else {
             acc += net.evaluate(black_box(&s)).unwrap().torques.motor_nm;
         }

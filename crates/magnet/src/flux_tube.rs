@@ -517,9 +517,15 @@ fn contour_fringe_d<const K: usize>(
                 nb += 1;
             }
         };
+        // the level-s edge lies on the line n·(x − v0) = s (n·m0 = n·m1 = 1): it can meet
+        // `other` only while s is within the range of n·(p − v0) over its vertices
+        let (mut s_lo, mut s_hi) = (f64::MAX, f64::MIN);
         for j in 0..m {
             let (p, q) = (other[j], other[(j + 1) % m]);
-            push(n.dot(p - v0));
+            let sp = n.dot(p - v0);
+            s_lo = s_lo.min(sp.v);
+            s_hi = s_hi.max(sp.v);
+            push(sp);
             let e = q - p;
             let nj = DVec::new(e.y, -e.x);
             for (v, mv) in [(v0, m0), (v1, m1)] {
@@ -551,6 +557,11 @@ fn contour_fringe_d<const K: usize>(
                 {
                     degenerate.set(true);
                 }
+                continue;
+            }
+            if x.v <= s_lo || s_prev.v >= s_hi {
+                // the whole interval's contour misses `other`: Λ = 0
+                s_prev = x;
                 continue;
             }
             let w = x - s_prev;

@@ -127,15 +127,27 @@ impl ReluctanceNetwork {
     /// exact (forward-mode differentiation of the geometric permeance, [`crate::flux_tube::Dual`]); the limb quad
     /// of each pole–limb pair is computed once and shifted in u for the other faces of the pitch
     /// (a face at azimuth offset Δ sees it shifted by −R_g·Δ).
+    ///
+    #[cfg(test)]
     fn gap_elements(&self, s: &AngleState, out: &mut Vec<GapElement>) {
+        self.gap_elements_for(s, false, out)
+    }
+
+    /// [`Self::gap_elements`]; with `propeller_only`, only ∂G/∂θh is computed (the others are left 0): one derivative
+    /// direction instead of three at α ≠ 0. Its value is the same as with all three, except at a
+    /// tie that only the other directions see, where it keeps the exact derivative instead of
+    /// falling back to central differences (the tie does not make it one-sided).
+    fn gap_elements_for(&self, s: &AngleState, propeller_only: bool, out: &mut Vec<GapElement>) {
         out.clear();
-        if s.alpha_rad != 0.0 {
+        if s.alpha_rad == 0.0 {
+            self.gap_elements_k(s, &[None], out);
+        } else if propeller_only {
+            self.gap_elements_k(s, &[Some(Vector3::z())], out);
+        } else {
             let (sh, ch) = s.theta_h_rad.sin_cos();
             // θm; θh about z3; α about y0, which is R_z(−θh)·y0 in R3
             let axes = [None, Some(Vector3::z()), Some(Vector3::new(sh, ch, 0.0))];
             self.gap_elements_k(s, &axes, out);
-        } else {
-            self.gap_elements_k(s, &[None], out);
         }
     }
 
@@ -176,30 +188,38 @@ impl ReluctanceNetwork {
                     let (dg_m, dg_h, dg_a) = if t.degenerate {
                         // a symmetric pose where the exact derivative is one-sided: central
                         // differences (step 10⁻⁶ rad), as the network of issue 8 did everywhere
-                        let mut buf = Vec::with_capacity(8);
-                        let mut perm =
-                            |q: &[Vector2; 4]| self.gap.quad_permeance(f, q, &mut buf).permeance;
-                        let shift =
-                            |q: &[Vector2; 4], du: f64| q.map(|v| Vector2::new(v.x + du, v.y));
-                        let qv = qc.map(|v| v.value());
-                        let dg_m = (perm(&shift(&qv, -rg * H_THETA))
-                            - perm(&shift(&qv, rg * H_THETA)))
-                            / (2.0 * H_THETA);
-                        if K == 3 {
-                            let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
-                            let mut at = |dth: f64, dal: f64| {
-                                self.gap
-                                    .limb_quad(&relative(tm, th + dth, al + dal), pa, la)
-                                    .map_or(0.0, |q| perm(&shift(&q, d0)))
-                            };
-                            let dg_h = (at(H_THETA, 0.0) - at(-H_THETA, 0.0)) / (2.0 * H_THETA);
-                            let dg_a = (at(0.0, H_THETA) - at(0.0, -H_THETA)) / (2.0 * H_THETA);
-                            (dg_m, dg_h, dg_a)
+                        let buf = std::cell::RefCell::new(Vec::with_capacity(8));
+                        let perm = |q: &[Vector2; 4], du: f64| {
+                            let q = q.map(|v| Vector2::new(v.x + du, v.y));
+                            self.gap
+                                .quad_permeance(f, &q, &mut buf.borrow_mut())
+                                .permeance
+                        };
+                        let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
+                        let at = |dth: f64, dal: f64| {
+                            self.gap
+                                .limb_quad(&relative(tm, th + dth, al + dal), pa, la)
+                                .map_or(0.0, |q| perm(&q, d0))
+                        };
+                        let dg_h = || (at(H_THETA, 0.0) - at(-H_THETA, 0.0)) / (2.0 * H_THETA);
+                        if K == 1 && axes[0].is_some() {
+                            (0.0, dg_h(), 0.0)
                         } else {
-                            (dg_m, -dg_m, 0.0)
+                            let qv = qc.map(|v| v.value());
+                            let dg_m = (perm(&qv, -rg * H_THETA) - perm(&qv, rg * H_THETA))
+                                / (2.0 * H_THETA);
+                            if K == 3 {
+                                let dg_a = (at(0.0, H_THETA) - at(0.0, -H_THETA)) / (2.0 * H_THETA);
+                                (dg_m, dg_h(), dg_a)
+                            } else {
+                                (dg_m, -dg_m, 0.0)
+                            }
                         }
                     } else if K == 3 {
                         (g.d[0], g.d[1], g.d[2])
+                    } else if axes[0].is_some() {
+                        // propeller only (θh about z3)
+                        (0.0, g.d[0], 0.0)
                     } else {
                         // at α = 0 the permeance depends on θm − θh only (∂G/∂θh = −∂G/∂θm) and
                         // is even in α (mirror z → −z of faces symmetric in z): ∂G/∂α = 0
@@ -221,9 +241,36 @@ impl ReluctanceNetwork {
         }
     }
 
-    /// Solves the network at `s`: torques, co-energy, fluxes. Errors (never NaN) for a singular
-    /// network or a saturation iteration that does not converge.
-    pub fn evaluate(&self, s: &AngleState) -> Result<NetworkSolution, Error> {
+    /// The propeller torque T_h = ½·Σ u²·∂G/∂θh alone [N·m] (module doc): the same network
+    /// solve as [`Self::evaluate`], but only ∂G/∂θh of the gap elements and no fluxes, for the
+    /// callers that need nothing else (static metrics). Equal to `evaluate`'s
+    /// `torques.propeller_nm` bit for bit, except at a tie pose seen only by ∂/∂θm or ∂/∂α,
+    /// where this keeps the exact derivative (`tests::propeller_only_matches_evaluate`).
+    pub fn propeller_torque_nm(&self, s: &AngleState) -> Result<f64, Error> {
+        let (gaps, _, sol) = self.solve_at(s, true)?;
+        let (nodes, psi) = (self.fixed.nodes, &sol.psi);
+        let mut th = 0.0;
+        for e in &gaps {
+            let [(a, wa), (b, wb)] = nodes.stator_face(e.face, e.pole);
+            let u = wa * psi[a] + wb * psi[b] - psi[nodes.tip(e.limb)];
+            th += 0.5 * u * u * e.dg_h;
+        }
+        if th.is_finite() {
+            Ok(th)
+        } else {
+            Err(Error::NonFinite {
+                what: "torque".into(),
+            })
+        }
+    }
+
+    /// The gap elements at `s` (see [`Self::gap_elements`] for `propeller_only`), the number of
+    /// linear branches, and the solved network.
+    fn solve_at(
+        &self,
+        s: &AngleState,
+        propeller_only: bool,
+    ) -> Result<(Vec<GapElement>, usize, crate::solve::Solved), Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
                 what: "angle state".into(),
@@ -232,7 +279,7 @@ impl ReluctanceNetwork {
         let fixed = &self.fixed;
         let nodes = fixed.nodes;
         let mut gaps = Vec::with_capacity(4 * nodes.n * self.gap.faces.len());
-        self.gap_elements(s, &mut gaps);
+        self.gap_elements_for(s, propeller_only, &mut gaps);
         let mut linear: Vec<(usize, usize, f64)> =
             Vec::with_capacity(fixed.linear.len() + gaps.len() + nodes.n);
         linear.extend(fixed.linear.iter().map(|b| (b.from, b.to, b.permeance)));
@@ -264,9 +311,17 @@ impl ReluctanceNetwork {
             &self.options,
             None,
         )?;
+        Ok((gaps, linear.len(), sol))
+    }
+    /// Solves the network at `s`: torques, co-energy, fluxes. Errors (never NaN) for a singular
+    /// network or a saturation iteration that does not converge.
+    pub fn evaluate(&self, s: &AngleState) -> Result<NetworkSolution, Error> {
+        let (gaps, linear_len, sol) = self.solve_at(s, false)?;
+        let fixed = &self.fixed;
+        let nodes = fixed.nodes;
         let psi = &sol.psi;
         let steel = &self.geometry.steel;
-        let mut branches = Vec::with_capacity(linear.len() + fixed.steel.len());
+        let mut branches = Vec::with_capacity(linear_len + fixed.steel.len());
         let mut node_flux = vec![0.0; nodes.count()];
         let mut coenergy = 0.0;
         let flow = |a: usize, b: usize, f: f64, node_flux: &mut Vec<f64>| {
@@ -489,5 +544,63 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// [`ReluctanceNetwork::propeller_torque_nm`] is `evaluate`'s propeller torque, bit for bit
+    /// at random poses of three geometries (saturating steel), and at the map grid's tie poses
+    /// to the central differences' error there.
+    #[test]
+    fn propeller_only_matches_evaluate() {
+        let proto = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml"))
+            .unwrap()
+            .magnetics
+            .unwrap();
+        let fem = Design::from_toml_str(include_str!("../../../geometry/fem_n4.toml"))
+            .unwrap()
+            .magnetics
+            .unwrap();
+        let mut twelve = proto.clone();
+        twelve.pole_count = 12;
+        twelve.magnet_thickness_mm.value = 4.0;
+        twelve.limb_span_deg.value = 18.0;
+        let mut x = 0x2545_f491_4f6c_dd1du64;
+        let mut next = || {
+            x ^= x << 13;
+            x ^= x >> 7;
+            x ^= x << 17;
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut exact, mut ties) = (0, 0);
+        for m in [proto, fem, twelve] {
+            let net = ReluctanceNetwork::new(&m).unwrap();
+            let pitch = net.geometry.pitch_rad;
+            for i in 0..240 {
+                let s = if i < 120 {
+                    AngleState::from_twist(
+                        pitch * (i % 12) as f64 / 12.0,
+                        pitch * ((i / 12) % 4) as f64 / 4.0,
+                        [0.0, 30f64.to_radians(), -15f64.to_radians()][i % 3],
+                    )
+                } else {
+                    AngleState::from_twist(
+                        (next() - 0.5) * 4.0 * std::f64::consts::PI,
+                        (next() - 0.5) * 4.0 * std::f64::consts::PI,
+                        (next() - 0.5) * 80f64.to_radians(),
+                    )
+                };
+                let full = net.evaluate(&s).unwrap();
+                let th = net.propeller_torque_nm(&s).unwrap();
+                let want = full.torques.propeller_nm;
+                if i >= 120 {
+                    assert_eq!(th.to_bits(), want.to_bits(), "{s:?}");
+                    exact += 1;
+                } else {
+                    let peak = 1e-3 + full.torques.motor_nm.abs().max(want.abs());
+                    assert!((th - want).abs() <= 1e-6 * peak, "{s:?}: {th} vs {want}");
+                    ties += 1;
+                }
+            }
+        }
+        assert_eq!((exact, ties), (360, 360));
     }
 }

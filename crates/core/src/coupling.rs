@@ -153,6 +153,12 @@ pub trait CouplingLaw: Send + Sync + std::fmt::Debug {
         None
     }
 
+    /// The propeller torque alone, `torques(s).propeller_nm` [N·m]; a law for which it is
+    /// cheaper than all torques (the reluctance network) overrides it, with the same value.
+    fn propeller_torque_nm(&self, s: &AngleState) -> f64 {
+        self.torques(s).propeller_nm
+    }
+
     /// Stiffness dT_h/dδ at fixed θh and α [N·m/rad], by a central difference (step 1e-5 rad).
     fn stiffness_nm_per_rad(&self, s: &AngleState) -> f64 {
         let h = 1e-5;
@@ -164,7 +170,7 @@ pub trait CouplingLaw: Send + Sync + std::fmt::Debug {
             theta_m_rad: s.theta_m_rad - h,
             ..*s
         };
-        (self.torques(&plus).propeller_nm - self.torques(&minus).propeller_nm) / (2.0 * h)
+        (self.propeller_torque_nm(&plus) - self.propeller_torque_nm(&minus)) / (2.0 * h)
     }
 
     /// Twist period 2π/N [rad].
@@ -191,6 +197,9 @@ impl<T: CouplingLaw + ?Sized> CouplingLaw for std::sync::Arc<T> {
     }
     fn max_alpha_rad(&self) -> Option<f64> {
         (**self).max_alpha_rad()
+    }
+    fn propeller_torque_nm(&self, s: &AngleState) -> f64 {
+        (**self).propeller_torque_nm(s)
     }
     fn stiffness_nm_per_rad(&self, s: &AngleState) -> f64 {
         (**self).stiffness_nm_per_rad(s)

@@ -85,6 +85,16 @@ pub fn reluctance_coupling(design: &Design) -> Result<TorqueMap, Error> {
 impl TorqueMap {
     /// Evaluates `net` on the grid of `opts` (errors of any evaluation are returned).
     pub fn build(net: &ReluctanceNetwork, opts: &TorqueMapOptions) -> Result<Self, Error> {
+        Self::build_with(net, opts, false)
+    }
+
+    /// [`TorqueMap::build`]; with `propeller_only` the nodes hold the propeller torque alone
+    /// ([`ReluctanceNetwork::propeller_torque_nm`]), the other torques and the energy NaN.
+    fn build_with(
+        net: &ReluctanceNetwork,
+        opts: &TorqueMapOptions,
+        propeller_only: bool,
+    ) -> Result<Self, Error> {
         let bad = |key: &str, message: &str| {
             Err(Error::InvalidOption {
                 key: key.into(),
@@ -121,7 +131,11 @@ impl TorqueMap {
             vec![0.0; size],
             vec![0.0; size],
         );
-        let reference = net.evaluate(&AngleState::default())?.coenergy_j;
+        let reference = if propeller_only {
+            f64::NAN
+        } else {
+            net.evaluate(&AngleState::default())?.coenergy_j
+        };
         for m in 0..na {
             let alpha = if na == 1 {
                 opts.alpha_max_rad
@@ -141,7 +155,15 @@ impl TorqueMap {
                         continue;
                     }
                     let d = pitch * i as f64 / nd as f64;
-                    let s = net.evaluate(&AngleState::from_twist(d, th, alpha))?;
+                    let state = AngleState::from_twist(d, th, alpha);
+                    if propeller_only {
+                        propeller[idx] = net.propeller_torque_nm(&state)?;
+                        motor[idx] = f64::NAN;
+                        fork[idx] = f64::NAN;
+                        energy[idx] = f64::NAN;
+                        continue;
+                    }
+                    let s = net.evaluate(&state)?;
                     motor[idx] = s.torques.motor_nm;
                     propeller[idx] = s.torques.propeller_nm;
                     fork[idx] = s.torques.fork_nm;
@@ -189,6 +211,27 @@ impl TorqueMap {
                 alpha_points: 1,
                 alpha_max_rad: alpha_rad.abs(),
             },
+        )
+    }
+
+    /// [`TorqueMap::slice`] of the propeller torque alone: its other torques and its energy
+    /// are NaN. For callers that use `propeller_nm` only (a study row's static metrics find the
+    /// pull-out peaks on it); one derivative direction per network solve instead of three.
+    pub fn propeller_slice(
+        net: &ReluctanceNetwork,
+        alpha_rad: f64,
+        twist_points: usize,
+        theta_h_points: usize,
+    ) -> Result<Self, Error> {
+        Self::build_with(
+            net,
+            &TorqueMapOptions {
+                twist_points,
+                theta_h_points,
+                alpha_points: 1,
+                alpha_max_rad: alpha_rad.abs(),
+            },
+            true,
         )
     }
 
@@ -296,5 +339,41 @@ impl CouplingLaw for TorqueMap {
     /// consistent to the accuracy an energy balance needs.
     fn energy_consistent(&self) -> bool {
         false
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The propeller-only slice holds the full slice's propeller torque at every node (bit for
+    /// bit away from the grid's tie poses, to the central differences' error at them; see
+    /// `ReluctanceNetwork::propeller_torque_nm`), and NaN for what it does not compute.
+    #[test]
+    fn propeller_slice_is_the_slice_s_propeller_torque() {
+        let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
+        let net = ReluctanceNetwork::from_design(&d).unwrap();
+        for alpha in [0.0, 30f64.to_radians()] {
+            let full = TorqueMap::slice(&net, alpha, 12, 4).unwrap();
+            let prop = TorqueMap::propeller_slice(&net, alpha, 12, 4).unwrap();
+            let peak = full.propeller.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            assert!(peak > 0.05, "{peak}");
+            let mut same = 0;
+            for (a, b) in full.propeller.iter().zip(&prop.propeller) {
+                assert!((a - b).abs() <= 1e-9 * peak, "{a} vs {b}");
+                same += (a == b) as usize;
+            }
+            assert!(same >= full.propeller.len() / 2, "{same}");
+            let t = prop.torques(&AngleState::from_twist(0.1, 0.2, alpha));
+            assert!(
+                t.motor_nm.is_nan()
+                    && t.fork_nm.is_nan()
+                    && prop.energy_j(&AngleState::default()).is_nan()
+            );
+            let want = full
+                .torques(&AngleState::from_twist(0.1, 0.2, alpha))
+                .propeller_nm;
+            assert!((t.propeller_nm - want).abs() <= 1e-9 * peak);
+        }
     }
 }

@@ -181,14 +181,21 @@ pub const STATIC_THETA_H_POINTS: usize = 4;
 /// the reluctance network it is one α slice of the torque map,
 /// [`STATIC_TWIST_POINTS`] × [`STATIC_THETA_H_POINTS`] nodes (one θh column at α = 0): exact in
 /// α, and `STATIC_TWIST_POINTS · STATIC_THETA_H_POINTS` network solves instead of the
-/// 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`].
+/// 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`]. It holds the propeller torque only
+/// (`rmct_magnet::TorqueMap::propeller_slice`; its motor and fork torques and its energy are
+/// NaN): what those callers use.
 pub fn build_coupling_static(
     design: &Design,
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
     reluctance_map_or(design, kind, |net| {
-        rmct_magnet::TorqueMap::slice(net, alpha_rad, STATIC_TWIST_POINTS, STATIC_THETA_H_POINTS)
+        rmct_magnet::TorqueMap::propeller_slice(
+            net,
+            alpha_rad,
+            STATIC_TWIST_POINTS,
+            STATIC_THETA_H_POINTS,
+        )
     })
 }
 
@@ -221,8 +228,13 @@ impl NetworkLaw {
     }
 
     fn solve(&self, s: &AngleState) -> Option<rmct_magnet::NetworkSolution> {
-        match self.net.evaluate(s) {
-            Ok(sol) => Some(sol),
+        self.keep_error(self.net.evaluate(s))
+    }
+
+    /// `Some` value, or `None` with the error kept (the first one).
+    fn keep_error<T>(&self, r: Result<T, rmct_magnet::Error>) -> Option<T> {
+        match r {
+            Ok(v) => Some(v),
             Err(e) => {
                 if let Ok(mut slot) = self.error.lock() {
                     slot.get_or_insert(e);
@@ -253,6 +265,12 @@ impl CouplingLaw for NetworkLaw {
     }
     fn energy_j(&self, s: &AngleState) -> f64 {
         self.solve(s).map_or(f64::NAN, |sol| -sol.coenergy_j)
+    }
+    /// The network's propeller torque alone (one derivative direction, no fluxes): the same
+    /// value as `torques` (`rmct_magnet::ReluctanceNetwork::propeller_torque_nm`).
+    fn propeller_torque_nm(&self, s: &AngleState) -> f64 {
+        self.keep_error(self.net.propeller_torque_nm(s))
+            .unwrap_or(f64::NAN)
     }
     /// Torques are the exact derivatives of the co-energy (Tellegen, `rmct_magnet::torque`).
     fn energy_consistent(&self) -> bool {

@@ -840,12 +840,20 @@ impl GapModel {
         pole_rad: f64,
         limb_rad: f64,
     ) -> Option<[DVec<K>; 4]> {
+        self.limb_corners_d(rel, axes, limb_rad)
+            .in_chart(self.rg, pole_rad)
+    }
+
+    /// The part of [`GapModel::limb_quad_d`] that does not depend on the pole: the limb's
+    /// corners seen from the carrier frame, once per limb for all the poles.
+    pub fn limb_corners_d<const K: usize>(
+        &self,
+        rel: &Rotation3<f64>,
+        axes: &[Option<Vector3<f64>>; K],
+        limb_rad: f64,
+    ) -> LimbCorners<K> {
         let c1 = rel * Vector3::new(limb_rad.cos(), limb_rad.sin(), 0.0);
         let az_c = c1.y.atan2(c1.x);
-        let d = wrap_pi(az_c - pole_rad);
-        if d.abs() > std::f64::consts::PI - 1e-9 {
-            return None;
-        }
         let nz = self.limb_nz;
         let cz = (1.0 - nz * nz).sqrt();
         let rg = self.rg;
@@ -853,7 +861,7 @@ impl GapModel {
             let ang = limb_rad + da;
             let w = Vector3::new(ang.cos() * cz, ang.sin() * cz, z);
             let p = rel * w;
-            let u = d + wrap_pi(p.y.atan2(p.x) - az_c);
+            let du_az = wrap_pi(p.y.atan2(p.x) - az_c);
             let r2 = p.x * p.x + p.y * p.y;
             let (mut du, mut dv) = ([0.0; K], [0.0; K]);
             for (k, axis) in axes.iter().enumerate() {
@@ -866,11 +874,9 @@ impl GapModel {
                     }
                 }
             }
-            DVec::new(
-                Dual {
-                    v: self.rg * u,
-                    d: du,
-                },
+            (
+                du_az,
+                du,
                 Dual {
                     v: self.rg * p.z,
                     d: dv,
@@ -878,12 +884,44 @@ impl GapModel {
             )
         };
         let h = self.limb_half_span;
-        Some([
-            corner(-h, -nz),
-            corner(h, -nz),
-            corner(h, nz),
-            corner(-h, nz),
-        ])
+        LimbCorners {
+            az_c,
+            corners: [
+                corner(-h, -nz),
+                corner(h, -nz),
+                corner(h, nz),
+                corner(-h, nz),
+            ],
+        }
+    }
+}
+
+/// A limb's tip corners seen from the carrier frame ([`GapModel::limb_corners_d`]): the
+/// azimuth of its centre, and per corner its azimuth from the centre, ∂u along the `K`
+/// directions, and v with its derivatives.
+#[derive(Debug, Clone, Copy)]
+pub struct LimbCorners<const K: usize> {
+    az_c: f64,
+    corners: [(f64, [f64; K], Dual<K>); 4],
+}
+
+impl<const K: usize> LimbCorners<K> {
+    /// The corners in the chart of the pole at azimuth `pole_rad` (R1), as
+    /// [`GapModel::limb_quad_d`]; `None` when the limb is centred opposite the pole.
+    pub fn in_chart(&self, rg: f64, pole_rad: f64) -> Option<[DVec<K>; 4]> {
+        let d = wrap_pi(self.az_c - pole_rad);
+        if d.abs() > std::f64::consts::PI - 1e-9 {
+            return None;
+        }
+        Some(self.corners.map(|(w, du, v)| {
+            DVec::new(
+                Dual {
+                    v: rg * (d + w),
+                    d: du,
+                },
+                v,
+            )
+        }))
     }
 }
 

@@ -161,10 +161,13 @@ impl ReluctanceNetwork {
         let p = self.geometry.pitch_rad;
         let rg = self.geometry.gap_mid_radius_m();
         let rel = relative(s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
+        let limbs: Vec<_> = (0..n)
+            .map(|limb| self.gap.limb_corners_d(&rel, axes, limb as f64 * p))
+            .collect();
         for pole in 0..n {
-            for limb in 0..n {
+            for (limb, corners) in limbs.iter().enumerate() {
                 let (pa, la) = (pole as f64 * p, limb as f64 * p);
-                let Some(q0) = self.gap.limb_quad_d(&rel, axes, pa, la) else {
+                let Some(q0) = corners.in_chart(rg, pa) else {
                     continue;
                 };
                 // azimuth of the limb centre in the pole's chart

@@ -4,7 +4,9 @@
 /// Shortest round-trip decimal of `x`: plain notation for 1e-4 ≤ |x| < 1e15 and for 0,
 /// exponent form (`2.8e-17`) otherwise; `-0` is written `0`, and NaN / infinite (an undefined
 /// value) as the empty string. Deterministic; pandas reads every form. The layout is Rust's own
-/// `{}` / `{:e}` (tested against it); the shortest digits come from `ryu`, about 5× faster.
+/// `{}` / `{:e}` (tested against it); the shortest digits come from `zmij` (Schubfach-based:
+/// the same shortest, closest-to-the-value digits as `ryu`, tested against it below, in about
+/// half its instructions on the time series of `studies simulate`).
 pub fn fmt_f64(x: f64) -> String {
     let mut out = String::with_capacity(24);
     push_f64(&mut out, x);
@@ -20,11 +22,11 @@ pub fn push_f64(out: &mut String, x: f64) {
         out.push('0');
         return;
     }
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let text = buf.format_finite(x);
     if (1e-4..1e15).contains(&x.abs()) {
-        // ryu writes plain notation for every |x| in this range (its decimal point lies within
-        // 16 digits of the first significant one), with ".0" after an integer: the layout of
+        // zmij writes plain notation for every |x| in this range (first significant digit at
+        // 10^-5 … 10^15), with ".0" after an integer: the layout of
         // `{}` once that is cut. The hot path of the time series.
         out.push_str(text.strip_suffix(".0").unwrap_or(text));
         return;
@@ -33,7 +35,7 @@ pub fn push_f64(out: &mut String, x: f64) {
         Some(rest) => (true, rest),
         None => (false, text),
     };
-    // ryu's text is `d.ddd`, `0.000ddd`, `ddd.0` or `d.ddde±k`: recover the significant digits
+    // zmij's text is `d.ddd`, `0.000ddd`, `ddd.0` or `d.ddde±k` (`e+k` for k ≥ 0): recover the significant digits
     // and the decimal exponent of the first one (value = 0.d1d2… × 10^(point)).
     let (mantissa, exp10) = match text.split_once('e') {
         Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
@@ -206,5 +208,50 @@ mod tests {
             seventeen += 1;
         }
         assert!(seventeen < 1000, "{seventeen} differences");
+    }
+
+    /// The digits are those of `ryu` (the formatter before `zmij`): same sign, same significant
+    /// digits, same decimal exponent, for every value drawn, so the same values give the same
+    /// text as before the switch (the layout is checked against Rust's above).
+    #[test]
+    fn same_digits_as_ryu() {
+        // (negative, significant digits, decimal exponent of the first one)
+        fn decimal(t: &str) -> (bool, String, i32) {
+            let (neg, t) = match t.strip_prefix('-') {
+                Some(r) => (true, r),
+                None => (false, t),
+            };
+            let (m, e) = t.split_once('e').unwrap_or((t, "0"));
+            let e: i32 = e.parse().expect("exponent");
+            let (int, frac) = m.split_once('.').unwrap_or((m, ""));
+            let all: String = format!("{int}{frac}");
+            let lead = all.len() - all.trim_start_matches('0').len();
+            let digits = all
+                .trim_start_matches('0')
+                .trim_end_matches('0')
+                .to_string();
+            (neg, digits, e + int.len() as i32 - 1 - lead as i32)
+        }
+        let mut state = 0x2545_F491_4F6C_DD1Du64;
+        let mut checked = 0;
+        for _ in 0..300_000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            for x in [
+                f64::from_bits(state),
+                (state >> 11) as f64 / (1u64 << 53) as f64 * 2000.0 - 1000.0,
+                (state >> 11) as f64 * 1e-3,
+                (state >> 40) as f64 * 1e-3,
+            ] {
+                if !x.is_finite() || x == 0.0 {
+                    continue;
+                }
+                let mut b = ryu::Buffer::new();
+                assert_eq!(decimal(&fmt_f64(x)), decimal(b.format_finite(x)), "{x:?}");
+                checked += 1;
+            }
+        }
+        assert!(checked > 1_000_000);
     }
 }

@@ -25,6 +25,7 @@
 use crate::coupling::{AngleState, CouplingLaw, CouplingTorques, Projection};
 use crate::magnetic_angle::limb_magnetic_angle;
 use crate::names::Named;
+use crate::trig::sin_cos;
 use std::f64::consts::PI;
 
 /// Eq. 15 as a [`CouplingLaw`].
@@ -96,14 +97,15 @@ impl FemFit {
     /// argument of cos ψ_k + i·sin ψ_k·cos α), and e^{iNθ_k} = (e^{iθ_k})^N by repeated
     /// squaring. Three sin/cos per state (θm, θh, one per limb past the first) instead of three
     /// transcendental calls per limb; and Nθ_k, a large angle after 20 s of rotation, is never
-    /// rounded before its sine is taken.
+    /// rounded before its sine is taken. The sin/cos are [`crate::trig::sin_cos`] (≤ 1 ulp, a
+    /// third of the C library's instructions).
     fn sums(&self, s: &AngleState, cos_alpha: f64, sin_alpha: f64, fork: bool) -> LimbSums {
         let pitch = 2.0 * PI / self.pole_count as f64;
         let energy = self.projection == Projection::Energy;
         let mut out = LimbSums::default();
         let c2 = cos_alpha * cos_alpha;
-        let (sm0, cm0) = s.theta_m_rad.sin_cos();
-        let (sh0, ch0) = s.theta_h_rad.sin_cos();
+        let (sm0, cm0) = sin_cos(s.theta_m_rad);
+        let (sh0, ch0) = sin_cos(s.theta_h_rad);
         for k in 0..self.pole_count / 2 {
             // sin/cos of θm + kp and ψ_k = θh + kp by the angle-sum formulas
             let (sm, cm, sh, ch) = if k == 0 {
@@ -113,7 +115,7 @@ impl FemFit {
                 let (sp, cp) = if 4 * k == self.pole_count {
                     (1.0, 0.0)
                 } else {
-                    (k as f64 * pitch).sin_cos()
+                    sin_cos(k as f64 * pitch)
                 };
                 (
                     sm0 * cp + cm0 * sp,
@@ -181,7 +183,7 @@ impl CouplingLaw for FemFit {
     }
 
     fn torques(&self, s: &AngleState) -> CouplingTorques {
-        let (sa, ca) = s.alpha_rad.sin_cos();
+        let (sa, ca) = sin_cos(s.alpha_rad);
         let a = self.scale_from_cos(ca);
         let sums = self.sums(s, ca, sa, true);
         let gamma = a * sums.plain;

@@ -13,6 +13,8 @@
 //!   the design both use it).
 //! - [`propeller_load`]: the [`PropellerLoad`] trait (hydrodynamic torque and thrust) the
 //!   dynamic models take optionally; [`slip`]: loss-of-synchronism detection on a time series.
+//! - [`trig`]: sin and cos of one angle in one call (fdlibm's reduction and kernels, ≤ 1 ulp):
+//!   the coupling laws' hot path.
 //! - [`units`]: degree / r/min conversions used at the file and CLI edge.
 //! - [`names`]: the [`Named`] trait, one spelling per enum variant taken from its serde name.
 //!
@@ -32,6 +34,7 @@ pub mod scenario;
 pub mod slip;
 pub mod timeseries;
 pub mod toml_lines;
+pub mod trig;
 pub mod units;
 
 pub use coupling::{AngleState, CouplingKind, CouplingLaw, CouplingTorques, Projection};

@@ -137,6 +137,14 @@ pub trait CouplingLaw: Send + Sync + std::fmt::Debug {
     /// Torques on the motor and the propeller at `s` (sign convention in the module doc).
     fn torques(&self, s: &AngleState) -> CouplingTorques;
 
+    /// The motor and propeller torques [T_m, T_h] only (what the drive train's eqs. 12–13
+    /// need), bitwise equal to `torques(s).motor_nm` and `.propeller_nm`. A law may skip the
+    /// work of its fork torque here; the default takes them from [`CouplingLaw::torques`].
+    fn drive_torques_nm(&self, s: &AngleState) -> [f64; 2] {
+        let t = self.torques(s);
+        [t.motor_nm, t.propeller_nm]
+    }
+
     /// Magnetic energy U(θm, θh, α) [J] (minus the co-energy, up to a constant): with the
     /// energy-consistent projection T_m = −∂U/∂θm and T_h = −∂U/∂θh.
     fn energy_j(&self, s: &AngleState) -> f64;
@@ -182,6 +190,9 @@ impl<T: CouplingLaw + ?Sized> CouplingLaw for std::sync::Arc<T> {
     }
     fn torques(&self, s: &AngleState) -> CouplingTorques {
         (**self).torques(s)
+    }
+    fn drive_torques_nm(&self, s: &AngleState) -> [f64; 2] {
+        (**self).drive_torques_nm(s)
     }
     fn energy_j(&self, s: &AngleState) -> f64 {
         (**self).energy_j(s)

@@ -149,6 +149,11 @@ impl FemFit {
 
 /// (re + i·im)^n by repeated squaring: (Re, Im) of the power.
 fn complex_powi(re: f64, im: f64, n: u32) -> (f64, f64) {
+    if n == 4 {
+        // the paper's N: two squarings (bitwise what the loop below gives)
+        let (r2, i2) = (re * re - im * im, 2.0 * re * im);
+        return (r2 * r2 - i2 * i2, 2.0 * r2 * i2);
+    }
     let (mut br, mut bi) = (re, im);
     let (mut rr, mut ri) = (1.0, 0.0);
     let mut n = n;
@@ -205,6 +210,20 @@ impl CouplingLaw for FemFit {
         }
     }
 
+    /// [T_m, T_h] without the fork sums (the same operations as [`FemFit::torques`], so the
+    /// same bits).
+    fn drive_torques_nm(&self, s: &AngleState) -> [f64; 2] {
+        let (_, ca) = sin_cos(s.alpha_rad);
+        let a = self.scale_from_cos(ca);
+        let sums = self.sums(s, ca, 0.0, false);
+        let gamma = a * sums.plain;
+        let propeller_nm = match self.projection {
+            Projection::Paper => gamma * ca,
+            Projection::Energy => a * sums.weighted,
+        };
+        [-gamma, propeller_nm]
+    }
+
     fn energy_consistent(&self) -> bool {
         self.projection == Projection::Energy
     }
@@ -232,6 +251,56 @@ mod tests {
         let tminus = tm - (th.tan() * a.cos()).atan();
         let tplus = tm + PI / 2.0 - ((th + PI / 2.0).tan() * a.cos()).atan();
         0.115 * a.cos().powf(0.5) * ((4.0 * tminus).sin() + (4.0 * tplus).sin())
+    }
+
+    #[test]
+    fn drive_torques_are_the_bits_of_torques_and_the_n4_power_the_loops() {
+        let mut state = 0x9E37_79B9_7F4A_7C15u64;
+        let mut next = || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        for (n, projection) in [
+            (4, Projection::Paper),
+            (4, Projection::Energy),
+            (6, Projection::Paper),
+            (8, Projection::Energy),
+        ] {
+            let law = FemFit {
+                pole_count: n,
+                projection,
+                ..FemFit::default()
+            };
+            for _ in 0..2000 {
+                let s = AngleState {
+                    theta_m_rad: 4000.0 * next() - 2000.0,
+                    theta_h_rad: 4000.0 * next() - 2000.0,
+                    alpha_rad: 1.4 * next() - 0.7,
+                };
+                let t = law.torques(&s);
+                let [m, p] = law.drive_torques_nm(&s);
+                assert_eq!(m.to_bits(), t.motor_nm.to_bits());
+                assert_eq!(p.to_bits(), t.propeller_nm.to_bits());
+            }
+        }
+        for _ in 0..10_000 {
+            let (re, im) = (2.0 * next() - 1.0, 2.0 * next() - 1.0);
+            // the general repeated squaring, as for any other N
+            let (mut br, mut bi, mut rr, mut ri, mut k) = (re, im, 1.0f64, 0.0f64, 4u32);
+            while k > 0 {
+                if k & 1 == 1 {
+                    (rr, ri) = (rr * br - ri * bi, rr * bi + ri * br);
+                }
+                k >>= 1;
+                if k > 0 {
+                    (br, bi) = (br * br - bi * bi, 2.0 * br * bi);
+                }
+            }
+            let (a, b) = complex_powi(re, im, 4);
+            assert_eq!((a.to_bits(), b.to_bits()), (rr.to_bits(), ri.to_bits()));
+        }
     }
 
     #[test]

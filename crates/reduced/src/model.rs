@@ -111,7 +111,8 @@ impl ReducedModel {
         let (m, p) = (&self.params.motor, &self.params.propeller);
         let [theta_m, twist, current, w_m, w_h] = *y;
         let alpha = scenario.alpha.at(t_s).alpha_rad;
-        let tq = coupling.torques(&AngleState {
+        // the drive torques only: the fork torque is sampled, not integrated
+        let [motor_nm, propeller_nm] = coupling.drive_torques_nm(&AngleState {
             theta_m_rad: theta_m,
             theta_h_rad: theta_m - twist,
             alpha_rad: alpha,
@@ -120,13 +121,13 @@ impl ReducedModel {
         let dw_m = if self.options.lock_motor {
             0.0
         } else {
-            (m.torque_nm(current) + tq.motor_nm - m.friction_nm(w_m)) / m.inertia_kg_m2
+            (m.torque_nm(current) + motor_nm - m.friction_nm(w_m)) / m.inertia_kg_m2
         };
         let hydro_nm = self
             .propeller_load
             .as_ref()
             .map_or(0.0, |l| l.load_at(w_h).torque_nm);
-        let dw_h = (tq.propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
+        let dw_h = (propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
             / p.inertia_z_kg_m2;
         [w_m, w_m - w_h, di, dw_m, dw_h]
     }

@@ -3,7 +3,7 @@
 use crate::ensure_parent;
 use rmct_study::design_file::load_design;
 use rmct_study::models::{CouplingKind, DynamicKind};
-use rmct_study::simulate::{simulate_loaded, SimulateRequest};
+use rmct_study::simulate::{simulate_loaded_observed, SimulateRequest};
 use rmct_study::{csv_out, plot};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -81,7 +81,10 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         load_torque_nm: a.load_nm,
         bushing_load_friction: !a.no_bushing_load_friction,
     };
-    let run = simulate_loaded(&loaded, &request)?;
+    // the CSV is formatted on a second thread while the model integrates, and written once
+    // the run has succeeded (same bytes as csv_out::write_timeseries)
+    let mut csv = csv_out::CsvPipeline::new();
+    let run = simulate_loaded_observed(&loaded, &request, &mut |block| csv.push(block))?;
     if let Some(m) = run.slip_margin {
         eprintln!("slip margin (closed form, worst alpha of the scenario): {m:.3}");
     }
@@ -89,7 +92,8 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         eprintln!("event: {}", e.line());
     }
     let ts = run.series;
-    crate::write_output(a.out.as_deref(), |w| csv_out::write_timeseries(w, &ts))?;
+    let text = csv.finish();
+    crate::write_output(a.out.as_deref(), |w| csv_out::write_text_blocks(w, &text))?;
     if let Some(path) = &a.plot {
         ensure_parent(path)?;
         let title = format!(

@@ -204,6 +204,22 @@ impl ReducedModel {
 
     /// Runs `scenario` and also returns the integrator's statistics.
     pub fn run(&self, coupling: &dyn CouplingLaw, scenario: &Scenario) -> Result<Run, Error> {
+        self.run_observed(coupling, scenario, usize::MAX, &mut |_| {})
+    }
+
+    /// [`ReducedModel::run`], handing each block of `block_len` new samples to `on_block` as
+    /// soon as it is complete (and the last, shorter block at the end), in time order: every
+    /// sample exactly once, the same samples as the returned run's. A caller can process the
+    /// output (format it, on another thread) while the integration goes on. Samples already
+    /// handed over stay valid if the run fails later.
+    pub fn run_observed(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        block_len: usize,
+        on_block: &mut dyn FnMut(&[Sample]),
+    ) -> Result<Run, Error> {
+        let block_len = block_len.max(1);
         scenario.validate()?;
         let n = (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize;
         let times: Vec<f64> = (0..=n)
@@ -214,6 +230,7 @@ impl ReducedModel {
         let mut y = self.initial_state(scenario);
         samples.push(self.sample(coupling, scenario, 0.0, &y));
         if n == 0 {
+            on_block(&samples);
             return Ok(Run {
                 series: TimeSeries { samples },
                 stats: SolverStats::default(),
@@ -221,7 +238,18 @@ impl ReducedModel {
         }
         let mut cursor = SampleCursor::new(&times[1..]);
         let mut stats = SolverStats::default();
-        let mut out = |t: f64, y: &State| samples.push(self.sample(coupling, scenario, t, y));
+        let mut emitted = 0;
+        if block_len == 1 {
+            on_block(&samples);
+            emitted = 1;
+        }
+        let mut out = |t: f64, y: &State| {
+            samples.push(self.sample(coupling, scenario, t, y));
+            if samples.len() - emitted >= block_len {
+                on_block(&samples[emitted..]);
+                emitted = samples.len();
+            }
+        };
         let mut step = StepState::new(1e-5);
         let breaks = breakpoints(scenario, t_end);
         let mut t0 = 0.0;
@@ -269,6 +297,9 @@ impl ReducedModel {
             t0 = t1;
         }
         debug_assert!(cursor.done());
+        if samples.len() > emitted {
+            on_block(&samples[emitted..]);
+        }
         Ok(Run {
             series: TimeSeries { samples },
             stats,

@@ -226,3 +226,35 @@ fn dop853_is_deterministic() {
         assert_eq!(x.omega_h_rad_per_s.to_bits(), y.omega_h_rad_per_s.to_bits());
     }
 }
+
+/// `run_observed` hands over every sample once, in order, in blocks of the length asked (the
+/// last one shorter), and returns the samples of `run` bitwise.
+#[test]
+fn observed_blocks_are_the_samples_of_run() {
+    let d = prototype();
+    let sc = Scenario::step(6.44, 30f64.to_radians(), 1.0);
+    let model = ReducedModel::new(
+        &d,
+        ReducedOptions::default().with_integrator(Integrator::DOP853_SIMULATE),
+    )
+    .unwrap();
+    let law = d.fem_fit_law();
+    let plain = model.run(&law, &sc).unwrap();
+    for block in [1, 7, 1000, 1001, 5000] {
+        let mut seen = Vec::new();
+        let mut lengths = Vec::new();
+        let observed = model
+            .run_observed(&law, &sc, block, &mut |b| {
+                lengths.push(b.len());
+                seen.extend_from_slice(b);
+            })
+            .unwrap();
+        assert_eq!(observed, plain);
+        assert_eq!(seen, plain.series.samples, "block {block}");
+        let (last, full) = lengths.split_last().unwrap();
+        assert!(
+            full.iter().all(|&n| n == block) && *last <= block,
+            "{lengths:?}"
+        );
+    }
+}

@@ -68,6 +68,122 @@ pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
 /// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
 pub const BLOCK_LINES: usize = 8192;
 
+/// Samples per block of a [`CsvPipeline`] (≈ 190 kB of samples and of text: blocks stay in the
+/// caches and their buffers are reused).
+pub const PIPELINE_BLOCK: usize = 1024;
+
+/// The CSV of [`write_timeseries`], formatted on a second thread while the series is being
+/// computed: [`CsvPipeline::push`] hands over each block of new samples as the model produces
+/// it (`rmct_reduced::ReducedModel::run_observed`), one formatter thread formats the blocks in
+/// the order received, and [`CsvPipeline::finish`] returns the text, header first. The bytes
+/// are those of [`write_timeseries`] on the whole series (tested), whatever the block sizes.
+/// Nothing is written until the caller writes the text: a run that fails leaves no output.
+#[derive(Debug)]
+pub struct CsvPipeline {
+    to_formatter: Option<std::sync::mpsc::Sender<Vec<rmct_core::Sample>>>,
+    recycled: Option<std::sync::mpsc::Receiver<Vec<rmct_core::Sample>>>,
+    formatter: Option<std::thread::JoinHandle<Vec<String>>>,
+    /// The text, when no thread could be started (formatted in `push` instead).
+    inline: Vec<String>,
+}
+
+impl Default for CsvPipeline {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+impl CsvPipeline {
+    /// Starts the formatter thread (or, if the system refuses one, formats in `push`).
+    pub fn new() -> Self {
+        let (tx, rx) = std::sync::mpsc::channel::<Vec<rmct_core::Sample>>();
+        let (back_tx, back_rx) = std::sync::mpsc::channel();
+        let mut header = TIMESERIES_COLUMNS.join(",");
+        header.push('\n');
+        let formatter = std::thread::Builder::new()
+            .name("csv-format".into())
+            .spawn(move || {
+                let mut text = vec![header];
+                for mut block in rx {
+                    let mut out = String::new();
+                    format_block(&mut out, &block);
+                    text.push(out);
+                    block.clear();
+                    // the producer may have finished: then the buffer is simply dropped
+                    let _ = back_tx.send(block);
+                }
+                text
+            })
+            .ok();
+        let inline = if formatter.is_some() {
+            Vec::new()
+        } else {
+            let mut header = TIMESERIES_COLUMNS.join(",");
+            header.push('\n');
+            vec![header]
+        };
+        Self {
+            to_formatter: formatter.as_ref().map(|_| tx),
+            recycled: formatter.as_ref().map(|_| back_rx),
+            formatter,
+            inline,
+        }
+    }
+
+    /// Hands the next samples of the series over to the formatter (copied into a reused
+    /// buffer).
+    pub fn push(&mut self, samples: &[rmct_core::Sample]) {
+        if samples.is_empty() {
+            return;
+        }
+        if let Some(tx) = &self.to_formatter {
+            let mut block = self
+                .recycled
+                .as_ref()
+                .and_then(|r| r.try_recv().ok())
+                .unwrap_or_default();
+            block.extend_from_slice(samples);
+            if tx.send(block).is_ok() {
+                return;
+            }
+        }
+        let mut out = String::new();
+        format_block(&mut out, samples);
+        self.inline.push(out);
+    }
+
+    /// Waits for the formatter and returns the CSV text in order (header first).
+    pub fn finish(mut self) -> Vec<String> {
+        self.to_formatter = None;
+        let mut text = match self.formatter.take().map(std::thread::JoinHandle::join) {
+            // a panic in the formatter is a bug: re-raise it here
+            Some(Err(panic)) => std::panic::resume_unwind(panic),
+            Some(Ok(text)) => text,
+            None => Vec::new(),
+        };
+        text.append(&mut self.inline);
+        text
+    }
+}
+
+impl Drop for CsvPipeline {
+    /// An abandoned pipeline (the run failed) stops its thread.
+    fn drop(&mut self) {
+        self.to_formatter = None;
+        if let Some(h) = self.formatter.take() {
+            let _ = h.join();
+        }
+    }
+}
+
+/// Writes the text of [`CsvPipeline::finish`].
+pub fn write_text_blocks<W: Write>(mut w: W, text: &[String]) -> io::Result<()> {
+    for t in text {
+        w.write_all(t.as_bytes())?;
+    }
+    w.flush()
+}
+
 /// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
 fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
     out.reserve(samples.len() * 180);
@@ -175,5 +291,48 @@ mod tests {
             assert!(got == expected.as_bytes(), "{n} samples");
             assert_eq!(got.iter().filter(|&&c| c == b'\n').count(), n + 1);
         }
+    }
+
+    #[test]
+    fn pipeline_writes_the_bytes_of_write_timeseries() {
+        let sample = |k: usize| {
+            let t = k as f64 * 1e-3;
+            Sample {
+                t_s: t,
+                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
+                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
+                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
+                alpha_rad: 0.5,
+                theta_m_rad: 90.0 * t,
+                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
+                bushing_friction_nm: k.is_multiple_of(5).then_some(t),
+                ..Sample::default()
+            }
+        };
+        for (n, block) in [
+            (0, 7),
+            (1, 1),
+            (5000, 1),
+            (5000, 1024),
+            (20001, 1024),
+            (3000, 9999),
+        ] {
+            let ts = TimeSeries {
+                samples: (0..n).map(sample).collect(),
+            };
+            let mut expected = Vec::new();
+            write_timeseries(&mut expected, &ts).unwrap();
+            let mut pipeline = CsvPipeline::new();
+            for chunk in ts.samples.chunks(block) {
+                pipeline.push(chunk);
+            }
+            let mut got = Vec::new();
+            write_text_blocks(&mut got, &pipeline.finish()).unwrap();
+            assert!(got == expected, "{n} samples in blocks of {block}");
+        }
+        // dropped before finishing (a failed run): the thread ends, nothing is written
+        let mut pipeline = CsvPipeline::new();
+        pipeline.push(&[sample(1)]);
+        drop(pipeline);
     }
 }

@@ -122,19 +122,31 @@ pub fn simulate_loaded(
     loaded: &crate::spec::design_file::LoadedDesign,
     request: &SimulateRequest,
 ) -> Result<crate::model::models::DynamicRun, Error> {
-    simulate_at(&loaded.design, Some(&loaded.path), request)
+    simulate_at(&loaded.design, Some(&loaded.path), request, &mut |_| {})
+}
+
+/// [`simulate_loaded`], handing the samples to `on_block` in time order as they are computed
+/// ([`crate::models::run_dynamic_observed`]): `studies simulate` formats its CSV with a
+/// [`crate::csv_out::CsvPipeline`] while the model integrates.
+pub fn simulate_loaded_observed(
+    loaded: &crate::spec::design_file::LoadedDesign,
+    request: &SimulateRequest,
+    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+) -> Result<crate::model::models::DynamicRun, Error> {
+    simulate_at(&loaded.design, Some(&loaded.path), request, on_block)
 }
 
 /// Runs the request on `design` (a `[propeller.hydro]` table, if any, relative to the working
 /// directory).
 pub fn simulate(design: &Design, request: &SimulateRequest) -> Result<TimeSeries, Error> {
-    simulate_at(design, None, request).map(|r| r.series)
+    simulate_at(design, None, request, &mut |_| {}).map(|r| r.series)
 }
 
 fn simulate_at(
     design: &Design,
     path: Option<&std::path::Path>,
     request: &SimulateRequest,
+    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
 ) -> Result<crate::model::models::DynamicRun, Error> {
     let scenario = request.scenario(design)?;
     let coupling = build_coupling(design, request.coupling)?;
@@ -152,12 +164,13 @@ fn simulate_at(
         bushing_load_friction: Some(request.bushing_load_friction),
     };
     let load = crate::model::hydro::propeller_load(design, path)?;
-    crate::model::models::run_dynamic_with(
+    crate::model::models::run_dynamic_observed(
         design,
         request.model,
         coupling.as_ref(),
         &scenario,
         &options,
         load,
+        on_block,
     )
 }

@@ -282,6 +282,21 @@ pub fn run_dynamic_with(
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
 ) -> Result<DynamicRun, Error> {
+    run_dynamic_observed(design, kind, coupling, scenario, options, load, &mut |_| {})
+}
+
+/// [`run_dynamic_with`], handing the samples to `on_block` in time order as they are computed
+/// (blocks of [`crate::csv_out::PIPELINE_BLOCK`] from the reduced model, while it integrates;
+/// the whole series at once from the rigid model): every sample exactly once.
+pub fn run_dynamic_observed(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+    load: Option<Arc<dyn PropellerLoad>>,
+    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+) -> Result<DynamicRun, Error> {
     let slip_margin = load.as_ref().and_then(|l| {
         crate::model::hydro::min_slip_margin_over(
             design,
@@ -291,7 +306,7 @@ pub fn run_dynamic_with(
             scenario.voltage.at(f64::MAX),
         )
     });
-    let series = run_model(design, kind, coupling, scenario, options, load)?;
+    let series = run_model(design, kind, coupling, scenario, options, load, on_block)?;
     let slip = crate::model::hydro::slip_of_run(coupling, scenario, &series);
     Ok(DynamicRun {
         series,
@@ -307,6 +322,7 @@ fn run_model(
     scenario: &Scenario,
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
+    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
 ) -> Result<TimeSeries, Error> {
     check_alpha_range(coupling, scenario.alpha.max_abs_alpha_rad(), "alpha")?;
     match kind {
@@ -321,7 +337,10 @@ fn run_model(
             if let Some(l) = load {
                 model = model.with_propeller_load(l);
             }
-            Ok(model.simulate(coupling, scenario)?)
+            let block = crate::csv_out::PIPELINE_BLOCK;
+            Ok(model
+                .run_observed(coupling, scenario, block, on_block)?
+                .series)
         }
         DynamicKind::Rigid => {
             let mut opts = rmct_rigid::RigidOptions::default();
@@ -335,7 +354,9 @@ fn run_model(
             if let Some(l) = load {
                 model = model.with_propeller_load(l);
             }
-            Ok(model.simulate(coupling, scenario)?)
+            let series = model.simulate(coupling, scenario)?;
+            on_block(&series.samples);
+            Ok(series)
         }
     }
 }

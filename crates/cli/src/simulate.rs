@@ -81,9 +81,16 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         load_torque_nm: a.load_nm,
         bushing_load_friction: !a.no_bushing_load_friction,
     };
-    // the CSV is formatted on a second thread while the model integrates, and written once
-    // the run has succeeded (same bytes as csv_out::write_timeseries)
-    let mut csv = csv_out::CsvPipeline::new();
+    // the CSV is formatted and written on a second thread while the model integrates (same
+    // bytes as csv_out::write_timeseries); the output is opened at the first sample
+    let out = a.out.clone();
+    let open = move || -> std::io::Result<Box<dyn std::io::Write + Send>> {
+        Ok(match out {
+            Some(path) => Box::new(PathWriter::create(path)?),
+            None => Box::new(std::io::BufWriter::new(std::io::stdout())),
+        })
+    };
+    let mut csv = csv_out::CsvPipeline::new(open)?;
     let run = simulate_loaded_observed(&loaded, &request, &mut |block| csv.push(block))?;
     if let Some(m) = run.slip_margin {
         eprintln!("slip margin (closed form, worst alpha of the scenario): {m:.3}");
@@ -92,8 +99,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         eprintln!("event: {}", e.line());
     }
     let ts = run.series;
-    let text = csv.finish();
-    crate::write_output(a.out.as_deref(), |w| csv_out::write_text_blocks(w, &text))?;
+    csv.finish()?;
     if let Some(path) = &a.plot {
         ensure_parent(path)?;
         let title = format!(
@@ -114,4 +120,43 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         );
     }
     Ok(ExitCode::SUCCESS)
+}
+
+/// A buffered output file whose errors name it (`PATH: error`), as `crate::write_output`'s.
+struct PathWriter {
+    file: std::io::BufWriter<std::fs::File>,
+    path: PathBuf,
+}
+
+impl PathWriter {
+    /// Creates the file (and its parent directory).
+    fn create(path: PathBuf) -> std::io::Result<Self> {
+        let named = |e: std::io::Error, p: &std::path::Path| {
+            std::io::Error::new(e.kind(), format!("{}: {e}", p.display()))
+        };
+        if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
+            std::fs::create_dir_all(p).map_err(|e| named(e, p))?;
+        }
+        let file = std::fs::File::create(&path).map_err(|e| named(e, &path))?;
+        Ok(Self {
+            file: std::io::BufWriter::new(file),
+            path,
+        })
+    }
+
+    fn named(&self, e: std::io::Error) -> std::io::Error {
+        std::io::Error::new(e.kind(), format!("{}: {e}", self.path.display()))
+    }
+}
+
+impl std::io::Write for PathWriter {
+    fn write(&mut self, buf: &[u8]) -> std::io::Result<usize> {
+        self.file.write(buf).map_err(|e| self.named(e))
+    }
+    fn write_all(&mut self, buf: &[u8]) -> std::io::Result<()> {
+        self.file.write_all(buf).map_err(|e| self.named(e))
+    }
+    fn flush(&mut self) -> std::io::Result<()> {
+        self.file.flush().map_err(|e| self.named(e))
+    }
 }

@@ -72,116 +72,120 @@ pub const BLOCK_LINES: usize = 8192;
 /// caches and their buffers are reused).
 pub const PIPELINE_BLOCK: usize = 1024;
 
-/// The CSV of [`write_timeseries`], formatted on a second thread while the series is being
-/// computed: [`CsvPipeline::push`] hands over each block of new samples as the model produces
-/// it (`rmct_reduced::ReducedModel::run_observed`), one formatter thread formats the blocks in
-/// the order received, and [`CsvPipeline::finish`] returns the text, header first. The bytes
-/// are those of [`write_timeseries`] on the whole series (tested), whatever the block sizes.
-/// Nothing is written until the caller writes the text: a run that fails leaves no output.
+/// The CSV of [`write_timeseries`], formatted and written on a second thread while the series
+/// is being computed: [`CsvPipeline::push`] hands over each block of new samples as the model
+/// produces it (`rmct_reduced::ReducedModel::run_observed`); one formatter thread formats the
+/// blocks in the order received into a reused buffer and writes them, so the bytes are those
+/// of [`write_timeseries`] on the whole series (tested), whatever the block sizes, and neither
+/// the text nor the file write waits for the end of the run. The writer is opened (`open`) on
+/// the first block: a run that fails before its first sample creates no output; one that
+/// fails later keeps the samples computed so far. [`CsvPipeline::finish`] flushes and returns
+/// the writer, or the first I/O error.
 #[derive(Debug)]
-pub struct CsvPipeline {
-    to_formatter: Option<std::sync::mpsc::Sender<Vec<rmct_core::Sample>>>,
-    recycled: Option<std::sync::mpsc::Receiver<Vec<rmct_core::Sample>>>,
-    formatter: Option<std::thread::JoinHandle<Vec<String>>>,
-    /// The text, when no thread could be started (formatted in `push` instead).
-    inline: Vec<String>,
+pub struct CsvPipeline<W: Write + Send + 'static> {
+    to_formatter: Option<std::sync::mpsc::Sender<Message>>,
+    recycled: std::sync::mpsc::Receiver<Vec<rmct_core::Sample>>,
+    formatter: Option<std::thread::JoinHandle<io::Result<Option<W>>>>,
 }
 
-impl Default for CsvPipeline {
-    fn default() -> Self {
-        Self::new()
-    }
+/// What the formatter thread of a [`CsvPipeline`] receives.
+#[derive(Debug)]
+enum Message {
+    Block(Vec<rmct_core::Sample>),
+    Finish,
 }
 
-impl CsvPipeline {
-    /// Starts the formatter thread (or, if the system refuses one, formats in `push`).
-    pub fn new() -> Self {
-        let (tx, rx) = std::sync::mpsc::channel::<Vec<rmct_core::Sample>>();
+impl<W: Write + Send + 'static> CsvPipeline<W> {
+    /// Starts the formatter thread; `open` makes the writer when the first block arrives (or
+    /// at [`CsvPipeline::finish`] if no sample ever came).
+    pub fn new(open: impl FnOnce() -> io::Result<W> + Send + 'static) -> io::Result<Self> {
+        let (tx, rx) = std::sync::mpsc::channel::<Message>();
         let (back_tx, back_rx) = std::sync::mpsc::channel();
-        let mut header = TIMESERIES_COLUMNS.join(",");
-        header.push('\n');
         let formatter = std::thread::Builder::new()
             .name("csv-format".into())
-            .spawn(move || {
-                let mut text = vec![header];
-                for mut block in rx {
-                    let mut out = String::new();
-                    format_block(&mut out, &block);
-                    text.push(out);
-                    block.clear();
-                    // the producer may have finished: then the buffer is simply dropped
-                    let _ = back_tx.send(block);
+            .spawn(move || -> io::Result<Option<W>> {
+                let mut open = Some(open);
+                let mut w: Option<W> = None;
+                let mut text = String::new();
+                let mut opened = |w: &mut Option<W>| -> io::Result<()> {
+                    if let Some(open) = open.take() {
+                        let mut out = open()?;
+                        writeln!(out, "{}", TIMESERIES_COLUMNS.join(","))?;
+                        *w = Some(out);
+                    }
+                    Ok(())
+                };
+                // a closed channel without `Finish`: the run failed, keep what was written
+                while let Ok(message) = rx.recv() {
+                    match message {
+                        Message::Block(mut block) => {
+                            opened(&mut w)?;
+                            text.clear();
+                            format_block(&mut text, &block);
+                            if let Some(out) = w.as_mut() {
+                                out.write_all(text.as_bytes())?;
+                            }
+                            block.clear();
+                            // the producer may have finished: then the buffer is simply dropped
+                            let _ = back_tx.send(block);
+                        }
+                        Message::Finish => {
+                            opened(&mut w)?;
+                            break;
+                        }
+                    }
                 }
-                text
-            })
-            .ok();
-        let inline = if formatter.is_some() {
-            Vec::new()
-        } else {
-            let mut header = TIMESERIES_COLUMNS.join(",");
-            header.push('\n');
-            vec![header]
-        };
-        Self {
-            to_formatter: formatter.as_ref().map(|_| tx),
-            recycled: formatter.as_ref().map(|_| back_rx),
-            formatter,
-            inline,
-        }
+                if let Some(out) = w.as_mut() {
+                    out.flush()?;
+                }
+                Ok(w)
+            })?;
+        Ok(Self {
+            to_formatter: Some(tx),
+            recycled: back_rx,
+            formatter: Some(formatter),
+        })
     }
 
     /// Hands the next samples of the series over to the formatter (copied into a reused
-    /// buffer).
+    /// buffer). After an I/O error of the formatter the samples are dropped; `finish` reports
+    /// the error.
     pub fn push(&mut self, samples: &[rmct_core::Sample]) {
-        if samples.is_empty() {
-            return;
-        }
         if let Some(tx) = &self.to_formatter {
-            let mut block = self
-                .recycled
-                .as_ref()
-                .and_then(|r| r.try_recv().ok())
-                .unwrap_or_default();
+            let mut block = self.recycled.try_recv().unwrap_or_default();
             block.extend_from_slice(samples);
-            if tx.send(block).is_ok() {
-                return;
+            if tx.send(Message::Block(block)).is_err() {
+                // the formatter stopped on an I/O error
+                self.to_formatter = None;
             }
         }
-        let mut out = String::new();
-        format_block(&mut out, samples);
-        self.inline.push(out);
     }
 
-    /// Waits for the formatter and returns the CSV text in order (header first).
-    pub fn finish(mut self) -> Vec<String> {
-        self.to_formatter = None;
-        let mut text = match self.formatter.take().map(std::thread::JoinHandle::join) {
+    /// Waits for the formatter to write everything and returns the flushed writer.
+    pub fn finish(mut self) -> io::Result<W> {
+        if let Some(tx) = self.to_formatter.take() {
+            // a formatter stopped on an error reports it below
+            let _ = tx.send(Message::Finish);
+        }
+        match self.formatter.take().map(std::thread::JoinHandle::join) {
+            Some(Ok(Ok(Some(w)))) => Ok(w),
+            Some(Ok(Ok(None))) => Err(io::Error::other("CSV pipeline: no output opened")),
+            Some(Ok(Err(e))) => Err(e),
             // a panic in the formatter is a bug: re-raise it here
             Some(Err(panic)) => std::panic::resume_unwind(panic),
-            Some(Ok(text)) => text,
-            None => Vec::new(),
-        };
-        text.append(&mut self.inline);
-        text
+            None => Err(io::Error::other("CSV pipeline already finished")),
+        }
     }
 }
 
-impl Drop for CsvPipeline {
-    /// An abandoned pipeline (the run failed) stops its thread.
+impl<W: Write + Send + 'static> Drop for CsvPipeline<W> {
+    /// An abandoned pipeline (the run failed) writes what it was given, then stops its thread.
     fn drop(&mut self) {
         self.to_formatter = None;
         if let Some(h) = self.formatter.take() {
             let _ = h.join();
         }
     }
-}
-
-/// Writes the text of [`CsvPipeline::finish`].
-pub fn write_text_blocks<W: Write>(mut w: W, text: &[String]) -> io::Result<()> {
-    for t in text {
-        w.write_all(t.as_bytes())?;
-    }
-    w.flush()
 }
 
 /// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
@@ -322,17 +326,50 @@ mod tests {
             };
             let mut expected = Vec::new();
             write_timeseries(&mut expected, &ts).unwrap();
-            let mut pipeline = CsvPipeline::new();
+            let mut pipeline = CsvPipeline::new(|| Ok(Vec::<u8>::new())).unwrap();
             for chunk in ts.samples.chunks(block) {
                 pipeline.push(chunk);
             }
-            let mut got = Vec::new();
-            write_text_blocks(&mut got, &pipeline.finish()).unwrap();
+            let got = pipeline.finish().unwrap();
             assert!(got == expected, "{n} samples in blocks of {block}");
         }
-        // dropped before finishing (a failed run): the thread ends, nothing is written
-        let mut pipeline = CsvPipeline::new();
-        pipeline.push(&[sample(1)]);
+    }
+
+    /// A writer that fails: `finish` reports the error (no panic, no hang), and the samples
+    /// pushed after it are dropped.
+    #[test]
+    fn pipeline_reports_the_write_error() {
+        struct Full;
+        impl Write for Full {
+            fn write(&mut self, _: &[u8]) -> io::Result<usize> {
+                Err(io::Error::other("disk full"))
+            }
+            fn flush(&mut self) -> io::Result<()> {
+                Ok(())
+            }
+        }
+        let mut pipeline = CsvPipeline::new(|| Ok(Full)).unwrap();
+        for _ in 0..100 {
+            pipeline.push(&[Sample::default(); 10]);
+        }
+        let err = pipeline.finish().err().expect("the write fails");
+        assert_eq!(err.to_string(), "disk full");
+        let failing_open = CsvPipeline::<Vec<u8>>::new(|| Err(io::Error::other("no such dir")));
+        let err = failing_open.unwrap().finish().err().expect("open fails");
+        assert_eq!(err.to_string(), "no such dir");
+        // dropped before finishing (a failed run): the thread ends; before any sample, the
+        // output is never opened
+        let mut pipeline = CsvPipeline::new(|| Ok(Vec::<u8>::new())).unwrap();
+        pipeline.push(&[Sample::default()]);
         drop(pipeline);
+        let opened = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = opened.clone();
+        let pipeline = CsvPipeline::new(move || {
+            flag.store(true, std::sync::atomic::Ordering::SeqCst);
+            Ok(Vec::<u8>::new())
+        })
+        .unwrap();
+        drop(pipeline);
+        assert!(!opened.load(std::sync::atomic::Ordering::SeqCst));
     }
 }

@@ -7,14 +7,16 @@
 //! - `simulate_20s_alpha30_csv` (issue 9, last row): integration and the 20 001-line CSV of
 //!   `studies simulate` written to a buffer, old integrator (Dormand–Prince 5(4) at 1e-8) and new
 //!   (DOP853) side by side, and the whole request path of `studies simulate` (scenario, law,
-//!   run, slip check, CSV). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
+//!   run, slip check, CSV), formatted after the run on two threads (`studies_simulate_request`,
+//!   before issue 9's last changes) or while the model integrates (`…_pipelined`: what
+//!   `studies simulate` runs). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
 //!   each integrator against a tight reference is `cargo run --release -p rmct-reduced --example
 //!   accuracy` (crates/reduced/README.md).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{Design, Scenario, Simulator};
 use rmct_reduced::{Integrator, ReducedModel, ReducedOptions};
-use rmct_study::csv_out::write_timeseries;
-use rmct_study::simulate::{simulate, SimulateRequest};
+use rmct_study::csv_out::{write_timeseries, CsvPipeline};
+use rmct_study::simulate::{simulate, simulate_observed, SimulateRequest};
 
 const PROTOTYPE: &str = include_str!("../geometry/chocron2014.toml");
 
@@ -87,6 +89,18 @@ fn simulate_20s_alpha30_csv(c: &mut Criterion) {
             let ts = simulate(&design, &request).expect("runs");
             write_timeseries(&mut buffer, &ts).expect("in memory");
             std::hint::black_box(buffer.len())
+        })
+    });
+    // what `studies simulate` does now: the CSV formatted and written on a second thread
+    // while the model integrates (csv_out::CsvPipeline)
+    group.bench_function("studies_simulate_request_pipelined", |b| {
+        b.iter(|| {
+            let mut csv =
+                CsvPipeline::new(|| Ok(Vec::<u8>::with_capacity(4 << 20))).expect("thread");
+            let ts =
+                simulate_observed(&design, &request, &mut |block| csv.push(block)).expect("runs");
+            let text = csv.finish().expect("in memory");
+            std::hint::black_box((ts.samples.len(), text.len()))
         })
     });
     group.finish();

@@ -142,6 +142,16 @@ pub fn simulate(design: &Design, request: &SimulateRequest) -> Result<TimeSeries
     simulate_at(design, None, request, &mut |_| {}).map(|r| r.series)
 }
 
+/// [`simulate`], handing the samples to `on_block` in time order as they are computed (as
+/// [`simulate_loaded_observed`]).
+pub fn simulate_observed(
+    design: &Design,
+    request: &SimulateRequest,
+    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+) -> Result<TimeSeries, Error> {
+    simulate_at(design, None, request, on_block).map(|r| r.series)
+}
+
 fn simulate_at(
     design: &Design,
     path: Option<&std::path::Path>,

@@ -306,8 +306,25 @@ pub fn run_dynamic_observed(
             scenario.voltage.at(f64::MAX),
         )
     });
-    let series = run_model(design, kind, coupling, scenario, options, load, on_block)?;
-    let slip = crate::model::hydro::slip_of_run(coupling, scenario, &series);
+    // the slip check's pull-out search (static metrics of the law) does not depend on the run:
+    // it runs alongside the integration
+    let (series, pull_out) = std::thread::scope(|scope| {
+        let search = std::thread::Builder::new()
+            .spawn_scoped(scope, || {
+                crate::model::hydro::pull_out_twist_fn(coupling, scenario)
+            })
+            .ok();
+        let series = run_model(design, kind, coupling, scenario, options, load, on_block);
+        let pull_out = match search.map(std::thread::ScopedJoinHandle::join) {
+            Some(Ok(f)) => f,
+            // a panic in the search is a bug: re-raise it here
+            Some(Err(panic)) => std::panic::resume_unwind(panic),
+            None => crate::model::hydro::pull_out_twist_fn(coupling, scenario),
+        };
+        (series, pull_out)
+    });
+    let series = series?;
+    let slip = rmct_core::slip::detect_slip(&series, coupling.pole_count(), &pull_out);
     Ok(DynamicRun {
         series,
         slip,

@@ -204,52 +204,139 @@ impl ReducedModel {
 
     /// Runs `scenario` and also returns the integrator's statistics.
     pub fn run(&self, coupling: &dyn CouplingLaw, scenario: &Scenario) -> Result<Run, Error> {
-        self.run_observed(coupling, scenario, usize::MAX, &mut |_| {})
+        let mut samples = Vec::with_capacity(sample_count(scenario));
+        let stats = self.integrate(coupling, scenario, &mut |t, y| {
+            samples.push(self.sample(coupling, scenario, t, y))
+        })?;
+        Ok(Run {
+            series: TimeSeries { samples },
+            stats,
+        })
     }
 
     /// [`ReducedModel::run`], handing each block of `block_len` new samples to `on_block` as
     /// soon as it is complete (and the last, shorter block at the end), in time order: every
-    /// sample exactly once, the same samples as the returned run's. A caller can process the
-    /// output (format it, on another thread) while the integration goes on. Samples already
-    /// handed over stay valid if the run fails later.
+    /// sample exactly once, the same samples as the returned run's (bitwise: each sample is
+    /// the same function of the same state). A caller can process the output (format it, on
+    /// another thread) while the integration goes on. Samples already handed over stay valid
+    /// if the run fails later.
+    ///
+    /// The samples (coupling torques, servo torques, hydro load: about a fifth of the work of
+    /// a run) are computed from the integrated states on a second thread, which also calls
+    /// `on_block`; if no thread can be started, on this one.
     pub fn run_observed(
         &self,
         coupling: &dyn CouplingLaw,
         scenario: &Scenario,
         block_len: usize,
-        on_block: &mut dyn FnMut(&[Sample]),
+        on_block: &mut (dyn FnMut(&[Sample]) + Send),
     ) -> Result<Run, Error> {
         let block_len = block_len.max(1);
         scenario.validate()?;
-        let n = (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize;
-        let times: Vec<f64> = (0..=n)
-            .map(|k| k as f64 * scenario.sample_interval_s)
-            .collect();
-        let t_end = times[n];
-        let mut samples = Vec::with_capacity(n + 1);
-        let mut y = self.initial_state(scenario);
-        samples.push(self.sample(coupling, scenario, 0.0, &y));
-        if n == 0 {
-            on_block(&samples);
-            return Ok(Run {
-                series: TimeSeries { samples },
-                stats: SolverStats::default(),
+        let n = sample_count(scenario);
+        let sink = &mut *on_block;
+        let threaded = std::thread::scope(|scope| {
+            let (to_sampler, states) = std::sync::mpsc::channel::<Vec<(f64, State)>>();
+            let (recycle, recycled) = std::sync::mpsc::channel::<Vec<(f64, State)>>();
+            let sampler = std::thread::Builder::new()
+                .name("reduced-samples".into())
+                .spawn_scoped(scope, move || {
+                    let mut samples = Vec::with_capacity(n);
+                    for mut block in states {
+                        let start = samples.len();
+                        samples.extend(
+                            block
+                                .iter()
+                                .map(|(t, y)| self.sample(coupling, scenario, *t, y)),
+                        );
+                        sink(&samples[start..]);
+                        block.clear();
+                        // the integration may have ended: then the buffer is dropped
+                        let _ = recycle.send(block);
+                    }
+                    samples
+                });
+            let Ok(sampler) = sampler else {
+                return None;
+            };
+            let mut block = Vec::with_capacity(block_len.min(n));
+            let stats = self.integrate(coupling, scenario, &mut |t, y| {
+                block.push((t, *y));
+                if block.len() >= block_len {
+                    let next = recycled
+                        .try_recv()
+                        .unwrap_or_else(|_| Vec::with_capacity(block_len.min(n)));
+                    // a sampler that stopped (it panicked) is reported at the join below
+                    let _ = to_sampler.send(std::mem::replace(&mut block, next));
+                }
             });
+            if !block.is_empty() {
+                let _ = to_sampler.send(block);
+            }
+            drop(to_sampler);
+            let samples = match sampler.join() {
+                Ok(samples) => samples,
+                // a panic in the sampler is a bug: re-raise it here
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            Some(stats.map(|stats| Run {
+                series: TimeSeries { samples },
+                stats,
+            }))
+        });
+        match threaded {
+            Some(run) => run,
+            None => self.run_observed_here(coupling, scenario, block_len, on_block),
         }
-        let mut cursor = SampleCursor::new(&times[1..]);
-        let mut stats = SolverStats::default();
+    }
+
+    /// [`ReducedModel::run_observed`] on the calling thread alone.
+    fn run_observed_here(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        block_len: usize,
+        on_block: &mut (dyn FnMut(&[Sample]) + Send),
+    ) -> Result<Run, Error> {
+        let mut samples = Vec::with_capacity(sample_count(scenario));
         let mut emitted = 0;
-        if block_len == 1 {
-            on_block(&samples);
-            emitted = 1;
-        }
-        let mut out = |t: f64, y: &State| {
+        let stats = self.integrate(coupling, scenario, &mut |t, y| {
             samples.push(self.sample(coupling, scenario, t, y));
             if samples.len() - emitted >= block_len {
                 on_block(&samples[emitted..]);
                 emitted = samples.len();
             }
-        };
+        });
+        if samples.len() > emitted {
+            on_block(&samples[emitted..]);
+        }
+        Ok(Run {
+            series: TimeSeries { samples },
+            stats: stats?,
+        })
+    }
+
+    /// Integrates `scenario`, calling `out(t, y)` at every sample time in order, t = 0 first;
+    /// returns the integrator's statistics.
+    fn integrate(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        mut out: &mut dyn FnMut(f64, &State),
+    ) -> Result<SolverStats, Error> {
+        scenario.validate()?;
+        let n = sample_count(scenario) - 1;
+        let times: Vec<f64> = (0..=n)
+            .map(|k| k as f64 * scenario.sample_interval_s)
+            .collect();
+        let t_end = times[n];
+        let mut y = self.initial_state(scenario);
+        out(0.0, &y);
+        let mut stats = SolverStats::default();
+        if n == 0 {
+            return Ok(stats);
+        }
+        let mut cursor = SampleCursor::new(&times[1..]);
         let mut step = StepState::new(1e-5);
         let breaks = breakpoints(scenario, t_end);
         let mut t0 = 0.0;
@@ -297,14 +384,13 @@ impl ReducedModel {
             t0 = t1;
         }
         debug_assert!(cursor.done());
-        if samples.len() > emitted {
-            on_block(&samples[emitted..]);
-        }
-        Ok(Run {
-            series: TimeSeries { samples },
-            stats,
-        })
+        Ok(stats)
     }
+}
+
+/// Samples of a (validated) scenario: every `sample_interval_s` from 0 to `duration_s`.
+fn sample_count(scenario: &Scenario) -> usize {
+    (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize + 1
 }
 
 impl Simulator for ReducedModel {

@@ -131,7 +131,7 @@ pub fn simulate_loaded(
 pub fn simulate_loaded_observed(
     loaded: &crate::spec::design_file::LoadedDesign,
     request: &SimulateRequest,
-    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<crate::model::models::DynamicRun, Error> {
     simulate_at(&loaded.design, Some(&loaded.path), request, on_block)
 }
@@ -147,7 +147,7 @@ pub fn simulate(design: &Design, request: &SimulateRequest) -> Result<TimeSeries
 pub fn simulate_observed(
     design: &Design,
     request: &SimulateRequest,
-    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<TimeSeries, Error> {
     simulate_at(design, None, request, on_block).map(|r| r.series)
 }
@@ -156,7 +156,7 @@ fn simulate_at(
     design: &Design,
     path: Option<&std::path::Path>,
     request: &SimulateRequest,
-    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<crate::model::models::DynamicRun, Error> {
     let scenario = request.scenario(design)?;
     let coupling = build_coupling(design, request.coupling)?;

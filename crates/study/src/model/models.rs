@@ -295,7 +295,7 @@ pub fn run_dynamic_observed(
     scenario: &Scenario,
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
-    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<DynamicRun, Error> {
     let slip_margin = load.as_ref().and_then(|l| {
         crate::model::hydro::min_slip_margin_over(
@@ -339,7 +339,7 @@ fn run_model(
     scenario: &Scenario,
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
-    on_block: &mut dyn FnMut(&[rmct_core::Sample]),
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<TimeSeries, Error> {
     check_alpha_range(coupling, scenario.alpha.max_abs_alpha_rad(), "alpha")?;
     match kind {

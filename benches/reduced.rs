@@ -8,14 +8,14 @@
 //!   `studies simulate` written to a buffer, old integrator (Dormand–Prince 5(4) at 1e-8) and new
 //!   (DOP853) side by side, and the whole request path of `studies simulate` (scenario, law,
 //!   run, slip check, CSV), formatted after the run on two threads (`studies_simulate_request`,
-//!   before issue 9's last changes) or while the model integrates (`…_pipelined`: what
-//!   `studies simulate` runs). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
+//!   before issue 9's last changes) or while the model integrates (`…_pipelined`: samples and
+//!   CSV on a second thread, what `studies simulate` runs). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
 //!   each integrator against a tight reference is `cargo run --release -p rmct-reduced --example
 //!   accuracy` (crates/reduced/README.md).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{Design, Scenario, Simulator};
 use rmct_reduced::{Integrator, ReducedModel, ReducedOptions};
-use rmct_study::csv_out::{write_timeseries, CsvPipeline};
+use rmct_study::csv_out::{write_timeseries, CsvStream};
 use rmct_study::simulate::{simulate, simulate_observed, SimulateRequest};
 
 const PROTOTYPE: &str = include_str!("../geometry/chocron2014.toml");
@@ -91,12 +91,11 @@ fn simulate_20s_alpha30_csv(c: &mut Criterion) {
             std::hint::black_box(buffer.len())
         })
     });
-    // what `studies simulate` does now: the CSV formatted and written on a second thread
-    // while the model integrates (csv_out::CsvPipeline)
+    // what `studies simulate` does now: the samples computed, the CSV formatted and written on
+    // a second thread while the model integrates (run_observed, csv_out::CsvStream)
     group.bench_function("studies_simulate_request_pipelined", |b| {
         b.iter(|| {
-            let mut csv =
-                CsvPipeline::new(|| Ok(Vec::<u8>::with_capacity(4 << 20))).expect("thread");
+            let mut csv = CsvStream::new(|| Ok(Vec::<u8>::with_capacity(4 << 20)));
             let ts =
                 simulate_observed(&design, &request, &mut |block| csv.push(block)).expect("runs");
             let text = csv.finish().expect("in memory");

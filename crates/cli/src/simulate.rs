@@ -81,8 +81,9 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         load_torque_nm: a.load_nm,
         bushing_load_friction: !a.no_bushing_load_friction,
     };
-    // the CSV is formatted and written on a second thread while the model integrates (same
-    // bytes as csv_out::write_timeseries); the output is opened at the first sample
+    // the CSV is formatted and written block by block while the model integrates (on the
+    // reduced model's sampling thread; same bytes as csv_out::write_timeseries); the output is
+    // opened at the first sample
     let out = a.out.clone();
     let open = move || -> std::io::Result<Box<dyn std::io::Write + Send>> {
         Ok(match out {
@@ -90,7 +91,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
             None => Box::new(std::io::BufWriter::new(std::io::stdout())),
         })
     };
-    let mut csv = csv_out::CsvPipeline::new(open)?;
+    let mut csv = csv_out::CsvStream::new(open);
     let run = simulate_loaded_observed(&loaded, &request, &mut |block| csv.push(block))?;
     if let Some(m) = run.slip_margin {
         eprintln!("slip margin (closed form, worst alpha of the scenario): {m:.3}");

@@ -68,123 +68,81 @@ pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
 /// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
 pub const BLOCK_LINES: usize = 8192;
 
-/// Samples per block of a [`CsvPipeline`] (≈ 190 kB of samples and of text: blocks stay in the
+/// Samples per block of a [`CsvStream`] (≈ 190 kB of samples and of text: blocks stay in the
 /// caches and their buffers are reused).
 pub const PIPELINE_BLOCK: usize = 1024;
 
-/// The CSV of [`write_timeseries`], formatted and written on a second thread while the series
-/// is being computed: [`CsvPipeline::push`] hands over each block of new samples as the model
-/// produces it (`rmct_reduced::ReducedModel::run_observed`); one formatter thread formats the
-/// blocks in the order received into a reused buffer and writes them, so the bytes are those
-/// of [`write_timeseries`] on the whole series (tested), whatever the block sizes, and neither
-/// the text nor the file write waits for the end of the run. The writer is opened (`open`) on
-/// the first block: a run that fails before its first sample creates no output; one that
-/// fails later keeps the samples computed so far. [`CsvPipeline::finish`] flushes and returns
-/// the writer, or the first I/O error.
-#[derive(Debug)]
-pub struct CsvPipeline<W: Write + Send + 'static> {
-    to_formatter: Option<std::sync::mpsc::Sender<Message>>,
-    recycled: std::sync::mpsc::Receiver<Vec<rmct_core::Sample>>,
-    formatter: Option<std::thread::JoinHandle<io::Result<Option<W>>>>,
+/// The CSV of [`write_timeseries`], formatted and written block by block as the series is
+/// computed: [`CsvStream::push`] takes each block of new samples as the model hands it over
+/// (`rmct_reduced::ReducedModel::run_observed` calls it on its sampling thread, so the text is
+/// made and written while the integration goes on), and the bytes are those of
+/// [`write_timeseries`] on the whole series (tested), whatever the block sizes. The writer is
+/// opened (`open`) at the first block: a run refused before its first sample creates no
+/// output; one that fails later keeps the samples computed so far. After an I/O error the
+/// rest is dropped and [`CsvStream::finish`] returns the error.
+pub struct CsvStream<W: Write> {
+    open: Option<Box<dyn FnOnce() -> io::Result<W> + Send>>,
+    out: Option<W>,
+    text: String,
+    error: Option<io::Error>,
 }
 
-/// What the formatter thread of a [`CsvPipeline`] receives.
-#[derive(Debug)]
-enum Message {
-    Block(Vec<rmct_core::Sample>),
-    Finish,
+impl<W: Write> std::fmt::Debug for CsvStream<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvStream")
+            .field("opened", &self.out.is_some())
+            .field("error", &self.error)
+            .finish()
+    }
 }
 
-impl<W: Write + Send + 'static> CsvPipeline<W> {
-    /// Starts the formatter thread; `open` makes the writer when the first block arrives (or
-    /// at [`CsvPipeline::finish`] if no sample ever came).
-    pub fn new(open: impl FnOnce() -> io::Result<W> + Send + 'static) -> io::Result<Self> {
-        let (tx, rx) = std::sync::mpsc::channel::<Message>();
-        let (back_tx, back_rx) = std::sync::mpsc::channel();
-        let formatter = std::thread::Builder::new()
-            .name("csv-format".into())
-            .spawn(move || -> io::Result<Option<W>> {
-                let mut open = Some(open);
-                let mut w: Option<W> = None;
-                let mut text = String::new();
-                let mut opened = |w: &mut Option<W>| -> io::Result<()> {
-                    if let Some(open) = open.take() {
-                        let mut out = open()?;
-                        writeln!(out, "{}", TIMESERIES_COLUMNS.join(","))?;
-                        *w = Some(out);
-                    }
-                    Ok(())
-                };
-                // a closed channel without `Finish`: the run failed, keep what was written
-                while let Ok(message) = rx.recv() {
-                    match message {
-                        Message::Block(mut block) => {
-                            opened(&mut w)?;
-                            text.clear();
-                            format_block(&mut text, &block);
-                            if let Some(out) = w.as_mut() {
-                                out.write_all(text.as_bytes())?;
-                            }
-                            block.clear();
-                            // the producer may have finished: then the buffer is simply dropped
-                            let _ = back_tx.send(block);
-                        }
-                        Message::Finish => {
-                            opened(&mut w)?;
-                            break;
-                        }
-                    }
-                }
-                if let Some(out) = w.as_mut() {
-                    out.flush()?;
-                }
-                Ok(w)
-            })?;
-        Ok(Self {
-            to_formatter: Some(tx),
-            recycled: back_rx,
-            formatter: Some(formatter),
-        })
+impl<W: Write> CsvStream<W> {
+    /// A stream whose writer `open` makes at the first block (or at [`CsvStream::finish`]).
+    pub fn new(open: impl FnOnce() -> io::Result<W> + Send + 'static) -> Self {
+        Self {
+            open: Some(Box::new(open)),
+            out: None,
+            text: String::new(),
+            error: None,
+        }
     }
 
-    /// Hands the next samples of the series over to the formatter (copied into a reused
-    /// buffer). After an I/O error of the formatter the samples are dropped; `finish` reports
-    /// the error.
+    /// Opens the writer and writes the header, once.
+    fn opened(&mut self) -> io::Result<&mut W> {
+        if let Some(open) = self.open.take() {
+            let mut w = open()?;
+            writeln!(w, "{}", TIMESERIES_COLUMNS.join(","))?;
+            self.out = Some(w);
+        }
+        self.out
+            .as_mut()
+            .ok_or_else(|| io::Error::other("CSV output not opened"))
+    }
+
+    /// Formats and writes the next samples of the series (into a reused buffer).
     pub fn push(&mut self, samples: &[rmct_core::Sample]) {
-        if let Some(tx) = &self.to_formatter {
-            let mut block = self.recycled.try_recv().unwrap_or_default();
-            block.extend_from_slice(samples);
-            if tx.send(Message::Block(block)).is_err() {
-                // the formatter stopped on an I/O error
-                self.to_formatter = None;
-            }
+        if self.error.is_some() {
+            return;
+        }
+        let mut text = std::mem::take(&mut self.text);
+        text.clear();
+        format_block(&mut text, samples);
+        let written = self.opened().and_then(|w| w.write_all(text.as_bytes()));
+        self.text = text;
+        if let Err(e) = written {
+            self.error = Some(e);
         }
     }
 
-    /// Waits for the formatter to write everything and returns the flushed writer.
+    /// Flushes and returns the writer, or the first I/O error.
     pub fn finish(mut self) -> io::Result<W> {
-        if let Some(tx) = self.to_formatter.take() {
-            // a formatter stopped on an error reports it below
-            let _ = tx.send(Message::Finish);
+        if let Some(e) = self.error.take() {
+            return Err(e);
         }
-        match self.formatter.take().map(std::thread::JoinHandle::join) {
-            Some(Ok(Ok(Some(w)))) => Ok(w),
-            Some(Ok(Ok(None))) => Err(io::Error::other("CSV pipeline: no output opened")),
-            Some(Ok(Err(e))) => Err(e),
-            // a panic in the formatter is a bug: re-raise it here
-            Some(Err(panic)) => std::panic::resume_unwind(panic),
-            None => Err(io::Error::other("CSV pipeline already finished")),
-        }
-    }
-}
-
-impl<W: Write + Send + 'static> Drop for CsvPipeline<W> {
-    /// An abandoned pipeline (the run failed) writes what it was given, then stops its thread.
-    fn drop(&mut self) {
-        self.to_formatter = None;
-        if let Some(h) = self.formatter.take() {
-            let _ = h.join();
-        }
+        self.opened()?.flush()?;
+        self.out
+            .take()
+            .ok_or_else(|| io::Error::other("CSV output not opened"))
     }
 }
 
@@ -298,7 +256,7 @@ mod tests {
     }
 
     #[test]
-    fn pipeline_writes_the_bytes_of_write_timeseries() {
+    fn stream_writes_the_bytes_of_write_timeseries() {
         let sample = |k: usize| {
             let t = k as f64 * 1e-3;
             Sample {
@@ -326,19 +284,19 @@ mod tests {
             };
             let mut expected = Vec::new();
             write_timeseries(&mut expected, &ts).unwrap();
-            let mut pipeline = CsvPipeline::new(|| Ok(Vec::<u8>::new())).unwrap();
+            let mut stream = CsvStream::new(|| Ok(Vec::<u8>::new()));
             for chunk in ts.samples.chunks(block) {
-                pipeline.push(chunk);
+                stream.push(chunk);
             }
-            let got = pipeline.finish().unwrap();
+            let got = stream.finish().unwrap();
             assert!(got == expected, "{n} samples in blocks of {block}");
         }
     }
 
-    /// A writer that fails: `finish` reports the error (no panic, no hang), and the samples
-    /// pushed after it are dropped.
+    /// A writer that fails, or cannot be opened: `finish` reports the error; a stream that
+    /// never got a sample and is dropped (a refused run) never opens its output.
     #[test]
-    fn pipeline_reports_the_write_error() {
+    fn stream_reports_the_write_error_and_opens_lazily() {
         struct Full;
         impl Write for Full {
             fn write(&mut self, _: &[u8]) -> io::Result<usize> {
@@ -348,28 +306,22 @@ mod tests {
                 Ok(())
             }
         }
-        let mut pipeline = CsvPipeline::new(|| Ok(Full)).unwrap();
+        let mut stream = CsvStream::new(|| Ok(Full));
         for _ in 0..100 {
-            pipeline.push(&[Sample::default(); 10]);
+            stream.push(&[Sample::default(); 10]);
         }
-        let err = pipeline.finish().err().expect("the write fails");
+        let err = stream.finish().err().expect("the write fails");
         assert_eq!(err.to_string(), "disk full");
-        let failing_open = CsvPipeline::<Vec<u8>>::new(|| Err(io::Error::other("no such dir")));
-        let err = failing_open.unwrap().finish().err().expect("open fails");
+        let stream = CsvStream::<Vec<u8>>::new(|| Err(io::Error::other("no such dir")));
+        let err = stream.finish().err().expect("open fails");
         assert_eq!(err.to_string(), "no such dir");
-        // dropped before finishing (a failed run): the thread ends; before any sample, the
-        // output is never opened
-        let mut pipeline = CsvPipeline::new(|| Ok(Vec::<u8>::new())).unwrap();
-        pipeline.push(&[Sample::default()]);
-        drop(pipeline);
         let opened = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let flag = opened.clone();
-        let pipeline = CsvPipeline::new(move || {
+        let stream = CsvStream::new(move || {
             flag.store(true, std::sync::atomic::Ordering::SeqCst);
             Ok(Vec::<u8>::new())
-        })
-        .unwrap();
-        drop(pipeline);
+        });
+        drop(stream);
         assert!(!opened.load(std::sync::atomic::Ordering::SeqCst));
     }
 }

@@ -127,7 +127,7 @@ pub fn simulate_loaded(
 
 /// [`simulate_loaded`], handing the samples to `on_block` in time order as they are computed
 /// ([`crate::models::run_dynamic_observed`]): `studies simulate` formats its CSV with a
-/// [`crate::csv_out::CsvPipeline`] while the model integrates.
+/// [`crate::csv_out::CsvStream`] while the model integrates.
 pub fn simulate_loaded_observed(
     loaded: &crate::spec::design_file::LoadedDesign,
     request: &SimulateRequest,

@@ -17,9 +17,10 @@
 //! apart for |x| ≤ 10⁵, and identical in the large majority of points). Outside |x| ≤ 2¹⁹·π/2
 //! (≈ 8.2·10⁵ rad) and for non-finite x it is the standard library's `sin_cos`. Deterministic:
 //! plain IEEE-754 double operations in a fixed order (no FMA, no table, no thread state).
+#![allow(clippy::excessive_precision)] // fdlibm's constants as published
 
 /// 2/π.
-const INV_PIO2: f64 = 6.36619772367581382433e-01;
+const INV_PIO2: f64 = std::f64::consts::FRAC_2_PI;
 /// First 33 bits of π/2, and π/2 − PIO2_1 to 53 bits.
 const PIO2_1: f64 = 1.57079632673412561417e+00;
 const PIO2_1T: f64 = 6.07710050650619224932e-11;
@@ -53,7 +54,7 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     if ax <= std::f64::consts::FRAC_PI_4 {
         return (kernel_sin(x, 0.0), kernel_cos(x, 0.0));
     }
-    if !(ax <= MEDIUM) {
+    if ax.is_nan() || ax > MEDIUM {
         return x.sin_cos();
     }
     let nf = (x * INV_PIO2 + ROUND) - ROUND;

@@ -310,10 +310,14 @@ mod tests {
         for _ in 0..100 {
             stream.push(&[Sample::default(); 10]);
         }
-        let err = stream.finish().err().expect("the write fails");
+        let Err(err) = stream.finish() else {
+            panic!("the write fails")
+        };
         assert_eq!(err.to_string(), "disk full");
         let stream = CsvStream::<Vec<u8>>::new(|| Err(io::Error::other("no such dir")));
-        let err = stream.finish().err().expect("open fails");
+        let Err(err) = stream.finish() else {
+            panic!("open fails")
+        };
         assert_eq!(err.to_string(), "no such dir");
         let opened = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
         let flag = opened.clone();

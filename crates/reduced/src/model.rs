@@ -204,6 +204,7 @@ impl ReducedModel {
 
     /// Runs `scenario` and also returns the integrator's statistics.
     pub fn run(&self, coupling: &dyn CouplingLaw, scenario: &Scenario) -> Result<Run, Error> {
+        scenario.validate()?;
         let mut samples = Vec::with_capacity(sample_count(scenario));
         let stats = self.integrate(coupling, scenario, &mut |t, y| {
             samples.push(self.sample(coupling, scenario, t, y))

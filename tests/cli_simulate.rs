@@ -1,7 +1,8 @@
 //! `studies simulate` through the command line against the paper's Fig. 10 (α = 0, U = 6.44 V step
 //! from rest): ω_m∞ = 885 r/min ± 1 %, I_m∞ = 575 mA ± 2 %, τ0 = 350 ms ± 5 % (time to 63 % of
 //! the final speed), no slip (propeller mean speed = motor's within 0.1 % over the last 0.5 s);
-//! byte-identical CSV on a second run; α = 30° runs stably and the propeller still follows.
+//! byte-identical CSV on a second run; α = 30° runs stably and the propeller still follows; the
+//! streamed CSV is the one-pass writer's.
 
 use assert_cmd::Command;
 
@@ -201,4 +202,34 @@ fn servo_torque_on_an_alpha_move_agrees_between_models_with_the_network() {
         (hold_rigid - hold_reduced).abs() <= 0.02 * hold_reduced.abs(),
         "hold {hold_rigid} vs {hold_reduced}"
     );
+}
+
+/// The CSV that `studies simulate` formats and writes while it integrates (on the reduced
+/// model's sampling thread) has the bytes of the one-pass writer on the library's run of the
+/// same request (α = 30°, 2 s), and so does its standard output.
+#[test]
+fn streamed_csv_is_the_one_pass_csv() {
+    let (_, streamed) = simulate(&["--alpha-deg", "30", "--duration", "2"]);
+    let design = rmct_core::Design::from_toml_str(&std::fs::read_to_string(DESIGN).unwrap())
+        .expect("bundled design");
+    let request = rmct_study::simulate::SimulateRequest {
+        alpha_deg: 30.0,
+        duration_s: 2.0,
+        ..Default::default()
+    };
+    let ts = rmct_study::simulate::simulate(&design, &request).expect("runs");
+    let mut one_pass = Vec::new();
+    rmct_study::csv_out::write_timeseries(&mut one_pass, &ts).unwrap();
+    assert_eq!(ts.samples.len(), 2001);
+    assert!(
+        streamed == one_pass,
+        "streamed CSV differs from the one-pass CSV"
+    );
+    let stdout = Command::cargo_bin("studies")
+        .unwrap()
+        .args(["simulate", DESIGN, "--alpha-deg", "30", "--duration", "2"])
+        .output()
+        .unwrap();
+    assert!(stdout.status.success());
+    assert!(stdout.stdout == one_pass, "standard output differs");
 }

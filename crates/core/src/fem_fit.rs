@@ -213,7 +213,7 @@ impl CouplingLaw for FemFit {
     /// [T_m, T_h] without the fork sums (the same operations as [`FemFit::torques`], so the
     /// same bits).
     fn drive_torques_nm(&self, s: &AngleState) -> [f64; 2] {
-        let (_, ca) = sin_cos(s.alpha_rad);
+        let ca = crate::trig::cos(s.alpha_rad);
         let a = self.scale_from_cos(ca);
         let sums = self.sums(s, ca, 0.0, false);
         let gamma = a * sums.plain;

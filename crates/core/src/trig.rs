@@ -81,6 +81,17 @@ pub fn sin_cos(x: f64) -> (f64, f64) {
     }
 }
 
+/// cos x, bitwise the second value of [`sin_cos`]`(x)`; for |x| ≤ π/4 (an α of the coupling
+/// laws) without the sine's polynomial.
+#[inline]
+pub fn cos(x: f64) -> f64 {
+    if x.abs() <= std::f64::consts::FRAC_PI_4 {
+        kernel_cos(x, 0.0)
+    } else {
+        sin_cos(x).1
+    }
+}
+
 /// sin(x + y) for |x| ≤ π/4, |y| ≤ ulp(x)/2 (fdlibm `__kernel_sin`).
 #[inline(always)]
 fn kernel_sin(x: f64, y: f64) -> f64 {
@@ -176,6 +187,16 @@ mod tests {
         }
         assert!(exact * 10 > total * 9, "{exact} of {total} bitwise equal");
         assert!(sin_cos(f64::NAN).0.is_nan() && sin_cos(f64::INFINITY).1.is_nan());
+    }
+
+    #[test]
+    fn cos_is_the_cos_of_sin_cos() {
+        for i in 0..100_000 {
+            let x = -3000.0 + 0.0600001 * i as f64;
+            assert_eq!(super::cos(x).to_bits(), sin_cos(x).1.to_bits(), "{x}");
+            let a = -0.8 + 1.6e-5 * i as f64;
+            assert_eq!(super::cos(a).to_bits(), sin_cos(a).1.to_bits(), "{a}");
+        }
     }
 
     #[test]

@@ -111,7 +111,8 @@ impl ReducedModel {
         let (m, p) = (&self.params.motor, &self.params.propeller);
         let [theta_m, twist, current, w_m, w_h] = *y;
         let alpha = scenario.alpha.at(t_s).alpha_rad;
-        let tq = coupling.torques(&AngleState {
+        // the drive torques only: the fork torque is sampled, not integrated
+        let [motor_nm, propeller_nm] = coupling.drive_torques_nm(&AngleState {
             theta_m_rad: theta_m,
             theta_h_rad: theta_m - twist,
             alpha_rad: alpha,
@@ -120,13 +121,13 @@ impl ReducedModel {
         let dw_m = if self.options.lock_motor {
             0.0
         } else {
-            (m.torque_nm(current) + tq.motor_nm - m.friction_nm(w_m)) / m.inertia_kg_m2
+            (m.torque_nm(current) + motor_nm - m.friction_nm(w_m)) / m.inertia_kg_m2
         };
         let hydro_nm = self
             .propeller_load
             .as_ref()
             .map_or(0.0, |l| l.load_at(w_h).torque_nm);
-        let dw_h = (tq.propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
+        let dw_h = (propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
             / p.inertia_z_kg_m2;
         [w_m, w_m - w_h, di, dw_m, dw_h]
     }
@@ -204,23 +205,139 @@ impl ReducedModel {
     /// Runs `scenario` and also returns the integrator's statistics.
     pub fn run(&self, coupling: &dyn CouplingLaw, scenario: &Scenario) -> Result<Run, Error> {
         scenario.validate()?;
-        let n = (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize;
+        let mut samples = Vec::with_capacity(sample_count(scenario));
+        let stats = self.integrate(coupling, scenario, &mut |t, y| {
+            samples.push(self.sample(coupling, scenario, t, y))
+        })?;
+        Ok(Run {
+            series: TimeSeries { samples },
+            stats,
+        })
+    }
+
+    /// [`ReducedModel::run`], handing each block of `block_len` new samples to `on_block` as
+    /// soon as it is complete (and the last, shorter block at the end), in time order: every
+    /// sample exactly once, the same samples as the returned run's (bitwise: each sample is
+    /// the same function of the same state). A caller can process the output (format it, on
+    /// another thread) while the integration goes on. Samples already handed over stay valid
+    /// if the run fails later.
+    ///
+    /// The samples (coupling torques, servo torques, hydro load: about a fifth of the work of
+    /// a run) are computed from the integrated states on a second thread, which also calls
+    /// `on_block`; if no thread can be started, on this one.
+    pub fn run_observed(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        block_len: usize,
+        on_block: &mut (dyn FnMut(&[Sample]) + Send),
+    ) -> Result<Run, Error> {
+        let block_len = block_len.max(1);
+        scenario.validate()?;
+        let n = sample_count(scenario);
+        let sink = &mut *on_block;
+        let threaded = std::thread::scope(|scope| {
+            let (to_sampler, states) = std::sync::mpsc::channel::<Vec<(f64, State)>>();
+            let (recycle, recycled) = std::sync::mpsc::channel::<Vec<(f64, State)>>();
+            let sampler = std::thread::Builder::new()
+                .name("reduced-samples".into())
+                .spawn_scoped(scope, move || {
+                    let mut samples = Vec::with_capacity(n);
+                    for mut block in states {
+                        let start = samples.len();
+                        samples.extend(
+                            block
+                                .iter()
+                                .map(|(t, y)| self.sample(coupling, scenario, *t, y)),
+                        );
+                        sink(&samples[start..]);
+                        block.clear();
+                        // the integration may have ended: then the buffer is dropped
+                        let _ = recycle.send(block);
+                    }
+                    samples
+                });
+            let Ok(sampler) = sampler else {
+                return None;
+            };
+            let mut block = Vec::with_capacity(block_len.min(n));
+            let stats = self.integrate(coupling, scenario, &mut |t, y| {
+                block.push((t, *y));
+                if block.len() >= block_len {
+                    let next = recycled
+                        .try_recv()
+                        .unwrap_or_else(|_| Vec::with_capacity(block_len.min(n)));
+                    // a sampler that stopped (it panicked) is reported at the join below
+                    let _ = to_sampler.send(std::mem::replace(&mut block, next));
+                }
+            });
+            if !block.is_empty() {
+                let _ = to_sampler.send(block);
+            }
+            drop(to_sampler);
+            let samples = match sampler.join() {
+                Ok(samples) => samples,
+                // a panic in the sampler is a bug: re-raise it here
+                Err(panic) => std::panic::resume_unwind(panic),
+            };
+            Some(stats.map(|stats| Run {
+                series: TimeSeries { samples },
+                stats,
+            }))
+        });
+        match threaded {
+            Some(run) => run,
+            None => self.run_observed_here(coupling, scenario, block_len, on_block),
+        }
+    }
+
+    /// [`ReducedModel::run_observed`] on the calling thread alone.
+    fn run_observed_here(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        block_len: usize,
+        on_block: &mut (dyn FnMut(&[Sample]) + Send),
+    ) -> Result<Run, Error> {
+        let mut samples = Vec::with_capacity(sample_count(scenario));
+        let mut emitted = 0;
+        let stats = self.integrate(coupling, scenario, &mut |t, y| {
+            samples.push(self.sample(coupling, scenario, t, y));
+            if samples.len() - emitted >= block_len {
+                on_block(&samples[emitted..]);
+                emitted = samples.len();
+            }
+        });
+        if samples.len() > emitted {
+            on_block(&samples[emitted..]);
+        }
+        Ok(Run {
+            series: TimeSeries { samples },
+            stats: stats?,
+        })
+    }
+
+    /// Integrates `scenario`, calling `out(t, y)` at every sample time in order, t = 0 first;
+    /// returns the integrator's statistics.
+    fn integrate(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        mut out: &mut dyn FnMut(f64, &State),
+    ) -> Result<SolverStats, Error> {
+        scenario.validate()?;
+        let n = sample_count(scenario) - 1;
         let times: Vec<f64> = (0..=n)
             .map(|k| k as f64 * scenario.sample_interval_s)
             .collect();
         let t_end = times[n];
-        let mut samples = Vec::with_capacity(n + 1);
         let mut y = self.initial_state(scenario);
-        samples.push(self.sample(coupling, scenario, 0.0, &y));
+        out(0.0, &y);
+        let mut stats = SolverStats::default();
         if n == 0 {
-            return Ok(Run {
-                series: TimeSeries { samples },
-                stats: SolverStats::default(),
-            });
+            return Ok(stats);
         }
         let mut cursor = SampleCursor::new(&times[1..]);
-        let mut stats = SolverStats::default();
-        let mut out = |t: f64, y: &State| samples.push(self.sample(coupling, scenario, t, y));
         let mut step = StepState::new(1e-5);
         let breaks = breakpoints(scenario, t_end);
         let mut t0 = 0.0;
@@ -268,11 +385,13 @@ impl ReducedModel {
             t0 = t1;
         }
         debug_assert!(cursor.done());
-        Ok(Run {
-            series: TimeSeries { samples },
-            stats,
-        })
+        Ok(stats)
     }
+}
+
+/// Samples of a (validated) scenario: every `sample_interval_s` from 0 to `duration_s`.
+fn sample_count(scenario: &Scenario) -> usize {
+    (scenario.duration_s / scenario.sample_interval_s + 1e-9).floor() as usize + 1
 }
 
 impl Simulator for ReducedModel {

@@ -68,6 +68,84 @@ pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
 /// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
 pub const BLOCK_LINES: usize = 8192;
 
+/// Samples per block of a [`CsvStream`] (≈ 190 kB of samples and of text: blocks stay in the
+/// caches and their buffers are reused).
+pub const PIPELINE_BLOCK: usize = 1024;
+
+/// The CSV of [`write_timeseries`], formatted and written block by block as the series is
+/// computed: [`CsvStream::push`] takes each block of new samples as the model hands it over
+/// (`rmct_reduced::ReducedModel::run_observed` calls it on its sampling thread, so the text is
+/// made and written while the integration goes on), and the bytes are those of
+/// [`write_timeseries`] on the whole series (tested), whatever the block sizes. The writer is
+/// opened (`open`) at the first block: a run refused before its first sample creates no
+/// output; one that fails later keeps the samples computed so far. After an I/O error the
+/// rest is dropped and [`CsvStream::finish`] returns the error.
+pub struct CsvStream<W: Write> {
+    open: Option<Box<dyn FnOnce() -> io::Result<W> + Send>>,
+    out: Option<W>,
+    text: String,
+    error: Option<io::Error>,
+}
+
+impl<W: Write> std::fmt::Debug for CsvStream<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("CsvStream")
+            .field("opened", &self.out.is_some())
+            .field("error", &self.error)
+            .finish()
+    }
+}
+
+impl<W: Write> CsvStream<W> {
+    /// A stream whose writer `open` makes at the first block (or at [`CsvStream::finish`]).
+    pub fn new(open: impl FnOnce() -> io::Result<W> + Send + 'static) -> Self {
+        Self {
+            open: Some(Box::new(open)),
+            out: None,
+            text: String::new(),
+            error: None,
+        }
+    }
+
+    /// Opens the writer and writes the header, once.
+    fn opened(&mut self) -> io::Result<&mut W> {
+        if let Some(open) = self.open.take() {
+            let mut w = open()?;
+            writeln!(w, "{}", TIMESERIES_COLUMNS.join(","))?;
+            self.out = Some(w);
+        }
+        self.out
+            .as_mut()
+            .ok_or_else(|| io::Error::other("CSV output not opened"))
+    }
+
+    /// Formats and writes the next samples of the series (into a reused buffer).
+    pub fn push(&mut self, samples: &[rmct_core::Sample]) {
+        if self.error.is_some() {
+            return;
+        }
+        let mut text = std::mem::take(&mut self.text);
+        text.clear();
+        format_block(&mut text, samples);
+        let written = self.opened().and_then(|w| w.write_all(text.as_bytes()));
+        self.text = text;
+        if let Err(e) = written {
+            self.error = Some(e);
+        }
+    }
+
+    /// Flushes and returns the writer, or the first I/O error.
+    pub fn finish(mut self) -> io::Result<W> {
+        if let Some(e) = self.error.take() {
+            return Err(e);
+        }
+        self.opened()?.flush()?;
+        self.out
+            .take()
+            .ok_or_else(|| io::Error::other("CSV output not opened"))
+    }
+}
+
 /// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
 fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
     out.reserve(samples.len() * 180);
@@ -175,5 +253,79 @@ mod tests {
             assert!(got == expected.as_bytes(), "{n} samples");
             assert_eq!(got.iter().filter(|&&c| c == b'\n').count(), n + 1);
         }
+    }
+
+    #[test]
+    fn stream_writes_the_bytes_of_write_timeseries() {
+        let sample = |k: usize| {
+            let t = k as f64 * 1e-3;
+            Sample {
+                t_s: t,
+                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
+                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
+                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
+                alpha_rad: 0.5,
+                theta_m_rad: 90.0 * t,
+                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
+                bushing_friction_nm: k.is_multiple_of(5).then_some(t),
+                ..Sample::default()
+            }
+        };
+        for (n, block) in [
+            (0, 7),
+            (1, 1),
+            (5000, 1),
+            (5000, 1024),
+            (20001, 1024),
+            (3000, 9999),
+        ] {
+            let ts = TimeSeries {
+                samples: (0..n).map(sample).collect(),
+            };
+            let mut expected = Vec::new();
+            write_timeseries(&mut expected, &ts).unwrap();
+            let mut stream = CsvStream::new(|| Ok(Vec::<u8>::new()));
+            for chunk in ts.samples.chunks(block) {
+                stream.push(chunk);
+            }
+            let got = stream.finish().unwrap();
+            assert!(got == expected, "{n} samples in blocks of {block}");
+        }
+    }
+
+    /// A writer that fails, or cannot be opened: `finish` reports the error; a stream that
+    /// never got a sample and is dropped (a refused run) never opens its output.
+    #[test]
+    fn stream_reports_the_write_error_and_opens_lazily() {
+        struct Full;
+        impl Write for Full {
+            fn write(&mut self, _: &[u8]) -> io::Result<usize> {
+                Err(io::Error::other("disk full"))
+            }
+            fn flush(&mut self) -> io::Result<()> {
+                Ok(())
+            }
+        }
+        let mut stream = CsvStream::new(|| Ok(Full));
+        for _ in 0..100 {
+            stream.push(&[Sample::default(); 10]);
+        }
+        let Err(err) = stream.finish() else {
+            panic!("the write fails")
+        };
+        assert_eq!(err.to_string(), "disk full");
+        let stream = CsvStream::<Vec<u8>>::new(|| Err(io::Error::other("no such dir")));
+        let Err(err) = stream.finish() else {
+            panic!("open fails")
+        };
+        assert_eq!(err.to_string(), "no such dir");
+        let opened = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let flag = opened.clone();
+        let stream = CsvStream::new(move || {
+            flag.store(true, std::sync::atomic::Ordering::SeqCst);
+            Ok(Vec::<u8>::new())
+        });
+        drop(stream);
+        assert!(!opened.load(std::sync::atomic::Ordering::SeqCst));
     }
 }

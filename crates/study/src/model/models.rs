@@ -300,6 +300,21 @@ pub fn run_dynamic_with(
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
 ) -> Result<DynamicRun, Error> {
+    run_dynamic_observed(design, kind, coupling, scenario, options, load, &mut |_| {})
+}
+
+/// [`run_dynamic_with`], handing the samples to `on_block` in time order as they are computed
+/// (blocks of [`crate::csv_out::PIPELINE_BLOCK`] from the reduced model, while it integrates;
+/// the whole series at once from the rigid model): every sample exactly once.
+pub fn run_dynamic_observed(
+    design: &Design,
+    kind: DynamicKind,
+    coupling: &dyn CouplingLaw,
+    scenario: &Scenario,
+    options: &DynamicOptions,
+    load: Option<Arc<dyn PropellerLoad>>,
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
+) -> Result<DynamicRun, Error> {
     let slip_margin = load.as_ref().and_then(|l| {
         crate::model::hydro::min_slip_margin_over(
             design,
@@ -309,8 +324,25 @@ pub fn run_dynamic_with(
             scenario.voltage.at(f64::MAX),
         )
     });
-    let series = run_model(design, kind, coupling, scenario, options, load)?;
-    let slip = crate::model::hydro::slip_of_run(coupling, scenario, &series);
+    // the slip check's pull-out search (static metrics of the law) does not depend on the run:
+    // it runs alongside the integration
+    let (series, pull_out) = std::thread::scope(|scope| {
+        let search = std::thread::Builder::new()
+            .spawn_scoped(scope, || {
+                crate::model::hydro::pull_out_twist_fn(coupling, scenario)
+            })
+            .ok();
+        let series = run_model(design, kind, coupling, scenario, options, load, on_block);
+        let pull_out = match search.map(std::thread::ScopedJoinHandle::join) {
+            Some(Ok(f)) => f,
+            // a panic in the search is a bug: re-raise it here
+            Some(Err(panic)) => std::panic::resume_unwind(panic),
+            None => crate::model::hydro::pull_out_twist_fn(coupling, scenario),
+        };
+        (series, pull_out)
+    });
+    let series = series?;
+    let slip = rmct_core::slip::detect_slip(&series, coupling.pole_count(), &pull_out);
     Ok(DynamicRun {
         series,
         slip,
@@ -325,6 +357,7 @@ fn run_model(
     scenario: &Scenario,
     options: &DynamicOptions,
     load: Option<Arc<dyn PropellerLoad>>,
+    on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<TimeSeries, Error> {
     check_alpha_range(coupling, scenario.alpha.max_abs_alpha_rad(), "alpha")?;
     match kind {
@@ -339,7 +372,10 @@ fn run_model(
             if let Some(l) = load {
                 model = model.with_propeller_load(l);
             }
-            Ok(model.simulate(coupling, scenario)?)
+            let block = crate::csv_out::PIPELINE_BLOCK;
+            Ok(model
+                .run_observed(coupling, scenario, block, on_block)?
+                .series)
         }
         DynamicKind::Rigid => {
             let mut opts = rmct_rigid::RigidOptions::default();
@@ -353,7 +389,9 @@ fn run_model(
             if let Some(l) = load {
                 model = model.with_propeller_load(l);
             }
-            Ok(model.simulate(coupling, scenario)?)
+            let series = model.simulate(coupling, scenario)?;
+            on_block(&series.samples);
+            Ok(series)
         }
     }
 }

@@ -5,7 +5,18 @@
 //! - δ → δ + 2π/N at fixed θh (poles move one pitch; polarities flip, co-energy ∝ F² does not);
 //! - θh → θh + 2π/N at fixed δ (both rotors move one pitch);
 //! - α → −α (mirror images through the planes y = 0 and x = 0 combined), so only |α| is tabulated;
-//! - at α = 0 nothing depends on θh: one θh column is evaluated and copied.
+//! - at α = 0 nothing depends on θh: one θh column is evaluated and copied;
+//! - the mirror image in the plane of the motor and servo axes maps (δ, θh, α) onto (−δ, −θh, α)
+//!   and the coupling onto itself: the co-energy and the fork torque are even under it, the motor
+//!   and propeller torques odd. On the grid the mirror of node (i, k) is
+//!   ((n_δ − i) mod n_δ, (n_θ − k) mod n_θ), so about half the nodes of the θh columns k > 0 are
+//!   copied. The θh = 0 column is evaluated in full: the network holds the mirror symmetry to
+//!   rounding at the other columns (3.7·10⁻¹³ of the peak over the 1 000 designs of
+//!   `studies/gap_limb_magnet_1000.toml`) but only to 1.8·10⁻⁵ at θh = 0, whose nodes are
+//!   symmetric "tie" poses where the exact permeance derivatives fall back to central differences
+//!   (`crate::torque`), not alike on the two sides of the mirror. Network solves: the default
+//!   map 2 997 instead of 5 256, a 3-α map of a study row 722 instead of 1 224, a 36 × 4 slice
+//!   91 instead of 144.
 //!
 //! Interpolation: tensor-product cubic convolution (Catmull–Rom), periodic in δ and θh, in α with
 //! the even reflection at α = 0 and a quadratic extrapolation node beyond α_max. α is clamped to
@@ -150,6 +161,17 @@ impl TorqueMap {
                         let src = i;
                         motor[idx] = motor[src];
                         propeller[idx] = propeller[src];
+                        fork[idx] = fork[src];
+                        energy[idx] = energy[src];
+                        continue;
+                    }
+                    // the mirror node (−δ, −θh), if already evaluated; never for θh = 0
+                    // (module doc)
+                    let (km, im) = ((nh - k) % nh, (nd - i) % nd);
+                    if k > 0 && (km < k || (km == k && im < i)) {
+                        let src = (m * nh + km) * nd + im;
+                        motor[idx] = -motor[src];
+                        propeller[idx] = -propeller[src];
                         fork[idx] = fork[src];
                         energy[idx] = energy[src];
                         continue;
@@ -345,6 +367,85 @@ impl CouplingLaw for TorqueMap {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The nodes copied by the mirror symmetry (module doc) are the network's values at those
+    /// nodes: a map of the prototype and of an N = 12, N = 2 variant at 0–30°, each copied node
+    /// against a direct evaluation, within 10⁻¹⁰ of the peak of each quantity.
+    #[test]
+    fn mirrored_nodes_are_the_network_s_values() {
+        let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
+        let base = d.magnetics.unwrap();
+        let mut twelve = base.clone();
+        twelve.pole_count = 12;
+        twelve.magnet_thickness_mm.value = 4.0;
+        twelve.limb_span_deg.value = 18.0;
+        let mut two = base.clone();
+        two.pole_count = 2;
+        for m in [base, twelve, two] {
+            let net = ReluctanceNetwork::new(&m).unwrap();
+            let opts = TorqueMapOptions {
+                twist_points: 12,
+                theta_h_points: 6,
+                alpha_points: 3,
+                alpha_max_rad: 30f64.to_radians(),
+            };
+            let map = TorqueMap::build(&net, &opts).unwrap();
+            let pitch = map.pitch_rad;
+            let reference = net.evaluate(&AngleState::default()).unwrap().coenergy_j;
+            let peak = |v: &[f64]| v.iter().fold(1e-12f64, |a, x| a.max(x.abs()));
+            let peaks = [
+                peak(&map.motor),
+                peak(&map.propeller),
+                peak(&map.fork),
+                peak(&map.energy),
+            ];
+            let mut copied = 0;
+            for a in 1..3 {
+                let alpha = opts.alpha_max_rad * a as f64 / 2.0;
+                for k in 1..6 {
+                    let km = 6 - k;
+                    for i in 0..12 {
+                        let im = (12 - i) % 12;
+                        if !(km < k || (km == k && im < i)) {
+                            continue;
+                        }
+                        copied += 1;
+                        let idx = (a * 6 + k) * 12 + i;
+                        let s = net
+                            .evaluate(&AngleState::from_twist(
+                                pitch * i as f64 / 12.0,
+                                pitch * k as f64 / 6.0,
+                                alpha,
+                            ))
+                            .unwrap();
+                        let want = [
+                            s.torques.motor_nm,
+                            s.torques.propeller_nm,
+                            s.torques.fork_nm,
+                            -(s.coenergy_j - reference),
+                        ];
+                        let got = [
+                            map.motor[idx],
+                            map.propeller[idx],
+                            map.fork[idx],
+                            map.energy[idx],
+                        ];
+                        for c in 0..4 {
+                            assert!(
+                                (got[c] - want[c]).abs() <= 1e-10 * peaks[c],
+                                "N = {} α {alpha} node ({i}, {k}) quantity {c}: {} vs {}",
+                                m.pole_count,
+                                got[c],
+                                want[c]
+                            );
+                        }
+                    }
+                }
+            }
+            // per α: columns 4 and 5 from 2 and 1, nodes 7–11 of the self-mirror column 3
+            assert_eq!(copied, 2 * (2 * 12 + 5), "{copied}");
+        }
+    }
 
     /// The propeller-only slice holds the full slice's propeller torque at every node (bit for
     /// bit away from the grid's tie poses, to the central differences' error at them; see

@@ -95,8 +95,16 @@ impl Steel {
     /// d ln μr / d|B| [1/T] at flux density `b_t` (0 for linear steel): with b = |B|/B_μmax,
     /// N = μi − 1 + c_a·b, D = 1 + c_b·b + bⁿ, dμr/db = (c_a·D − N·(c_b + n·bⁿ⁻¹))/D².
     pub fn dln_mu_r_d_abs_b(&self, b_t: f64) -> f64 {
+        self.mu_r_and_dln_mu_r_d_abs_b(b_t).1
+    }
+
+    /// μr(B) and d ln μr / d|B| [1/T] at flux density `b_t` together
+    /// ([`Self::relative_permeability`] and [`Self::dln_mu_r_d_abs_b`], the same formulas), with
+    /// one power bⁿ for both: bⁿ⁻¹ = bⁿ/b for b > 0. μr is bit-identical to
+    /// [`Self::relative_permeability`]; the saturation iteration needs both at every steel branch.
+    pub fn mu_r_and_dln_mu_r_d_abs_b(&self, b_t: f64) -> (f64, f64) {
         match *self {
-            Steel::Constant { .. } => 0.0,
+            Steel::Constant { mu_r } => (mu_r, 0.0),
             Steel::Roschke {
                 mu_i,
                 b_mu_max_t,
@@ -105,10 +113,17 @@ impl Steel {
                 n,
             } => {
                 let b = b_t.abs() / b_mu_max_t;
+                let bn = b.powf(n);
                 let num = mu_i - 1.0 + c_a * b;
-                let den = 1.0 + c_b * b + b.powf(n);
-                let dmu = (c_a * den - num * (c_b + n * b.powf(n - 1.0))) / (den * den);
-                dmu / (self.relative_permeability(b_t) * b_mu_max_t)
+                let den = 1.0 + c_b * b + bn;
+                let mu = 1.0 + num / den;
+                let bn1 = if b > 0.0 && b.is_finite() {
+                    bn / b
+                } else {
+                    b.powf(n - 1.0)
+                };
+                let dmu = (c_a * den - num * (c_b + n * bn1)) / (den * den);
+                (mu, dmu / (mu * b_mu_max_t))
             }
         }
     }

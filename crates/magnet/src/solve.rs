@@ -1,9 +1,34 @@
-//! Solving the network: nodal equations K·ψ = Φ_inj with a dense Cholesky factorisation (K is symmetric
-//! positive definite for a connected network with positive permeances, so a failed factorisation
-//! means a singular network), and the steel's saturation: Newton's method on ln μr with the
-//! analytic tangent ([`solve_network`]; 4 linear solves at the bench state against the damped
-//! fixed point's 20), falling back to the damped fixed point on μr(B) if a step does not reduce
-//! the residual. Both stop on the same residual, so they agree to its tolerance.
+//! Solving the network: nodal equations K·ψ = Φ_inj, and the steel's saturation.
+//!
+//! **Nodal solve.** K is symmetric positive definite for a connected network with positive
+//! permeances, so a failed Cholesky factorisation K = L·Lᵀ means a singular network (and a
+//! near-singular one is caught by the residual of the solved equations). K is sparse: a ring of
+//! N pitches (each pitch's nodes coupled to the neighbouring pitches' and, through the air gap,
+//! to the limb tips of the next one or two pitches), the reference node (the hub) eliminated.
+//! The free nodes are put in reverse Cuthill–McKee order ([`Plan`], once per call from the
+//! branch list; a ring then becomes a band about twice a pitch's coupling wide), and the
+//! factorisation and the triangular solves run over the envelope of that ordering only (the
+//! variable band: row i from its first non-zero column on, where L's non-zeros are confined).
+//! At N = 12 (48 free nodes) the envelope holds about half the lower triangle. The part of K
+//! that does not depend on the steel (air, leakage, magnets) is assembled once per call.
+//!
+//! **Saturation.** Newton's method on x = ln μr of the steel branches for
+//! F_i(x) = ln μr(B_i(x)) − x_i = 0 ([`solve_network`]; 4 linear solves at the bench state
+//! against the damped fixed point's 20), falling back to the damped fixed point on μr(B) if a
+//! step does not reduce the residual; both stop on the same residual max |F_i|, so they agree
+//! to its tolerance. The Newton step costs one more factorisation of the same pattern
+//! ([`newton_step`]): linearising K(x)·ψ = Φ_inj and F at fixed sources gives, with G_i the
+//! branch permeance, u_i its MMF, Φ_i = G_i·u_i, s_i = ∂ln μr/∂|B|·sign(B_i)/A_i and
+//! c_i = 1 − s_i·Φ_i = 1 − ∂ln μr/∂ln|B| (= ∂ln H/∂ln B, positive for a monotone B(H)),
+//!
+//!   δx_i = (F_i + s_i·G_i·δu_i)/c_i,
+//!   (K_lin + Σ_i e_i·e_iᵀ·G_i/c_i)·δψ = −Σ_i e_i·Φ_i·F_i/c_i,
+//!
+//! the nodal system with every steel branch at its differential permeance G_i/c_i = ∂Φ_i/∂u_i.
+//! This is exactly the Newton step of the tangent J = diag(s)·∂Φ/∂x − I (∂Φ_i/∂x_j =
+//! δ_ij·Φ_i − G_i·G_j·u_j·(Eᵀ·K⁻¹·E)_ij) eliminated through the nodal equations, without forming
+//! Eᵀ·K⁻¹·E or solving the ns × ns system J. A tangent that is not positive definite (some
+//! c_i ≤ 0: a B(H) law that is not monotone) falls back to the damped fixed point.
 
 use crate::error::Error;
 use crate::material::Steel;
@@ -44,12 +69,395 @@ pub struct Solved {
     pub residual: f64,
 }
 
-/// Scratch memory of the nodal solve (reused across the saturation iterations).
+/// Position of the reference node in a [`Plan`] (it has none).
+const REF: usize = usize::MAX;
+
+/// The ordering and envelope of the nodal matrix of one branch pattern: free node `v` sits at
+/// position `pos[v]` (the reference node, the last, at [`REF`]); row p of K and of its factor L
+/// is non-zero only in columns `first[p]..=p`, stored contiguously (skyline storage) at
+/// `off[p]..off[p + 1]` of a value array, the diagonal last.
+#[derive(Debug, Clone, Default)]
+struct Plan {
+    nf: usize,
+    pos: Vec<usize>,
+    first: Vec<usize>,
+    off: Vec<usize>,
+}
+
+/// Where one branch's permeance goes in the skyline values: the two diagonals and the
+/// off-diagonal entry ([`REF`] for those of the reference node).
+#[derive(Debug, Clone, Copy)]
+struct Stamp {
+    da: usize,
+    db: usize,
+    ab: usize,
+}
+
+impl Plan {
+    /// Reverse Cuthill–McKee ordering of the `nf = n_nodes − 1` free nodes of the graph with
+    /// edges `edges` (the branches; repeated and reference-node edges allowed): breadth-first
+    /// from a pseudo-peripheral node of each connected component, neighbours by increasing
+    /// degree (ties by index), then reversed. Deterministic: a function of the edge list only.
+    fn new(n_nodes: usize, edges: impl Iterator<Item = (usize, usize)> + Clone) -> Self {
+        let nf = n_nodes.saturating_sub(1);
+        let free = |(a, b): (usize, usize)| a < nf && b < nf && a != b;
+        // adjacency in compressed rows, then repeated neighbours removed
+        let mut start = vec![0usize; nf + 1];
+        for (a, b) in edges.clone().filter(|&e| free(e)) {
+            start[a + 1] += 1;
+            start[b + 1] += 1;
+        }
+        for i in 0..nf {
+            start[i + 1] += start[i];
+        }
+        let mut fill = start.clone();
+        let mut adj = vec![0usize; start[nf]];
+        for (a, b) in edges.clone().filter(|&e| free(e)) {
+            adj[fill[a]] = b;
+            fill[a] += 1;
+            adj[fill[b]] = a;
+            fill[b] += 1;
+        }
+        let mut mark = vec![usize::MAX; nf];
+        let mut len = 0;
+        for v in 0..nf {
+            let (lo, hi) = (start[v], start[v + 1]);
+            start[v] = len;
+            for q in lo..hi {
+                let w = adj[q];
+                if mark[w] != v {
+                    mark[w] = v;
+                    adj[len] = w;
+                    len += 1;
+                }
+            }
+        }
+        start[nf] = len;
+        let degree = |v: usize| start[v + 1] - start[v];
+        let mut order = Vec::with_capacity(nf);
+        let mut placed = vec![false; nf];
+        // `mark` reused as the breadth-first level
+        mark.fill(usize::MAX);
+        let (mut seen, mut scratch) = (Vec::with_capacity(nf), Vec::new());
+        for seed in 0..nf {
+            if placed[seed] {
+                continue;
+            }
+            // pseudo-peripheral start (George & Liu): breadth-first searches from the
+            // lowest-degree node of the last level while the eccentricity grows
+            let mut root = seed;
+            let mut ecc = 0;
+            for _ in 0..3 {
+                seen.clear();
+                seen.push(root);
+                mark[root] = 0;
+                let mut head = 0;
+                while head < seen.len() {
+                    let v = seen[head];
+                    head += 1;
+                    for &w in &adj[start[v]..start[v + 1]] {
+                        if !placed[w] && mark[w] == usize::MAX {
+                            mark[w] = mark[v] + 1;
+                            seen.push(w);
+                        }
+                    }
+                }
+                let depth = mark[seen[seen.len() - 1]];
+                let cand = seen
+                    .iter()
+                    .copied()
+                    .filter(|&v| mark[v] == depth)
+                    .min_by_key(|&v| (degree(v), v))
+                    .unwrap_or(root);
+                for &v in &seen {
+                    mark[v] = usize::MAX;
+                }
+                if depth <= ecc || cand == root {
+                    break;
+                }
+                ecc = depth;
+                root = cand;
+            }
+            let mut head = order.len();
+            order.push(root);
+            placed[root] = true;
+            while head < order.len() {
+                let v = order[head];
+                head += 1;
+                scratch.clear();
+                for &w in &adj[start[v]..start[v + 1]] {
+                    if !placed[w] {
+                        placed[w] = true;
+                        scratch.push(w);
+                    }
+                }
+                scratch.sort_unstable_by_key(|&w| (degree(w), w));
+                order.extend_from_slice(&scratch);
+            }
+        }
+        order.reverse();
+        let mut pos = vec![REF; n_nodes];
+        for (p, &v) in order.iter().enumerate() {
+            pos[v] = p;
+        }
+        let mut first: Vec<usize> = (0..nf).collect();
+        for (a, b) in edges.filter(|&e| free(e)) {
+            let (pa, pb) = (pos[a], pos[b]);
+            let (lo, hi) = if pa < pb { (pa, pb) } else { (pb, pa) };
+            first[hi] = first[hi].min(lo);
+        }
+        let mut off = Vec::with_capacity(nf + 1);
+        off.push(0);
+        for (p, &f) in first.iter().enumerate() {
+            off.push(off[p] + p - f + 1);
+        }
+        Self {
+            nf,
+            pos,
+            first,
+            off,
+        }
+    }
+
+    /// Number of stored values.
+    fn len(&self) -> usize {
+        self.off[self.nf]
+    }
+
+    /// Index of K(p, j), j ≤ p inside the envelope.
+    #[inline]
+    fn at(&self, p: usize, j: usize) -> usize {
+        self.off[p] + j - self.first[p]
+    }
+
+    /// The skyline indices a branch between nodes `a` and `b` adds its permeance to.
+    fn stamp_of(&self, a: usize, b: usize) -> Stamp {
+        let (pa, pb) = (self.pos[a], self.pos[b]);
+        if pa == pb {
+            // a loop (or the reference to itself) adds nothing
+            return Stamp {
+                da: REF,
+                db: REF,
+                ab: REF,
+            };
+        }
+        let diag = |p: usize| if p == REF { REF } else { self.at(p, p) };
+        let ab = if pa == REF || pb == REF {
+            REF
+        } else if pa < pb {
+            self.at(pb, pa)
+        } else {
+            self.at(pa, pb)
+        };
+        Stamp {
+            da: diag(pa),
+            db: diag(pb),
+            ab,
+        }
+    }
+
+    /// In-place envelope Cholesky factorisation K = L·Lᵀ of the skyline values `k` (row by row:
+    /// L_pj for j in `first[p]..p`, then L_pp); `Err` with the pivot when one is not positive
+    /// (K not positive definite).
+    fn factor(&self, k: &mut [f64]) -> Result<(), f64> {
+        for p in 0..self.nf {
+            let fp = self.first[p];
+            let (above, rest) = k.split_at_mut(self.off[p]);
+            let row_p = &mut rest[..self.off[p + 1] - self.off[p]];
+            for j in fp..p {
+                let fj = self.first[j];
+                let f = fj.max(fp);
+                let row_j = &above[self.off[j]..self.off[j + 1]];
+                let s = row_p[j - fp] - dot(&row_p[f - fp..j - fp], &row_j[f - fj..j - fj]);
+                row_p[j - fp] = s / row_j[j - fj];
+            }
+            let n = p - fp;
+            let d = row_p[n] - dot(&row_p[..n], &row_p[..n]);
+            if d.is_nan() || d <= 0.0 {
+                return Err(d);
+            }
+            row_p[n] = d.sqrt();
+        }
+        Ok(())
+    }
+
+    /// L·Lᵀ·x = `x` in place (positions), with L the factor [`Self::factor`] left in `k`.
+    fn solve(&self, k: &[f64], x: &mut [f64]) {
+        for p in 0..self.nf {
+            let (f, row) = (self.first[p], &k[self.off[p]..self.off[p + 1]]);
+            let n = p - f;
+            x[p] = (x[p] - dot(&row[..n], &x[f..p])) / row[n];
+        }
+        for p in (0..self.nf).rev() {
+            let (f, row) = (self.first[p], &k[self.off[p]..self.off[p + 1]]);
+            let n = p - f;
+            let xp = x[p] / row[n];
+            x[p] = xp;
+            for (xq, l) in x[f..p].iter_mut().zip(&row[..n]) {
+                *xq -= l * xp;
+            }
+        }
+    }
+}
+
+/// Adds permeance `g` at `st` to the skyline values `k`.
+#[inline]
+fn stamp(k: &mut [f64], st: Stamp, g: f64) {
+    if st.da != REF {
+        k[st.da] += g;
+    }
+    if st.db != REF {
+        k[st.db] += g;
+    }
+    if st.ab != REF {
+        k[st.ab] -= g;
+    }
+}
+
+/// Dot product (four partial sums for long vectors; the envelope's are mostly a few long).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    if a.len() < 8 {
+        let mut s = 0.0;
+        for (x, y) in a.iter().zip(b) {
+            s += x * y;
+        }
+        return s;
+    }
+    let mut acc = [0.0f64; 4];
+    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for i in 0..4 {
+            acc[i] += x[i] * y[i];
+        }
+    }
+    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+/// Scratch memory of one network solve (allocated once, reused by every iteration).
 #[derive(Debug, Clone, Default)]
 struct Work {
+    plan: Plan,
+    /// The steel-independent part of K (skyline values).
+    klin: Vec<f64>,
+    /// K or the tangent matrix, then its factor.
     k: Vec<f64>,
+    /// Where each steel branch goes in `k`.
+    steel_stamps: Vec<Stamp>,
+    /// Right-hand side / solution in positions.
+    x: Vec<f64>,
+    /// Node potentials.
     psi: Vec<f64>,
+    /// Node flux balance of the residual check.
     res: Vec<f64>,
+}
+
+impl Work {
+    /// Plans the pattern of `linear` and `steel` and assembles the steel-independent part of K;
+    /// [`Error::Singular`] for a non-finite permeance.
+    fn new(
+        n_nodes: usize,
+        linear: &[(usize, usize, f64)],
+        steel: &[SteelBranch],
+    ) -> Result<Self, Error> {
+        for &(a, b, g) in linear {
+            check_permeance(a, b, g)?;
+        }
+        let plan = Plan::new(
+            n_nodes,
+            linear
+                .iter()
+                .map(|&(a, b, _)| (a, b))
+                .chain(steel.iter().map(|b| (b.from, b.to))),
+        );
+        let mut klin = vec![0.0; plan.len()];
+        for &(a, b, g) in linear {
+            // negative permeances come only from interpolated faces (their element form is a
+            // square), so the matrix stays positive definite; the factorisation checks it
+            stamp(&mut klin, plan.stamp_of(a, b), g);
+        }
+        Ok(Self {
+            k: vec![0.0; plan.len()],
+            steel_stamps: steel.iter().map(|b| plan.stamp_of(b.from, b.to)).collect(),
+            x: vec![0.0; plan.nf],
+            psi: vec![0.0; n_nodes],
+            res: vec![0.0; n_nodes],
+            plan,
+            klin,
+        })
+    }
+
+    /// Solves K·ψ = `inj` with K = the linear part plus the steel branches at permeances `gs`,
+    /// into `self.psi` (the reference node at 0); [`Error::Singular`] if K is not positive
+    /// definite or the solved equations' residual shows it near-singular.
+    fn solve_nodal(
+        &mut self,
+        linear: &[(usize, usize, f64)],
+        steel: &[SteelBranch],
+        gs: &[f64],
+        inj: &[f64],
+    ) -> Result<(), Error> {
+        let plan = &self.plan;
+        let nf = plan.nf;
+        self.k.copy_from_slice(&self.klin);
+        for ((b, &g), &st) in steel.iter().zip(gs).zip(&self.steel_stamps) {
+            check_permeance(b.from, b.to, g)?;
+            stamp(&mut self.k, st, g);
+        }
+        for (v, &p) in plan.pos[..nf].iter().enumerate() {
+            self.x[p] = inj[v];
+        }
+        plan.factor(&mut self.k).map_err(|pivot| Error::Singular {
+            detail: format!(
+                "nodal matrix not positive definite (pivot {pivot:e}): a node is not connected"
+            ),
+        })?;
+        plan.solve(&self.k, &mut self.x);
+        for (v, &p) in plan.pos[..nf].iter().enumerate() {
+            self.psi[v] = self.x[p];
+        }
+        self.psi[nf] = 0.0;
+        let psi = &self.psi;
+        // a near-singular matrix passes the factorisation with a tiny pivot: check the residual
+        let scale = inj
+            .iter()
+            .fold(0.0f64, |m, x| m.max(x.abs()))
+            .max(f64::MIN_POSITIVE);
+        let res = &mut self.res;
+        res.fill(0.0);
+        let all = linear
+            .iter()
+            .copied()
+            .chain(steel.iter().zip(gs).map(|(b, &g)| (b.from, b.to, g)));
+        for (a, b, g) in all {
+            let f = g * (psi[a] - psi[b]);
+            res[a] += f;
+            res[b] -= f;
+        }
+        let worst = (0..nf).fold(0.0f64, |m, i| m.max((res[i] - inj[i]).abs()));
+        if worst.is_nan() || worst > 1e-8 * scale || psi.iter().any(|x| !x.is_finite()) {
+            return Err(Error::Singular {
+                detail: format!("nodal residual {worst:e} Wb for sources of {scale:e} Wb"),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// [`Error::Singular`] for a non-finite permeance of branch `a`–`b`.
+fn check_permeance(a: usize, b: usize, g: f64) -> Result<(), Error> {
+    if g.is_finite() {
+        Ok(())
+    } else {
+        Err(Error::Singular {
+            detail: format!("branch {a}-{b} has permeance {g}"),
+        })
+    }
 }
 
 /// Solves K·ψ = inj with the last node as reference. `linear` holds (from, to, permeance).
@@ -58,177 +466,22 @@ pub fn solve_linear(
     linear: &[(usize, usize, f64)],
     inj: &[f64],
 ) -> Result<Vec<f64>, Error> {
-    let mut w = Work::default();
-    solve_linear_in(n_nodes, linear, inj, &mut w)?;
+    let mut w = Work::new(n_nodes, linear, &[])?;
+    w.solve_nodal(linear, &[], &[], inj)?;
     Ok(w.psi)
 }
 
-/// In-place dense Cholesky factorisation K = L·Lᵀ of the row-major `n`×`n` matrix `k` (lower
-/// triangle used and overwritten by L), then L·Lᵀ·x = `rhs` in place. `Err` when a pivot is not
-/// positive (K not positive definite). The matrices are small (4N nodes) and dense enough that
-/// a plain loop beats a general solver's set-up.
-fn cholesky_solve(k: &mut [f64], n: usize, rhs: &mut [f64]) -> Result<(), f64> {
-    let dot = |a: &[f64], b: &[f64]| -> f64 {
-        // four partial sums (the compiler keeps them in registers)
-        let mut acc = [0.0f64; 4];
-        let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-        let (ra, rb) = (ca.remainder(), cb.remainder());
-        for (x, y) in ca.zip(cb) {
-            for i in 0..4 {
-                acc[i] += x[i] * y[i];
-            }
-        }
-        let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-        for (x, y) in ra.iter().zip(rb) {
-            s += x * y;
-        }
-        s
-    };
-    for j in 0..n {
-        let (above, rest) = k.split_at_mut(j * n);
-        let (row_j, below) = rest.split_at_mut(n);
-        let d = row_j[j] - dot(&row_j[..j], &row_j[..j]);
-        if d.is_nan() || d <= 0.0 {
-            return Err(d);
-        }
-        let ljj = d.sqrt();
-        row_j[j] = ljj;
-        let _ = above;
-        for row_i in below.chunks_exact_mut(n) {
-            row_i[j] = (row_i[j] - dot(&row_i[..j], &row_j[..j])) / ljj;
-        }
-    }
-    factor_solve(k, n, rhs);
-    Ok(())
-}
-
-/// L·y = `rhs` in place (L the factor [`cholesky_solve`] left in `k`), for a `rhs` whose entries
-/// before `start` are zero (so are y's).
-fn forward_solve(k: &[f64], n: usize, rhs: &mut [f64], start: usize) {
-    for i in start..n {
-        let row = &k[i * n..i * n + n];
-        let mut s = rhs[i];
-        for p in start..i {
-            s -= row[p] * rhs[p];
-        }
-        rhs[i] = s / row[i];
-    }
-}
-
-/// L·Lᵀ·x = `rhs` in place, with L the factor [`cholesky_solve`] left in `k`.
-fn factor_solve(k: &[f64], n: usize, rhs: &mut [f64]) {
-    for i in 0..n {
-        let row = &k[i * n..i * n + n];
-        let mut s = rhs[i];
-        for p in 0..i {
-            s -= row[p] * rhs[p];
-        }
-        rhs[i] = s / row[i];
-    }
-    for i in (0..n).rev() {
-        let mut s = rhs[i];
-        for p in i + 1..n {
-            s -= k[p * n + i] * rhs[p];
-        }
-        rhs[i] = s / k[i * n + i];
-    }
-}
-
-/// Solves the dense `n`×`n` system A·x = b in place (Gaussian elimination, partial pivoting);
-/// `false` if A is singular.
-fn gauss_solve(a: &mut [f64], n: usize, b: &mut [f64]) -> bool {
-    for c in 0..n {
-        let p = (c..n)
-            .max_by(|&i, &j| a[i * n + c].abs().total_cmp(&a[j * n + c].abs()))
-            .unwrap_or(c);
-        if a[p * n + c] == 0.0 || !a[p * n + c].is_finite() {
-            return false;
-        }
-        if p != c {
-            for j in 0..n {
-                a.swap(c * n + j, p * n + j);
-            }
-            b.swap(c, p);
-        }
-        let d = a[c * n + c];
-        for i in c + 1..n {
-            let f = a[i * n + c] / d;
-            if f != 0.0 {
-                for j in c..n {
-                    a[i * n + j] -= f * a[c * n + j];
-                }
-                b[i] -= f * b[c];
-            }
-        }
-    }
-    for c in (0..n).rev() {
-        let mut s = b[c];
-        for j in c + 1..n {
-            s -= a[c * n + j] * b[j];
-        }
-        b[c] = s / a[c * n + c];
-    }
-    true
-}
-
-fn solve_linear_in(
-    n_nodes: usize,
-    linear: &[(usize, usize, f64)],
-    inj: &[f64],
-    w: &mut Work,
-) -> Result<(), Error> {
-    let nf = n_nodes - 1;
-    w.k.clear();
-    w.k.resize(nf * nf, 0.0);
-    let k = &mut w.k;
-    for &(a, b, g) in linear {
-        // negative permeances come only from interpolated faces (their element form is a
-        // square), so the matrix stays positive definite; the factorisation checks it
-        if !g.is_finite() {
-            return Err(Error::Singular {
-                detail: format!("branch {a}-{b} has permeance {g}"),
-            });
-        }
-        if a < nf {
-            k[a * nf + a] += g;
-        }
-        if b < nf {
-            k[b * nf + b] += g;
-        }
-        if a < nf && b < nf {
-            k[a * nf + b] -= g;
-            k[b * nf + a] -= g;
-        }
-    }
-    w.psi.clear();
-    w.psi.extend_from_slice(&inj[..nf]);
-    cholesky_solve(k, nf, &mut w.psi).map_err(|pivot| Error::Singular {
-        detail: format!(
-            "nodal matrix not positive definite (pivot {pivot:e}): a node is not connected"
-        ),
-    })?;
-    w.psi.push(0.0);
-    let psi = &w.psi;
-    // a near-singular matrix passes the factorisation with a tiny pivot: check the residual
-    let scale = inj
-        .iter()
-        .fold(0.0f64, |m, x| m.max(x.abs()))
-        .max(f64::MIN_POSITIVE);
-    w.res.clear();
-    w.res.resize(n_nodes, 0.0);
-    let res = &mut w.res;
-    for &(a, b, g) in linear {
-        let f = g * (psi[a] - psi[b]);
-        res[a] += f;
-        res[b] -= f;
-    }
-    let worst = (0..nf).fold(0.0f64, |m, i| m.max((res[i] - inj[i]).abs()));
-    if worst.is_nan() || worst > 1e-8 * scale || psi.iter().any(|x| !x.is_finite()) {
-        return Err(Error::Singular {
-            detail: format!("nodal residual {worst:e} Wb for sources of {scale:e} Wb"),
-        });
-    }
-    Ok(())
+/// Per-branch state of the saturation iteration at the current x = ln μr.
+#[derive(Debug, Clone, Copy, Default)]
+struct SteelState {
+    /// Permeance G [Wb/A].
+    g: f64,
+    /// MMF u [A].
+    u: f64,
+    /// Residual F = ln(μr(B)/μr).
+    f: f64,
+    /// ∂ln μr/∂|B| at B [1/T].
+    dln: f64,
 }
 
 /// Solves the network with steel branches of law `steel`: linear steel in one solve, saturating
@@ -249,21 +502,19 @@ pub fn solve_network(
         Some(m) if m.len() == ns => m.to_vec(),
         _ => vec![steel.relative_permeability(0.0); ns],
     };
-    let mut all = Vec::with_capacity(linear.len() + ns);
-    let mut work = Work::default();
+    let mut work = Work::new(n_nodes, linear, steel_branches)?;
+    let mut gs = vec![0.0; ns];
+    let mut st = vec![SteelState::default(); ns];
     let mut step = vec![0.0; ns];
     let mut omega = opts.damping;
     let mut newton = true;
     let mut prev = f64::INFINITY;
     let mut residual = f64::INFINITY;
     for iter in 1..=opts.max_iterations.max(1) {
-        all.clear();
-        all.extend_from_slice(linear);
-        for (b, m) in steel_branches.iter().zip(&mu) {
-            all.push((b.from, b.to, b.element.permeance(*m)));
+        for ((g, b), m) in gs.iter_mut().zip(steel_branches).zip(&mu) {
+            *g = b.element.permeance(*m);
         }
-        solve_linear_in(n_nodes, &all, inj, &mut work)?;
-        let psi = &work.psi;
+        work.solve_nodal(linear, steel_branches, &gs, inj)?;
         if steel.is_linear() {
             return Ok(Solved {
                 psi: work.psi,
@@ -272,12 +523,14 @@ pub fn solve_network(
                 residual: 0.0,
             });
         }
+        let psi = &work.psi;
         residual = 0.0;
         for (i, (b, m)) in steel_branches.iter().zip(&mu).enumerate() {
-            let flux = b.element.permeance(*m) * (psi[b.from] - psi[b.to]);
-            let target = steel.relative_permeability(flux / b.element.area_m2);
-            step[i] = (target / m).ln();
-            residual = residual.max(step[i].abs());
+            let (g, u) = (gs[i], psi[b.from] - psi[b.to]);
+            let (target, dln) = steel.mu_r_and_dln_mu_r_d_abs_b(g * u / b.element.area_m2);
+            let f = (target / m).ln();
+            st[i] = SteelState { g, u, f, dln };
+            residual = residual.max(f.abs());
         }
         if !residual.is_finite() {
             return Err(Error::NonFinite {
@@ -298,13 +551,13 @@ pub fn solve_network(
             omega = (0.5 * omega).max(0.05);
         }
         prev = residual;
-        if newton && newton_step(n_nodes, steel_branches, steel, &mu, &work, &mut step) {
+        if newton && newton_step(&mut work, steel_branches, &st, &mut step) {
             for (m, s) in mu.iter_mut().zip(&step) {
                 *m *= s.exp();
             }
         } else {
-            for (m, s) in mu.iter_mut().zip(&step) {
-                *m *= (omega * s).exp();
+            for (m, s) in mu.iter_mut().zip(&st) {
+                *m *= (omega * s.f).exp();
             }
         }
     }
@@ -314,68 +567,55 @@ pub fn solve_network(
     })
 }
 
-/// One Newton step on x = ln μ for F(x) = ln μr(B(x)) − x = 0 (the fixed point's residual, in
-/// `step` on entry), with the analytic tangent: for steel branches i, j (incidence vectors e,
-/// permeance G = c·μ, MMF u, flux Φ = G·u, Z = Eᵀ·K⁻¹·E from the factor in `work`),
-/// ∂Φ_i/∂x_j = δ_ij·Φ_i − G_i·G_j·u_j·Z_ij, and J = diag(∂ln μr/∂|B|·sign B / A)·∂Φ/∂x − I.
-/// Writes the step δx = −J⁻¹F into `step`; `false` (step untouched) if J is singular.
+/// One Newton step δx on x = ln μr for F(x) = ln μr(B(x)) − x = 0 at the branch states `st`
+/// (module doc): the nodal system with the steel at its differential permeances G_i/c_i,
+/// right-hand side −Σ e_i·Φ_i·F_i/c_i, factorised over the same envelope, then
+/// δx_i = (F_i + s_i·G_i·δu_i)/c_i. Writes δx into `step`; `false` (use the fixed point
+/// instead) if the tangent is not positive definite or the step not finite.
 fn newton_step(
-    n_nodes: usize,
+    work: &mut Work,
     branches: &[SteelBranch],
-    steel: &Steel,
-    mu: &[f64],
-    work: &Work,
+    st: &[SteelState],
     step: &mut [f64],
 ) -> bool {
-    let (nf, ns) = (n_nodes - 1, branches.len());
-    let psi = &work.psi;
-    // Z = Eᵀ·K⁻¹·E = (L⁻¹E)ᵀ·(L⁻¹E): one forward substitution per steel branch (from the first
-    // non-zero of its incidence vector), then the Gram matrix of the columns
-    let mut w = vec![0.0; ns * nf];
-    for (j, bj) in branches.iter().enumerate() {
-        let col = &mut w[j * nf..(j + 1) * nf];
-        if bj.from < nf {
-            col[bj.from] += 1.0;
+    let plan = &work.plan;
+    work.k.copy_from_slice(&work.klin);
+    work.x.fill(0.0);
+    for ((b, s), &stp) in branches.iter().zip(st).zip(&work.steel_stamps) {
+        let phi = s.g * s.u;
+        // c = 1 − ∂ln μr/∂ln|B| = 1 − s·Φ with s = ∂ln μr/∂|B|·sign(B)/A
+        let c = 1.0 - s.dln * (phi / b.element.area_m2).abs();
+        if !(c > 0.0 && c.is_finite()) {
+            return false;
         }
-        if bj.to < nf {
-            col[bj.to] -= 1.0;
+        stamp(&mut work.k, stp, s.g / c);
+        let r = -phi * s.f / c;
+        let (pa, pb) = (plan.pos[b.from], plan.pos[b.to]);
+        if pa != REF {
+            work.x[pa] += r;
         }
-        let start = bj.from.min(bj.to).min(nf);
-        forward_solve(&work.k, nf, col, start);
-    }
-    let mut z = vec![0.0; ns * ns];
-    for i in 0..ns {
-        for j in i..ns {
-            let (a, b) = (&w[i * nf..(i + 1) * nf], &w[j * nf..(j + 1) * nf]);
-            let v: f64 = a.iter().zip(b).map(|(x, y)| x * y).sum();
-            z[i * ns + j] = v;
-            z[j * ns + i] = v;
+        if pb != REF {
+            work.x[pb] -= r;
         }
     }
-    let g: Vec<f64> = branches
-        .iter()
-        .zip(mu)
-        .map(|(b, m)| b.element.permeance(*m))
-        .collect();
-    let u: Vec<f64> = branches.iter().map(|b| psi[b.from] - psi[b.to]).collect();
-    let mut jac = vec![0.0; ns * ns];
-    for i in 0..ns {
-        let b = g[i] * u[i] / branches[i].element.area_m2;
-        let slope = steel.dln_mu_r_d_abs_b(b) * b.signum() / branches[i].element.area_m2;
-        for j in 0..ns {
-            let mut dphi = -g[i] * g[j] * u[j] * z[i * ns + j];
-            if i == j {
-                dphi += g[i] * u[i];
-            }
-            jac[i * ns + j] = slope * dphi - if i == j { 1.0 } else { 0.0 };
-        }
-    }
-    let mut rhs: Vec<f64> = step.iter().map(|f| -f).collect();
-    if !gauss_solve(&mut jac, ns, &mut rhs) || rhs.iter().any(|x| !x.is_finite()) {
+    if plan.factor(&mut work.k).is_err() {
         return false;
     }
-    step.copy_from_slice(&rhs);
-    true
+    plan.solve(&work.k, &mut work.x);
+    let at = |v: usize| match plan.pos[v] {
+        REF => 0.0,
+        p => work.x[p],
+    };
+    let mut finite = true;
+    for ((d, b), s) in step.iter_mut().zip(branches).zip(st) {
+        let area = b.element.area_m2;
+        let bt = s.g * s.u / area;
+        let c = 1.0 - s.dln * bt.abs();
+        let slope_g = s.dln * bt.signum() * s.g / area;
+        *d = (s.f + slope_g * (at(b.from) - at(b.to))) / c;
+        finite &= d.is_finite();
+    }
+    finite
 }
 
 #[cfg(test)]

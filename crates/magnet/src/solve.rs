@@ -33,6 +33,8 @@
 use crate::error::Error;
 use crate::material::Steel;
 use crate::network::SteelBranch;
+use std::cell::RefCell;
+use std::rc::Rc;
 
 /// Options of the saturation iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -261,22 +263,26 @@ impl Plan {
     /// (K not positive definite).
     fn factor(&self, k: &mut [f64]) -> Result<(), f64> {
         for p in 0..self.nf {
-            let fp = self.first[p];
-            let (above, rest) = k.split_at_mut(self.off[p]);
-            let row_p = &mut rest[..self.off[p + 1] - self.off[p]];
+            let (fp, op) = (self.first[p], self.off[p]);
             for j in fp..p {
-                let fj = self.first[j];
+                let (fj, oj) = (self.first[j], self.off[j]);
                 let f = fj.max(fp);
-                let row_j = &above[self.off[j]..self.off[j + 1]];
-                let s = row_p[j - fp] - dot(&row_p[f - fp..j - fp], &row_j[f - fj..j - fj]);
-                row_p[j - fp] = s / row_j[j - fj];
+                let (a0, b0) = (op + f - fp, oj + f - fj);
+                let mut s = k[op + j - fp];
+                for t in 0..j - f {
+                    s -= k[a0 + t] * k[b0 + t];
+                }
+                k[op + j - fp] = s / k[oj + j - fj];
             }
             let n = p - fp;
-            let d = row_p[n] - dot(&row_p[..n], &row_p[..n]);
+            let mut d = k[op + n];
+            for &l in &k[op..op + n] {
+                d -= l * l;
+            }
             if d.is_nan() || d <= 0.0 {
                 return Err(d);
             }
-            row_p[n] = d.sqrt();
+            k[op + n] = d.sqrt();
         }
         Ok(())
     }
@@ -284,16 +290,20 @@ impl Plan {
     /// L·Lᵀ·x = `x` in place (positions), with L the factor [`Self::factor`] left in `k`.
     fn solve(&self, k: &[f64], x: &mut [f64]) {
         for p in 0..self.nf {
-            let (f, row) = (self.first[p], &k[self.off[p]..self.off[p + 1]]);
+            let (f, op) = (self.first[p], self.off[p]);
             let n = p - f;
-            x[p] = (x[p] - dot(&row[..n], &x[f..p])) / row[n];
+            let mut s = x[p];
+            for (l, xq) in k[op..op + n].iter().zip(&x[f..p]) {
+                s -= l * xq;
+            }
+            x[p] = s / k[op + n];
         }
         for p in (0..self.nf).rev() {
-            let (f, row) = (self.first[p], &k[self.off[p]..self.off[p + 1]]);
+            let (f, op) = (self.first[p], self.off[p]);
             let n = p - f;
-            let xp = x[p] / row[n];
+            let xp = x[p] / k[op + n];
             x[p] = xp;
-            for (xq, l) in x[f..p].iter_mut().zip(&row[..n]) {
+            for (xq, l) in x[f..p].iter_mut().zip(&k[op..op + n]) {
                 *xq -= l * xp;
             }
         }
@@ -314,41 +324,75 @@ fn stamp(k: &mut [f64], st: Stamp, g: f64) {
     }
 }
 
-/// Dot product (four partial sums for long vectors; the envelope's are mostly a few long).
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    if a.len() < 8 {
-        let mut s = 0.0;
-        for (x, y) in a.iter().zip(b) {
-            s += x * y;
+/// A [`Plan`] with the skyline indices of every branch of its pattern.
+#[derive(Debug)]
+struct Pattern {
+    n_nodes: usize,
+    /// Number of linear branches.
+    n_linear: usize,
+    /// (from, to) of the linear branches, then of the steel branches: the key.
+    edges: Vec<(usize, usize)>,
+    plan: Plan,
+    /// Where each branch (in `edges` order) goes in the skyline values.
+    stamps: Vec<Stamp>,
+}
+
+/// Patterns kept per thread ([`pattern`]).
+const PATTERN_CACHE: usize = 8;
+
+thread_local! {
+    /// The last patterns planned on this thread, most recent first.
+    static PATTERNS: RefCell<Vec<Rc<Pattern>>> = const { RefCell::new(Vec::new()) };
+}
+
+/// The plan of the branch pattern (`n_nodes`, the (from, to) of `linear` then of `steel`):
+/// the pattern of a network changes only when an air-gap pair appears or disappears, so the
+/// last [`PATTERN_CACHE`] plans of this thread are kept and one with the same pattern (compared
+/// in full) is reused. The plan is a function of the pattern only, so reuse changes no bit.
+fn pattern(n_nodes: usize, linear: &[(usize, usize, f64)], steel: &[SteelBranch]) -> Rc<Pattern> {
+    let edges = || {
+        linear
+            .iter()
+            .map(|&(a, b, _)| (a, b))
+            .chain(steel.iter().map(|b| (b.from, b.to)))
+    };
+    let m = linear.len() + steel.len();
+    PATTERNS.with(|cache| {
+        let mut cache = cache.borrow_mut();
+        let hit = cache.iter().position(|p| {
+            p.n_nodes == n_nodes
+                && p.n_linear == linear.len()
+                && p.edges.len() == m
+                && p.edges.iter().copied().eq(edges())
+        });
+        if let Some(i) = hit {
+            let p = cache.remove(i);
+            cache.insert(0, p.clone());
+            return p;
         }
-        return s;
-    }
-    let mut acc = [0.0f64; 4];
-    let (ca, cb) = (a.chunks_exact(4), b.chunks_exact(4));
-    let (ra, rb) = (ca.remainder(), cb.remainder());
-    for (x, y) in ca.zip(cb) {
-        for i in 0..4 {
-            acc[i] += x[i] * y[i];
-        }
-    }
-    let mut s = (acc[0] + acc[1]) + (acc[2] + acc[3]);
-    for (x, y) in ra.iter().zip(rb) {
-        s += x * y;
-    }
-    s
+        let plan = Plan::new(n_nodes, edges());
+        let stamps = edges().map(|(a, b)| plan.stamp_of(a, b)).collect();
+        let p = Rc::new(Pattern {
+            n_nodes,
+            n_linear: linear.len(),
+            edges: edges().collect(),
+            plan,
+            stamps,
+        });
+        cache.insert(0, p.clone());
+        cache.truncate(PATTERN_CACHE);
+        p
+    })
 }
 
 /// Scratch memory of one network solve (allocated once, reused by every iteration).
-#[derive(Debug, Clone, Default)]
+#[derive(Debug)]
 struct Work {
-    plan: Plan,
+    pat: Rc<Pattern>,
     /// The steel-independent part of K (skyline values).
     klin: Vec<f64>,
     /// K or the tangent matrix, then its factor.
     k: Vec<f64>,
-    /// Where each steel branch goes in `k`.
-    steel_stamps: Vec<Stamp>,
     /// Right-hand side / solution in positions.
     x: Vec<f64>,
     /// Node potentials.
@@ -358,8 +402,8 @@ struct Work {
 }
 
 impl Work {
-    /// Plans the pattern of `linear` and `steel` and assembles the steel-independent part of K;
-    /// [`Error::Singular`] for a non-finite permeance.
+    /// Plans the pattern of `linear` and `steel` ([`pattern`]) and assembles the
+    /// steel-independent part of K; [`Error::Singular`] for a non-finite permeance.
     fn new(
         n_nodes: usize,
         linear: &[(usize, usize, f64)],
@@ -368,26 +412,19 @@ impl Work {
         for &(a, b, g) in linear {
             check_permeance(a, b, g)?;
         }
-        let plan = Plan::new(
-            n_nodes,
-            linear
-                .iter()
-                .map(|&(a, b, _)| (a, b))
-                .chain(steel.iter().map(|b| (b.from, b.to))),
-        );
-        let mut klin = vec![0.0; plan.len()];
-        for &(a, b, g) in linear {
+        let pat = pattern(n_nodes, linear, steel);
+        let mut klin = vec![0.0; pat.plan.len()];
+        for (&(_, _, g), &st) in linear.iter().zip(&pat.stamps) {
             // negative permeances come only from interpolated faces (their element form is a
             // square), so the matrix stays positive definite; the factorisation checks it
-            stamp(&mut klin, plan.stamp_of(a, b), g);
+            stamp(&mut klin, st, g);
         }
         Ok(Self {
-            k: vec![0.0; plan.len()],
-            steel_stamps: steel.iter().map(|b| plan.stamp_of(b.from, b.to)).collect(),
-            x: vec![0.0; plan.nf],
+            k: vec![0.0; pat.plan.len()],
+            x: vec![0.0; pat.plan.nf],
             psi: vec![0.0; n_nodes],
             res: vec![0.0; n_nodes],
-            plan,
+            pat,
             klin,
         })
     }
@@ -402,10 +439,14 @@ impl Work {
         gs: &[f64],
         inj: &[f64],
     ) -> Result<(), Error> {
-        let plan = &self.plan;
+        let plan = &self.pat.plan;
         let nf = plan.nf;
         self.k.copy_from_slice(&self.klin);
-        for ((b, &g), &st) in steel.iter().zip(gs).zip(&self.steel_stamps) {
+        for ((b, &g), &st) in steel
+            .iter()
+            .zip(gs)
+            .zip(&self.pat.stamps[self.pat.n_linear..])
+        {
             check_permeance(b.from, b.to, g)?;
             stamp(&mut self.k, st, g);
         }
@@ -578,10 +619,11 @@ fn newton_step(
     st: &[SteelState],
     step: &mut [f64],
 ) -> bool {
-    let plan = &work.plan;
+    let plan = &work.pat.plan;
+    let stamps = &work.pat.stamps[work.pat.n_linear..];
     work.k.copy_from_slice(&work.klin);
     work.x.fill(0.0);
-    for ((b, s), &stp) in branches.iter().zip(st).zip(&work.steel_stamps) {
+    for ((b, s), &stp) in branches.iter().zip(st).zip(stamps) {
         let phi = s.g * s.u;
         // c = 1 − ∂ln μr/∂ln|B| = 1 − s·Φ with s = ∂ln μr/∂|B|·sign(B)/A
         let c = 1.0 - s.dln * (phi / b.element.area_m2).abs();
@@ -636,5 +678,155 @@ mod tests {
         let (g1, g2, phi) = (2e-6, 3e-6, 1e-4);
         let psi = solve_linear(3, &[(0, 1, g1), (1, 2, g2)], &[phi, 0.0, -phi]).unwrap();
         assert!((psi[0] - phi * (1.0 / g1 + 1.0 / g2)).abs() < 1e-9 * psi[0]);
+    }
+
+    /// A ring of 8 free nodes (air permeances between neighbours and across) with steel
+    /// branches to the reference node 8 and along two chords, driven hard enough to saturate.
+    fn ring() -> (Vec<(usize, usize, f64)>, Vec<SteelBranch>, Vec<f64>) {
+        let n = 8;
+        let mut linear = Vec::new();
+        for k in 0..n {
+            linear.push((k, (k + 1) % n, 2e-8 * (1.0 + 0.1 * k as f64)));
+            linear.push((k, (k + 3) % n, 5e-9));
+        }
+        let element = crate::geometry::SteelElement {
+            area_m2: 1e-4,
+            length_m: 0.02,
+        };
+        let mut steel = Vec::new();
+        for (from, to) in [(0, 8), (2, 8), (5, 8), (1, 4), (3, 6), (7, 8)] {
+            steel.push(SteelBranch {
+                kind: crate::network::BranchKind::Core(from),
+                from,
+                to,
+                element,
+            });
+        }
+        let mut inj = vec![0.0; n + 1];
+        inj[1] = 1.6e-4;
+        inj[6] = -1.1e-4;
+        inj[8] = -0.5e-4;
+        (linear, steel, inj)
+    }
+
+    /// F(x) = ln μr(B(x)) − x of the ring at x = ln μr (and the branch states).
+    fn residual_at(x: &[f64]) -> (Vec<f64>, Work, Vec<SteelState>) {
+        let (linear, steel, inj) = ring();
+        let law = Steel::aisi_430();
+        let mut w = Work::new(9, &linear, &steel).unwrap();
+        let gs: Vec<f64> = steel
+            .iter()
+            .zip(x)
+            .map(|(b, x)| b.element.permeance(x.exp()))
+            .collect();
+        w.solve_nodal(&linear, &steel, &gs, &inj).unwrap();
+        let mut f = Vec::new();
+        let mut st = Vec::new();
+        for (i, b) in steel.iter().enumerate() {
+            let u = w.psi[b.from] - w.psi[b.to];
+            let (mu, dln) = law.mu_r_and_dln_mu_r_d_abs_b(gs[i] * u / b.element.area_m2);
+            f.push(mu.ln() - x[i]);
+            st.push(SteelState {
+                g: gs[i],
+                u,
+                f: f[i],
+                dln,
+            });
+        }
+        (f, w, st)
+    }
+
+    #[test]
+    fn newton_step_solves_the_finite_difference_jacobian() {
+        // the tangent nodal solve gives the same δx as J·δx = −F with J from central differences
+        // of F (no Eᵀ·K⁻¹·E anywhere)
+        let (_, steel, _) = ring();
+        let ns = steel.len();
+        let x0: Vec<f64> = (0..ns).map(|i| (300.0 + 40.0 * i as f64).ln()).collect();
+        let (f0, mut w, st) = residual_at(&x0);
+        assert!(f0.iter().any(|f| f.abs() > 0.1), "not saturating: {f0:?}");
+        let mut step = vec![0.0; ns];
+        assert!(newton_step(&mut w, &steel, &st, &mut step));
+        let h = 1e-6;
+        let mut jac = vec![0.0; ns * ns];
+        for j in 0..ns {
+            let (mut xp, mut xm) = (x0.clone(), x0.clone());
+            xp[j] += h;
+            xm[j] -= h;
+            let (fp, fm) = (residual_at(&xp).0, residual_at(&xm).0);
+            for i in 0..ns {
+                jac[i * ns + j] = (fp[i] - fm[i]) / (2.0 * h);
+            }
+        }
+        // Gaussian elimination with partial pivoting on J·δ = −F
+        let mut b: Vec<f64> = f0.iter().map(|f| -f).collect();
+        for c in 0..ns {
+            let p = (c..ns)
+                .max_by(|&i, &j| jac[i * ns + c].abs().total_cmp(&jac[j * ns + c].abs()))
+                .unwrap();
+            for j in 0..ns {
+                jac.swap(c * ns + j, p * ns + j);
+            }
+            b.swap(c, p);
+            for i in c + 1..ns {
+                let r = jac[i * ns + c] / jac[c * ns + c];
+                for j in c..ns {
+                    jac[i * ns + j] -= r * jac[c * ns + j];
+                }
+                b[i] -= r * b[c];
+            }
+        }
+        for c in (0..ns).rev() {
+            let s: f64 = (c + 1..ns).map(|j| jac[c * ns + j] * b[j]).sum();
+            b[c] = (b[c] - s) / jac[c * ns + c];
+        }
+        for (got, want) in step.iter().zip(&b) {
+            assert!(
+                (got - want).abs() < 1e-6 * want.abs().max(1e-3),
+                "{step:?} vs {b:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn saturating_ring_converges_and_reused_patterns_give_the_same_bits() {
+        let (linear, steel, inj) = ring();
+        let law = Steel::aisi_430();
+        let opts = SolveOptions::default();
+        let a = solve_network(9, &linear, &steel, &law, &inj, &opts, None).unwrap();
+        assert!(a.residual < opts.tolerance && a.iterations < 12, "{a:?}");
+        // μr is the law at the solved B on every branch
+        for (b, mu) in steel.iter().zip(&a.mu_r) {
+            let bt = b.element.permeance(*mu) * (a.psi[b.from] - a.psi[b.to]) / b.element.area_m2;
+            assert!((law.relative_permeability(bt) / mu).ln().abs() < 1e-10);
+        }
+        // other patterns in between (evicting nothing and everything), then the first again
+        for extra in [1, PATTERN_CACHE + 1] {
+            for e in 0..extra {
+                let mut other = linear.clone();
+                other.push((e % 8, (e + 4) % 8, 1e-9));
+                solve_network(9, &other, &steel, &law, &inj, &opts, None).unwrap();
+            }
+            let again = solve_network(9, &linear, &steel, &law, &inj, &opts, None).unwrap();
+            assert_eq!(a, again);
+        }
+    }
+
+    #[test]
+    fn non_finite_permeance_is_singular() {
+        let (mut linear, steel, inj) = ring();
+        linear[3].2 = f64::NAN;
+        let law = Steel::aisi_430();
+        let e = solve_network(
+            9,
+            &linear,
+            &steel,
+            &law,
+            &inj,
+            &SolveOptions::default(),
+            None,
+        )
+        .unwrap_err();
+        assert!(matches!(e, Error::Singular { .. }), "{e}");
     }
 }

@@ -680,9 +680,12 @@ mod tests {
         assert!((psi[0] - phi * (1.0 / g1 + 1.0 / g2)).abs() < 1e-9 * psi[0]);
     }
 
+    /// Linear branches, steel branches, injections.
+    type Network = (Vec<(usize, usize, f64)>, Vec<SteelBranch>, Vec<f64>);
+
     /// A ring of 8 free nodes (air permeances between neighbours and across) with steel
     /// branches to the reference node 8 and along two chords, driven hard enough to saturate.
-    fn ring() -> (Vec<(usize, usize, f64)>, Vec<SteelBranch>, Vec<f64>) {
+    fn ring() -> Network {
         let n = 8;
         let mut linear = Vec::new();
         for k in 0..n {

@@ -134,22 +134,52 @@ impl Steel {
     }
 
     /// Co-energy density w'(B) = ∫₀ᴴ B dH = B·H − ∫₀ᴮ H db [J/m³] (8-point Gauss–Legendre for
-    /// the Roschke law; B²/(2μ0μr) for linear steel).
+    /// the Roschke law; B²/(2μ0μr) for linear steel). The Gauss points sit at fixed fractions
+    /// t_i = (1 + x_i)/2 of |B|, so their bⁿ are bⁿ·exp(n·ln t_i) ([`GAUSS8_LN_T`]): one power
+    /// per evaluation instead of nine.
     pub fn coenergy_density_j_per_m3(&self, b_t: f64) -> f64 {
         match *self {
             Steel::Constant { mu_r } => b_t * b_t / (2.0 * MU0 * mu_r),
-            Steel::Roschke { .. } => {
+            Steel::Roschke {
+                mu_i,
+                b_mu_max_t,
+                c_a,
+                c_b,
+                n,
+            } => {
                 let b = b_t.abs();
                 let half = 0.5 * b;
+                let beta = b / b_mu_max_t;
+                let beta_n = beta.powf(n);
+                // H(b') = b'/(μ0·μr(b')) with b'ⁿ given
+                let field = |bt: f64, bn: f64| {
+                    let x = bt / b_mu_max_t;
+                    bt / (MU0 * (1.0 + (mu_i - 1.0 + c_a * x) / (1.0 + c_b * x + bn)))
+                };
                 let energy: f64 = GAUSS8
                     .iter()
-                    .map(|&(x, w)| w * half * self.field_a_per_m(half * (1.0 + x)))
+                    .zip(GAUSS8_LN_T)
+                    .map(|(&(x, w), ln_t)| {
+                        w * half * field(half * (1.0 + x), beta_n * (n * ln_t).exp())
+                    })
                     .sum();
-                b * self.field_a_per_m(b) - energy
+                b * field(b, beta_n) - energy
             }
         }
     }
 }
+
+/// ln((1 + x_i)/2) of the [`GAUSS8`] nodes x_i (40-digit arithmetic, rounded).
+pub(crate) const GAUSS8_LN_T: [f64; 8] = [
+    -3.919_295_800_644_089_2,
+    -2.286_054_860_290_612_8,
+    -1.438_709_147_125_886,
+    -0.895_795_504_401_999_1,
+    -0.524_726_256_028_741_1,
+    -0.270_803_710_172_606_5,
+    -0.107_214_189_642_798_51,
+    -0.020_054_832_283_440_493,
+];
 
 #[cfg(test)]
 mod tests {
@@ -180,6 +210,29 @@ mod tests {
             );
         }
         assert_eq!(Steel::Constant { mu_r: 1000.0 }.dln_mu_r_d_abs_b(1.0), 0.0);
+    }
+
+    #[test]
+    fn gauss_fraction_logs_are_the_nodes() {
+        for (&(x, _), ln_t) in GAUSS8.iter().zip(GAUSS8_LN_T) {
+            let t: f64 = 0.5 * (1.0 + x);
+            assert!((ln_t.exp() - t).abs() < 2e-16 * t, "{x}: {ln_t}");
+        }
+        // and the co-energy with one power equals the quadrature of H with a power per point
+        let s = Steel::aisi_430();
+        for b in [0.0, 0.3, 1.0, 1.6, 2.2, -1.3] {
+            let half = 0.5 * f64::abs(b);
+            let energy: f64 = GAUSS8
+                .iter()
+                .map(|&(x, w)| w * half * s.field_a_per_m(half * (1.0 + x)))
+                .sum();
+            let direct = f64::abs(b) * s.field_a_per_m(f64::abs(b)) - energy;
+            let got = s.coenergy_density_j_per_m3(b);
+            assert!(
+                (got - direct).abs() <= 1e-14 * direct.abs(),
+                "{b}: {got} vs {direct}"
+            );
+        }
     }
 
     #[test]

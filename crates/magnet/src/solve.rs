@@ -471,14 +471,15 @@ impl Work {
             .max(f64::MIN_POSITIVE);
         let res = &mut self.res;
         res.fill(0.0);
-        let all = linear
-            .iter()
-            .copied()
-            .chain(steel.iter().zip(gs).map(|(b, &g)| (b.from, b.to, g)));
-        for (a, b, g) in all {
+        for &(a, b, g) in linear {
             let f = g * (psi[a] - psi[b]);
             res[a] += f;
             res[b] -= f;
+        }
+        for (br, &g) in steel.iter().zip(gs) {
+            let f = g * (psi[br.from] - psi[br.to]);
+            res[br.from] += f;
+            res[br.to] -= f;
         }
         let worst = (0..nf).fold(0.0f64, |m, i| m.max((res[i] - inj[i]).abs()));
         if worst.is_nan() || worst > 1e-8 * scale || psi.iter().any(|x| !x.is_finite()) {

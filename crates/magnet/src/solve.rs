@@ -84,6 +84,19 @@ struct Plan {
     pos: Vec<usize>,
     first: Vec<usize>,
     off: Vec<usize>,
+    /// The symbolic factorisation: for every stored value of an off-diagonal L_pj, where the
+    /// dot product of rows p and j over their common columns starts in each row, its length,
+    /// and where L_jj is (unused for the diagonals).
+    sym: Vec<Sym>,
+}
+
+/// One off-diagonal entry's part of the envelope Cholesky factorisation ([`Plan::sym`]).
+#[derive(Debug, Clone, Copy, Default)]
+struct Sym {
+    a0: u32,
+    b0: u32,
+    len: u32,
+    dj: u32,
 }
 
 /// Where one branch's permeance goes in the skyline values: the two diagonals and the
@@ -213,11 +226,27 @@ impl Plan {
         for (p, &f) in first.iter().enumerate() {
             off.push(off[p] + p - f + 1);
         }
+        let mut sym = vec![Sym::default(); off[nf]];
+        for p in 0..nf {
+            let fp = first[p];
+            for j in fp..p {
+                let fj = first[j];
+                let f = fj.max(fp);
+                let idx = |i: usize| u32::try_from(i).unwrap_or(u32::MAX);
+                sym[off[p] + j - fp] = Sym {
+                    a0: idx(off[p] + f - fp),
+                    b0: idx(off[j] + f - fj),
+                    len: idx(j - f),
+                    dj: idx(off[j + 1] - 1),
+                };
+            }
+        }
         Self {
             nf,
             pos,
             first,
             off,
+            sym,
         }
     }
 
@@ -263,26 +292,24 @@ impl Plan {
     /// (K not positive definite).
     fn factor(&self, k: &mut [f64]) -> Result<(), f64> {
         for p in 0..self.nf {
-            let (fp, op) = (self.first[p], self.off[p]);
-            for j in fp..p {
-                let (fj, oj) = (self.first[j], self.off[j]);
-                let f = fj.max(fp);
-                let (a0, b0) = (op + f - fp, oj + f - fj);
-                let mut s = k[op + j - fp];
-                for t in 0..j - f {
+            let (op, od) = (self.off[p], self.off[p + 1] - 1);
+            for q in op..od {
+                let o = self.sym[q];
+                let (a0, b0) = (o.a0 as usize, o.b0 as usize);
+                let mut s = k[q];
+                for t in 0..o.len as usize {
                     s -= k[a0 + t] * k[b0 + t];
                 }
-                k[op + j - fp] = s / k[oj + j - fj];
+                k[q] = s / k[o.dj as usize];
             }
-            let n = p - fp;
-            let mut d = k[op + n];
-            for &l in &k[op..op + n] {
+            let mut d = k[od];
+            for &l in &k[op..od] {
                 d -= l * l;
             }
             if d.is_nan() || d <= 0.0 {
                 return Err(d);
             }
-            k[op + n] = d.sqrt();
+            k[od] = d.sqrt();
         }
         Ok(())
     }

@@ -135,7 +135,7 @@ impl Steel {
 
     /// Co-energy density w'(B) = ∫₀ᴴ B dH = B·H − ∫₀ᴮ H db [J/m³] (8-point Gauss–Legendre for
     /// the Roschke law; B²/(2μ0μr) for linear steel). The Gauss points sit at fixed fractions
-    /// t_i = (1 + x_i)/2 of |B|, so their bⁿ are bⁿ·exp(n·ln t_i) ([`GAUSS8_LN_T`]): one power
+    /// t_i = (1 + x_i)/2 of |B|, so their bⁿ are bⁿ·exp(n·ln t_i) (`GAUSS8_LN_T`): one power
     /// per evaluation instead of nine.
     pub fn coenergy_density_j_per_m3(&self, b_t: f64) -> f64 {
         match *self {

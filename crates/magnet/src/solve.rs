@@ -5,19 +5,24 @@
 //! near-singular one is caught by the residual of the solved equations). K is sparse: a ring of
 //! N pitches (each pitch's nodes coupled to the neighbouring pitches' and, through the air gap,
 //! to the limb tips of the next one or two pitches), the reference node (the hub) eliminated.
-//! The free nodes are put in reverse Cuthill–McKee order ([`Plan`], once per call from the
-//! branch list; a ring then becomes a band about twice a pitch's coupling wide), and the
-//! factorisation and the triangular solves run over the envelope of that ordering only (the
-//! variable band: row i from its first non-zero column on, where L's non-zeros are confined).
-//! At N = 12 (48 free nodes) the envelope holds about half the lower triangle. The part of K
-//! that does not depend on the steel (air, leakage, magnets) is assembled once per call.
+//! The free nodes are put in reverse Cuthill–McKee order (`Plan`; a ring then becomes a band
+//! about twice a pitch's coupling wide), and the factorisation and the triangular solves run
+//! over the envelope of that ordering only (skyline storage: row p from its first non-zero
+//! column on, where L's non-zeros are confined), with the index ranges of every entry's dot
+//! product worked out once (the symbolic factorisation). At the bench state, N = 12 (48 free
+//! nodes): 285 stored values instead of the lower triangle's 1 176, and 528 multiply-adds per
+//! factorisation instead of about 18 400. The plan depends on the branch pattern only, which
+//! changes only when an air-gap pair appears or disappears, so each thread keeps the plans of
+//! its last few patterns (`pattern`); being a function of the pattern, a reused plan gives the
+//! same bits as a new one. The part of K that does not depend on the steel (air, leakage,
+//! magnets) is assembled once per call; nothing is allocated inside the iteration.
 //!
 //! **Saturation.** Newton's method on x = ln μr of the steel branches for
 //! F_i(x) = ln μr(B_i(x)) − x_i = 0 ([`solve_network`]; 4 linear solves at the bench state
 //! against the damped fixed point's 20), falling back to the damped fixed point on μr(B) if a
 //! step does not reduce the residual; both stop on the same residual max |F_i|, so they agree
 //! to its tolerance. The Newton step costs one more factorisation of the same pattern
-//! ([`newton_step`]): linearising K(x)·ψ = Φ_inj and F at fixed sources gives, with G_i the
+//! (`newton_step`): linearising K(x)·ψ = Φ_inj and F at fixed sources gives, with G_i the
 //! branch permeance, u_i its MMF, Φ_i = G_i·u_i, s_i = ∂ln μr/∂|B|·sign(B_i)/A_i and
 //! c_i = 1 − s_i·Φ_i = 1 − ∂ln μr/∂ln|B| (= ∂ln H/∂ln B, positive for a monotone B(H)),
 //!

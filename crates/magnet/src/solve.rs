@@ -494,7 +494,9 @@ impl Work {
         for (v, &p) in plan.pos[..nf].iter().enumerate() {
             self.psi[v] = self.x[p];
         }
-        self.psi[nf] = 0.0;
+        if let Some(reference) = self.psi.get_mut(nf) {
+            *reference = 0.0;
+        }
         let psi = &self.psi;
         // a near-singular matrix passes the factorisation with a tiny pivot: check the residual
         let scale = inj

@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::model::dynamic::speed_metrics;
 use crate::model::metrics::{natural_freq_hz, static_metrics, static_metrics_refined, Metric};
 use crate::model::models::{
-    build_coupling_for_alpha, build_coupling_static, run_dynamic_with, CouplingKind,
+    build_coupling_for_alpha, build_coupling_static_with_health, run_dynamic_with, CouplingKind,
     DynamicOptions, NetworkLaw,
 };
 use crate::spec::study::{DesignPoint, PointInputs, Study};
@@ -85,10 +85,14 @@ pub fn metrics_of(
     let dynamic_slips = want(Metric::Slips) && inp.dynamic.model().is_some();
     let needs_dynamic = study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips;
     // a row without a dynamic run evaluates the coupling at ±α only: one α slice suffices
-    let coupling = if needs_dynamic {
-        build_coupling_for_alpha(&design, inp.coupling, alpha)?
+    // (and the static slice holds the magnet-health states among its nodes)
+    let (coupling, slice_health) = if needs_dynamic {
+        (
+            build_coupling_for_alpha(&design, inp.coupling, alpha)?,
+            None,
+        )
     } else {
-        build_coupling_static(&design, inp.coupling, alpha)?
+        build_coupling_static_with_health(&design, inp.coupling, alpha)?
     };
     crate::model::models::check_alpha_range(coupling.as_ref(), alpha, "operating.alpha_deg")?;
     let mut out = BTreeMap::new();
@@ -131,7 +135,10 @@ pub fn metrics_of(
         );
     }
     if want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT) {
-        let h = crate::model::health::magnet_health(&design, inp.coupling, alpha)?;
+        let h = match slice_health {
+            Some(h) => Some(h),
+            None => crate::model::health::magnet_health(&design, inp.coupling, alpha)?,
+        };
         out.insert(Metric::MagnetMinBT, h.map(|h| h.magnet_min_b_t));
         out.insert(Metric::SteelMaxBT, h.map(|h| h.steel_max_b_t));
     }

@@ -40,7 +40,9 @@ pub mod spec;
 
 // The modules' paths before they were grouped, kept as the crate's public API.
 pub use commands::{compare, csv_out, simulate, torque};
-pub use model::{dynamic, health, hydro, metrics, models, precision, servo, table_file};
+pub use model::{
+    dynamic, health, hydro, metrics, models, precision, servo, static_slice, table_file,
+};
 pub use output::{export, plot};
 pub use run::{lock, merge, runner, shard};
 pub use spec::{design_file, limits, params, rng, study, study_file, sweep};

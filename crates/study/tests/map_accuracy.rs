@@ -175,3 +175,72 @@ fn static_map_grid_exploration() {
         );
     }
 }
+
+/// The static rows' slice built with the mirror symmetry (`rmct_study::static_slice`) against
+/// `TorqueMap::slice` solved at every node: the four interpolated quantities agree to 1e-10 of
+/// each one's peak at the nodes and between them (the symmetry holds to ~4e-13 away from the
+/// θh = 0 column, which is solved in full), over the magnet_count designs (N = 2 to 12) and the
+/// corners of gap_limb_magnet_1000.toml at α = ±30° and 0, with the magnet health of its nodes
+/// equal to `health::magnet_health` bit for bit; and fewer solves.
+#[test]
+fn mirror_built_slice_equals_the_torque_map_slice() {
+    let mut designs = magnet_count_designs();
+    for (g, l, t) in [(0.8, 40.0, 5.0), (2.6, 58.0, 10.0), (0.8, 58.0, 6.1)] {
+        designs.push(design(&[
+            ("magnetics.air_gap_mm", g),
+            ("magnetics.limb_span_deg", l),
+            ("magnetics.magnet_thickness_mm", t),
+        ]));
+    }
+    for d in &designs {
+        let net = ReluctanceNetwork::from_design(d).unwrap();
+        let n = net.pole_count();
+        for alpha_deg in [30.0, -30.0, 0.0, 12.5] {
+            let alpha = f64::to_radians(alpha_deg);
+            let old = rmct_magnet::TorqueMap::slice(&net, alpha, 36, 4).unwrap();
+            let new = rmct_study::static_slice::StaticSlice::build(&net, alpha, 36, 4).unwrap();
+            let expected_solves = if alpha == 0.0 { 37 } else { 92 };
+            assert_eq!(new.solves(), expected_solves, "N = {n}, alpha {alpha_deg}");
+            let pitch = 2.0 * std::f64::consts::PI / n as f64;
+            let mut states = Vec::new();
+            for k in 0..8 {
+                for i in 0..72 {
+                    let th = pitch * k as f64 / 8.0;
+                    states.push(AngleState::from_twist(pitch * i as f64 / 72.0, th, alpha));
+                }
+            }
+            let q = |law: &dyn CouplingLaw, s: &AngleState| {
+                let t = law.torques(s);
+                [t.motor_nm, t.propeller_nm, t.fork_nm, law.energy_j(s)]
+            };
+            let mut peak = [0.0f64; 4];
+            for s in &states {
+                for (p, v) in peak.iter_mut().zip(q(&old, s)) {
+                    *p = p.max(v.abs());
+                }
+            }
+            for s in &states {
+                let (a, b) = (q(&old, s), q(&new, s));
+                for c in 0..4 {
+                    assert!(
+                        (a[c] - b[c]).abs() <= 1e-10 * peak[c].max(1e-30),
+                        "N = {n}, alpha {alpha_deg}, quantity {c} at {s:?}: {} vs {}",
+                        a[c],
+                        b[c]
+                    );
+                }
+            }
+            let h = rmct_study::health::magnet_health(
+                d,
+                rmct_study::models::CouplingKind::Reluctance,
+                alpha,
+            )
+            .unwrap();
+            match new.magnet_health() {
+                Some(got) => assert_eq!(Some(got), h, "N = {n}, alpha {alpha_deg}"),
+                // the four states are nodes only at α > 0 (the grid is at |α|, one column at 0)
+                None => assert!(alpha <= 0.0, "N = {n}, alpha {alpha_deg}"),
+            }
+        }
+    }
+}

@@ -1,5 +1,6 @@
 //! Building the coupling law and running the dynamic model a command or a study asks for.
 
+use crate::model::static_slice::StaticSlice;
 use crate::Error;
 use rmct_core::slip::SlipEvent;
 use rmct_core::{
@@ -153,12 +154,10 @@ pub fn build_coupling_for_alpha(
 
 /// `build(network)` for the reluctance network of `design`, [`build_coupling`] for the other
 /// kinds (and for a design whose network cannot be built, so that its errors are the full map's).
-fn reluctance_map_or(
+fn reluctance_map_or<L: CouplingLaw + 'static>(
     design: &Design,
     kind: CouplingKind,
-    build: impl FnOnce(
-        &rmct_magnet::ReluctanceNetwork,
-    ) -> Result<rmct_magnet::TorqueMap, rmct_magnet::Error>,
+    build: impl FnOnce(&rmct_magnet::ReluctanceNetwork) -> Result<L, rmct_magnet::Error>,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit | CouplingKind::Table => build_coupling(design, kind),
@@ -180,16 +179,38 @@ pub const STATIC_THETA_H_POINTS: usize = 4;
 /// only (static metrics, magnet health, hydro steady state, torque curves; no dynamic run). For
 /// the reluctance network it is one α slice of the torque map,
 /// [`STATIC_TWIST_POINTS`] × [`STATIC_THETA_H_POINTS`] nodes (one θh column at α = 0): exact in
-/// α, and `STATIC_TWIST_POINTS · STATIC_THETA_H_POINTS` network solves instead of the
-/// 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`].
+/// α, the grid and values of `TorqueMap::slice` built with the network's mirror symmetry
+/// ([`crate::model::static_slice`]: 92 network solves instead of `TorqueMap::slice`'s 145), and
+/// instead of the 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`].
 pub fn build_coupling_static(
     design: &Design,
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
-    reluctance_map_or(design, kind, |net| {
-        rmct_magnet::TorqueMap::slice(net, alpha_rad, STATIC_TWIST_POINTS, STATIC_THETA_H_POINTS)
-    })
+    Ok(build_coupling_static_with_health(design, kind, alpha_rad)?.0)
+}
+
+/// [`build_coupling_static`], and for the reluctance network the magnet health at `alpha_rad`
+/// read off the slice's nodes when they hold its four states
+/// ([`StaticSlice::magnet_health`]; `None` otherwise: then [`crate::model::health`] solves them).
+pub fn build_coupling_static_with_health(
+    design: &Design,
+    kind: CouplingKind,
+    alpha_rad: f64,
+) -> Result<
+    (
+        Arc<dyn CouplingLaw>,
+        Option<crate::model::health::MagnetHealth>,
+    ),
+    Error,
+> {
+    let mut health = None;
+    let law = reluctance_map_or(design, kind, |net| {
+        let s = StaticSlice::build(net, alpha_rad, STATIC_TWIST_POINTS, STATIC_THETA_H_POINTS)?;
+        health = s.magnet_health();
+        Ok(s)
+    })?;
+    Ok((law, health))
 }
 
 /// The reluctance network solved directly at every query, as a [`CouplingLaw`] (for the

@@ -101,3 +101,65 @@ fn metric_names_are_the_documented_ones() {
         assert_eq!(s, format!("\"{}\"", m.name()));
     }
 }
+
+/// [`PULLOUT_BOUND_FRACTION`] over the 1 000 designs of `studies/gap_limb_magnet_1000.toml`: at
+/// every θh, the refined pull-out exceeds the direct value at the map's peak by less than the
+/// bound, and refining only the θh that can be lowest or highest gives the same slip torque and
+/// pull-out twist as refining all. Slow (minutes): `cargo test --release
+/// -p rmct-study --lib -- --ignored --nocapture pullout_bound`.
+#[test]
+#[ignore]
+fn pullout_bound_holds_over_the_1000_design_sweep() {
+    use rayon::prelude::*;
+    let root = std::path::PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../studies");
+    let study = crate::Study::load(&root.join("gap_limb_magnet_1000.toml")).unwrap();
+    let alpha = study.operating.alpha_deg[0].to_radians();
+    let o = study.static_options;
+    let points: Vec<_> = study.points().collect();
+    let worst: Vec<(f64, usize)> = points
+        .par_iter()
+        .map(|p| {
+            let inp = study.point_inputs(p);
+            let d =
+                rmct_core::Design::from_toml_str_with(&study.base_source, &inp.overrides).unwrap();
+            let net = rmct_magnet::ReluctanceNetwork::from_design(&d).unwrap();
+            let map = crate::model::static_slice::StaticSlice::build(
+                &net,
+                alpha,
+                crate::model::models::STATIC_TWIST_POINTS,
+                crate::model::models::STATIC_THETA_H_POINTS,
+            )
+            .unwrap();
+            let law = crate::model::models::NetworkLaw::new(&d).unwrap();
+            let (m, n) = (o.theta_h_steps, law.pole_count() as usize);
+            let mut excess = 0.0f64;
+            let mut all = Vec::new();
+            for key in (0..m).map(|j| (j * n) % m) {
+                let th = 2.0 * PI * key as f64 / (m * n) as f64;
+                let c = pullout_candidates(&map, &law, th, alpha, o.twist_steps);
+                let r = refine_candidates(&law, th, alpha, &c, f64::INFINITY);
+                excess = excess.max((r.0 - c[0].1) / c[0].1.abs());
+                all.push(r);
+            }
+            let s = static_metrics_refined(&map, &law, alpha, &o);
+            let &(slip, twist) = all.iter().min_by(|a, b| a.0.total_cmp(&b.0)).unwrap();
+            assert_eq!(
+                (s.slip_torque_nm, s.pullout_twist_deg),
+                (slip, twist.to_degrees()),
+                "point {}",
+                p.index
+            );
+            (excess, p.index)
+        })
+        .collect();
+    let w = worst
+        .iter()
+        .copied()
+        .fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+    eprintln!(
+        "largest excess of the refined pull-out over the map's peak value: {:.3} % (point {})",
+        100.0 * w.0,
+        w.1
+    );
+    assert!(w.0 < PULLOUT_BOUND_FRACTION, "{w:?}");
+}

@@ -241,23 +241,14 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 ///   (at α = 0 the network does not depend on θh: one);
 /// - stiffness: `direct`'s central difference at twist 0;
 /// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, at every
-///   local peak of the scan within 12 % (`PEAK_CANDIDATE_FRACTION`) of its highest, give the
-///   candidate twists δ*; `direct` is solved at each, and Q_j, the highest of those values, is a
-///   lower bound of P_j; P_j ≤ Q_j + η·|Q_j| with η = 5 % ([`PULLOUT_BOUND_FRACTION`]: over the
-///   1 000 designs of `studies/gap_limb_magnet_1000.toml`, 18 000 θh, the refined P_j exceeds
-///   Q_j by at most 3.6 %);
-/// - only the θh_j whose P_j can be the lowest (Q_j ≤ min_i (Q_i + η·|Q_i|)) or the highest
-///   (Q_j + η·|Q_j| ≥ max_i Q_i) are refined on `direct` (the others keep P_j = Q_j, which
-///   enters only the ripple's mean): at each candidate, highest Q first and skipped once its
-///   bound cannot beat the best refined value, the parabola through δ* and δ* ± h (h = P/64),
-///   first walked uphill by steps of h while an end value beats the middle one, its vertex
-///   (clamped to [δ* − h, δ* + h]) evaluated; the largest direct value over all of them.
+///   local peak of the scan within 12 % (`PEAK_CANDIDATE_FRACTION`) of its highest; for each, on
+///   `direct`, the parabola through δ* and δ* ± h (h = P/64), first walked uphill by steps of h
+///   while an end value beats the middle one, its vertex (clamped to [δ* − h, δ* + h])
+///   evaluated; the largest direct value over all of them.
 ///
 /// So stiffness, pull-out torque and ripple are the direct law's, to the parabola's error at
-/// the peak (not the map's interpolation error) and, in the ripple's mean, the bound η at the
-/// θh_j that are neither lowest nor highest; tested against [`static_metrics`] of the direct
-/// law in `crates/study/tests/map_accuracy.rs`, and against a brute-force evaluation over the
-/// 1 000 designs in `crates/study/tests/sweep_accuracy.rs`.
+/// the peak (not the map's interpolation error); tested against [`static_metrics`] of the
+/// direct law in `crates/study/tests/map_accuracy.rs`.
 pub fn static_metrics_refined(
     map: &dyn CouplingLaw,
     direct: &dyn CouplingLaw,
@@ -267,48 +258,32 @@ pub fn static_metrics_refined(
     let m = o.theta_h_steps.max(1);
     let n = direct.pole_count().max(1) as usize;
     let period = direct.twist_period_rad();
-    // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
-    let key_of = |j: usize| if alpha_rad == 0.0 { 0 } else { (j * n) % m };
-    let theta_of = |key: usize| 2.0 * PI * key as f64 / (m * n) as f64;
+    let mut peaks: std::collections::BTreeMap<usize, (f64, f64)> = Default::default();
     let mut stiffness: std::collections::BTreeMap<usize, f64> = Default::default();
-    // per distinct key: the candidates (δ*, direct T_h there), highest first
-    let mut cands: std::collections::BTreeMap<usize, Vec<(f64, f64)>> = Default::default();
     let mut k_sum = 0.0;
+    let mut pull = Vec::with_capacity(m);
     for j in 0..m {
-        let key = key_of(j);
-        k_sum += *stiffness.entry(key).or_insert_with(|| {
-            direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, theta_of(key), alpha_rad))
+        // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
+        let key = if alpha_rad == 0.0 { 0 } else { (j * n) % m };
+        let k_key = key;
+        k_sum += *stiffness.entry(k_key).or_insert_with(|| {
+            let th = 2.0 * PI * k_key as f64 / (m * n) as f64;
+            direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad))
         });
-        cands.entry(key).or_insert_with(|| {
-            pullout_candidates(map, direct, theta_of(key), alpha_rad, o.twist_steps.max(4))
+        let &mut p = peaks.entry(key).or_insert_with(|| {
+            let th = 2.0 * PI * key as f64 / (m * n) as f64;
+            // every local peak of the map's scan near its highest (two humps of nearly equal
+            // height are common, and the map's error can swap them) is refined on `direct`
+            map_peaks(map, th, alpha_rad, o.twist_steps.max(4))
+                .into_iter()
+                .map(|d0| refine_peak(direct, th, alpha_rad, d0, period / 64.0))
+                .fold(
+                    (f64::NEG_INFINITY, 0.0),
+                    |a, b| if b.0 > a.0 { b } else { a },
+                )
         });
+        pull.push(p);
     }
-    let upper = |q: f64| q + PULLOUT_BOUND_FRACTION * q.abs();
-    let q_of = |c: &[(f64, f64)]| c.first().map_or(f64::NAN, |c| c.1);
-    let low_bound = cands
-        .values()
-        .map(|c| upper(q_of(c)))
-        .fold(f64::INFINITY, f64::min);
-    let high = cands
-        .values()
-        .map(|c| q_of(c))
-        .fold(f64::NEG_INFINITY, f64::max);
-    let period_wrap = |x: f64| x - period * ((x / period) + 0.5).floor();
-    let peaks: std::collections::BTreeMap<usize, (f64, f64)> = cands
-        .iter()
-        .map(|(&key, c)| {
-            let q = q_of(c);
-            let d_q = c.first().map_or(0.0, |c| c.0);
-            // NaN (a failed solve) refines, so that the failure shows
-            let extreme = !(q > low_bound) || !(upper(q) < high);
-            if !extreme {
-                return (key, (q, period_wrap(d_q)));
-            }
-            let r = refine_candidates(direct, theta_of(key), alpha_rad, c, PULLOUT_BOUND_FRACTION);
-            (key, r)
-        })
-        .collect();
-    let pull: Vec<(f64, f64)> = (0..m).map(|j| peaks[&key_of(j)]).collect();
     let &(slip, twist) = pull
         .iter()
         .min_by(|a, b| a.0.total_cmp(&b.0))
@@ -323,82 +298,19 @@ pub fn static_metrics_refined(
     }
 }
 
-/// The pull-out candidates at θh ([`static_metrics_refined`]): the twists δ* of the local
-/// peaks of `map`'s scan (`steps` samples) near its highest, each with `direct`'s T_h there,
-/// highest T_h first.
-pub(crate) fn pullout_candidates(
-    map: &dyn CouplingLaw,
-    direct: &dyn CouplingLaw,
-    theta_h: f64,
-    alpha: f64,
-    steps: usize,
-) -> Vec<(f64, f64)> {
-    // every local peak of the map's scan near its highest (two humps of nearly equal height
-    // are common, and the map's error can swap them)
-    let mut c: Vec<(f64, f64)> = map_peaks(map, theta_h, alpha, steps)
-        .into_iter()
-        .map(|d0| {
-            let f0 = direct
-                .torques(&AngleState::from_twist(d0, theta_h, alpha))
-                .propeller_nm;
-            (d0, f0)
-        })
-        .collect();
-    c.sort_by(|a, b| b.1.total_cmp(&a.1));
-    c
-}
-
-/// The pull-out torque at θh (value, twist wrapped to (−P/2, P/2]) refined on `direct` from
-/// `candidates` ([`pullout_candidates`]): [`refine_peak`] at each, skipping those whose bound
-/// T_h + `eta`·|T_h| cannot beat the best refined value.
-pub(crate) fn refine_candidates(
-    direct: &dyn CouplingLaw,
-    theta_h: f64,
-    alpha: f64,
-    candidates: &[(f64, f64)],
-    eta: f64,
-) -> (f64, f64) {
-    let h = direct.twist_period_rad() / 64.0;
-    let mut best = (f64::NEG_INFINITY, 0.0);
-    for &(d0, f0) in candidates {
-        if f0 + eta * f0.abs() < best.0 {
-            break; // this candidate (and the lower ones) cannot beat the best
-        }
-        let r = refine_peak(direct, theta_h, alpha, d0, f0, h);
-        if r.0 > best.0 {
-            best = r;
-        }
-    }
-    best
-}
-
-/// Bound on how far the pull-out torque P_j at one θh can exceed the direct law's value Q_j at
-/// the map's peak, as a fraction of |Q_j| ([`static_metrics_refined`]): over the 1 000 designs
-/// of `studies/gap_limb_magnet_1000.toml` (18 θh each) the largest excess is 3.6 % (tested,
-/// ignored: `pullout_bound_holds_over_the_1000_design_sweep`). The map's peak is then within
-/// 0.2° of the network's at half the θh, 0.6° at 90 %, 1.7° at worst (100 of the designs).
-pub const PULLOUT_BOUND_FRACTION: f64 = 0.05;
-
 /// Most steps of h that [`refine_peak`] walks uphill from the map's peak.
 const MAX_PEAK_WALK: usize = 4;
 
-/// (max T_h, its twist wrapped to (−P/2, P/2]) from `law` near `d0` (where T_h = `f0`): the
-/// parabola through d0 − h, d0, d0 + h (first moved by steps of h, at most [`MAX_PEAK_WALK`],
-/// while an end value exceeds the middle one) and its vertex (clamped to that interval), the
-/// best of the four.
-fn refine_peak(
-    law: &dyn CouplingLaw,
-    theta_h: f64,
-    alpha: f64,
-    d0: f64,
-    f0: f64,
-    h: f64,
-) -> (f64, f64) {
+/// (max T_h, its twist wrapped to (−P/2, P/2]) from `law` near `d0`: the parabola through
+/// d0 − h, d0, d0 + h (first moved by steps of h, at most [`MAX_PEAK_WALK`], while an end
+/// value exceeds the middle one) and its vertex (clamped to that interval), the best of the
+/// four.
+fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64) -> (f64, f64) {
     let t = |d: f64| {
         law.torques(&AngleState::from_twist(d, theta_h, alpha))
             .propeller_nm
     };
-    let (mut fm, mut f0, mut fp) = (t(d0 - h), f0, t(d0 + h));
+    let (mut fm, mut f0, mut fp) = (t(d0 - h), t(d0), t(d0 + h));
     // the map's peak may sit more than h from the law's: walk uphill (a few steps at most)
     let mut d0 = d0;
     for _ in 0..MAX_PEAK_WALK {

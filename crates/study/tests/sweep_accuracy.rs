@@ -205,3 +205,73 @@ fn sweep_metrics_against_brute_force_direct_network() {
     let w = report("this build vs brute force", &rows);
     assert!(w[0].0 < 0.01 && w[1].0 < 0.01 && w[3].0 < 0.5, "{w:?}");
 }
+
+/// The network solves one row of the sweep takes, per phase, over the 1 000 designs: the
+/// static slice (`rmct_study::static_slice`, magnet health included), and the direct solves of
+/// `static_metrics_refined` (counted through a wrapper of the network law: stiffness and
+/// pull-out). `cargo test --release -p rmct-study --test sweep_accuracy -- --ignored
+/// --nocapture solves_per_row`.
+#[test]
+#[ignore]
+fn solves_per_row() {
+    use rmct_core::{CouplingLaw, CouplingTorques};
+    use std::sync::atomic::{AtomicUsize, Ordering};
+    #[derive(Debug)]
+    struct Counting<'a>(&'a dyn CouplingLaw, AtomicUsize);
+    impl CouplingLaw for Counting<'_> {
+        fn name(&self) -> &str {
+            self.0.name()
+        }
+        fn pole_count(&self) -> u32 {
+            self.0.pole_count()
+        }
+        fn torques(&self, s: &AngleState) -> CouplingTorques {
+            self.1.fetch_add(1, Ordering::Relaxed);
+            self.0.torques(s)
+        }
+        fn energy_j(&self, s: &AngleState) -> f64 {
+            self.0.energy_j(s)
+        }
+        fn energy_consistent(&self) -> bool {
+            self.0.energy_consistent()
+        }
+    }
+    let s = study();
+    let alpha = s.operating.alpha_deg[0].to_radians();
+    let counts: Vec<(usize, usize, bool)> = designs(&s)
+        .par_iter()
+        .map(|d| {
+            let net = ReluctanceNetwork::from_design(d).unwrap();
+            let slice = rmct_study::static_slice::StaticSlice::build(
+                &net,
+                alpha,
+                rmct_study::models::STATIC_TWIST_POINTS,
+                rmct_study::models::STATIC_THETA_H_POINTS,
+            )
+            .unwrap();
+            let law = rmct_study::models::NetworkLaw::new(d).unwrap();
+            let c = Counting(&law, AtomicUsize::new(0));
+            rmct_study::metrics::static_metrics_refined(&slice, &c, alpha, &s.static_options);
+            (
+                slice.solves(),
+                c.1.load(Ordering::Relaxed),
+                slice.magnet_health().is_some(),
+            )
+        })
+        .collect();
+    let n = counts.len() as f64;
+    let mean =
+        |f: &dyn Fn(&(usize, usize, bool)) -> usize| counts.iter().map(f).sum::<usize>() as f64 / n;
+    let max = |f: &dyn Fn(&(usize, usize, bool)) -> usize| counts.iter().map(f).max().unwrap();
+    let health = |c: &(usize, usize, bool)| if c.2 { 0 } else { 4 };
+    eprintln!(
+        "per row: slice {:.1} (max {}), direct {:.1} (max {}), health {:.1}, total {:.1} (max {})",
+        mean(&|c| c.0),
+        max(&|c| c.0),
+        mean(&|c| c.1),
+        max(&|c| c.1),
+        mean(&health),
+        mean(&|c| c.0 + c.1 + health(c)),
+        max(&|c| c.0 + c.1 + health(c))
+    );
+}

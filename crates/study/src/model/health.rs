@@ -7,6 +7,9 @@
 //! `magnet_min_b_t` is the lowest magnet flux density over those states (demagnetisation
 //! margin: compare with the knee of the grade), `steel_max_b_t` the highest steel flux density
 //! (saturation: AISI 430 saturates near 1.1–1.5 T).
+//!
+//! A study row without a dynamic run at α > 0 reads the four solutions off its static slice,
+//! where the same states are nodes ([`crate::model::static_slice`]): the same numbers, no solve.
 
 use crate::error::Error;
 use crate::model::models::CouplingKind;

@@ -208,8 +208,8 @@ fn sweep_metrics_against_brute_force_direct_network() {
 
 /// The network solves one row of the sweep takes, per phase, over the 1 000 designs: the
 /// static slice (`rmct_study::static_slice`, magnet health included), and the direct solves of
-/// `static_metrics_refined` (counted through a wrapper of the network law: stiffness and
-/// pull-out). `cargo test --release -p rmct-study --test sweep_accuracy -- --ignored
+/// `static_metrics_refined` (counted through a wrapper of the network law): stiffness, pull-out
+/// refinement. `cargo test --release -p rmct-study --test sweep_accuracy -- --ignored
 /// --nocapture solves_per_row`.
 #[test]
 #[ignore]
@@ -217,7 +217,7 @@ fn solves_per_row() {
     use rmct_core::{CouplingLaw, CouplingTorques};
     use std::sync::atomic::{AtomicUsize, Ordering};
     #[derive(Debug)]
-    struct Counting<'a>(&'a dyn CouplingLaw, AtomicUsize);
+    struct Counting<'a>(&'a dyn CouplingLaw, AtomicUsize, AtomicUsize);
     impl CouplingLaw for Counting<'_> {
         fn name(&self) -> &str {
             self.0.name()
@@ -235,10 +235,15 @@ fn solves_per_row() {
         fn energy_consistent(&self) -> bool {
             self.0.energy_consistent()
         }
+        /// The wrapped law's central difference (two solves), counted apart.
+        fn stiffness_nm_per_rad(&self, s: &AngleState) -> f64 {
+            self.2.fetch_add(2, Ordering::Relaxed);
+            self.0.stiffness_nm_per_rad(s)
+        }
     }
     let s = study();
     let alpha = s.operating.alpha_deg[0].to_radians();
-    let counts: Vec<(usize, usize, bool)> = designs(&s)
+    let counts: Vec<(usize, usize, usize, bool)> = designs(&s)
         .par_iter()
         .map(|d| {
             let net = ReluctanceNetwork::from_design(d).unwrap();
@@ -250,28 +255,31 @@ fn solves_per_row() {
             )
             .unwrap();
             let law = rmct_study::models::NetworkLaw::new(d).unwrap();
-            let c = Counting(&law, AtomicUsize::new(0));
+            let c = Counting(&law, AtomicUsize::new(0), AtomicUsize::new(0));
             rmct_study::metrics::static_metrics_refined(&slice, &c, alpha, &s.static_options);
             (
                 slice.solves(),
+                c.2.load(Ordering::Relaxed),
                 c.1.load(Ordering::Relaxed),
                 slice.magnet_health().is_some(),
             )
         })
         .collect();
     let n = counts.len() as f64;
-    let mean =
-        |f: &dyn Fn(&(usize, usize, bool)) -> usize| counts.iter().map(f).sum::<usize>() as f64 / n;
-    let max = |f: &dyn Fn(&(usize, usize, bool)) -> usize| counts.iter().map(f).max().unwrap();
-    let health = |c: &(usize, usize, bool)| if c.2 { 0 } else { 4 };
+    type Row = (usize, usize, usize, bool);
+    let mean = |f: &dyn Fn(&Row) -> usize| counts.iter().map(f).sum::<usize>() as f64 / n;
+    let max = |f: &dyn Fn(&Row) -> usize| counts.iter().map(f).max().unwrap();
+    let health = |c: &Row| if c.3 { 0 } else { 4 };
     eprintln!(
-        "per row: slice {:.1} (max {}), direct {:.1} (max {}), health {:.1}, total {:.1} (max {})",
+        "per row: slice {:.1} (max {}), stiffness {:.1} (max {}), pull-out refinement {:.1} (max {}), health {:.1}, total {:.1} (max {})",
         mean(&|c| c.0),
         max(&|c| c.0),
         mean(&|c| c.1),
         max(&|c| c.1),
+        mean(&|c| c.2),
+        max(&|c| c.2),
         mean(&health),
-        mean(&|c| c.0 + c.1 + health(c)),
-        max(&|c| c.0 + c.1 + health(c))
+        mean(&|c| c.0 + c.1 + c.2 + health(c)),
+        max(&|c| c.0 + c.1 + c.2 + health(c))
     );
 }

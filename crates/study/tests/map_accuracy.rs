@@ -175,3 +175,54 @@ fn static_map_grid_exploration() {
         );
     }
 }
+
+/// The static rows' slice (`TorqueMap::propeller_slice`: propeller torque alone, the mirror
+/// nodes (−δ, −θh) of the θh columns k > 0 copied) against the network solved at every node: to
+/// 1e-10 of the peak (the symmetry holds to ~4e-13 away from the θh = 0 column, which is solved
+/// in full), over the magnet_count designs (N = 2 to 12) and the corners of
+/// gap_limb_magnet_1000.toml at α = ±30°, 12.5° and 0.
+#[test]
+fn mirror_built_slice_equals_the_network_at_its_nodes() {
+    let mut designs = magnet_count_designs();
+    for (g, l, t) in [(0.8, 40.0, 5.0), (2.6, 58.0, 10.0), (0.8, 58.0, 6.1)] {
+        designs.push(design(&[
+            ("magnetics.air_gap_mm", g),
+            ("magnetics.limb_span_deg", l),
+            ("magnetics.magnet_thickness_mm", t),
+        ]));
+    }
+    for d in &designs {
+        let net = ReluctanceNetwork::from_design(d).unwrap();
+        let n = net.pole_count();
+        let pitch = 2.0 * std::f64::consts::PI / n as f64;
+        for alpha_deg in [30.0, -30.0, 0.0, 12.5] {
+            let alpha = f64::to_radians(alpha_deg);
+            let slice = rmct_magnet::TorqueMap::propeller_slice(&net, alpha, 36, 4).unwrap();
+            let mut got = Vec::new();
+            let mut want = Vec::new();
+            for k in 0..4 {
+                for i in 0..36 {
+                    let s = AngleState::from_twist(
+                        pitch * i as f64 / 36.0,
+                        pitch * k as f64 / 4.0,
+                        alpha,
+                    );
+                    got.push(slice.torques(&s).propeller_nm);
+                    // the slice is built at |α| and answers ±α with it
+                    let at = AngleState {
+                        alpha_rad: alpha.abs(),
+                        ..s
+                    };
+                    want.push(net.evaluate(&at).unwrap().torques.propeller_nm);
+                }
+            }
+            let peak = want.iter().fold(1e-30f64, |m, x| m.max(x.abs()));
+            for (idx, (a, b)) in got.iter().zip(&want).enumerate() {
+                assert!(
+                    (a - b).abs() <= 1e-10 * peak,
+                    "N = {n}, alpha {alpha_deg}, node {idx}: {a} vs {b}"
+                );
+            }
+        }
+    }
+}

@@ -306,10 +306,7 @@ const MAX_PEAK_WALK: usize = 4;
 /// value exceeds the middle one) and its vertex (clamped to that interval), the best of the
 /// four.
 fn refine_peak(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, d0: f64, h: f64) -> (f64, f64) {
-    let t = |d: f64| {
-        law.torques(&AngleState::from_twist(d, theta_h, alpha))
-            .propeller_nm
-    };
+    let t = |d: f64| law.propeller_torque_nm(&AngleState::from_twist(d, theta_h, alpha));
     let (mut fm, mut f0, mut fp) = (t(d0 - h), t(d0), t(d0 + h));
     // the map's peak may sit more than h from the law's: walk uphill (a few steps at most)
     let mut d0 = d0;
@@ -361,10 +358,7 @@ const PEAK_CANDIDATE_FRACTION: f64 = 0.12;
 /// (as in [`pullout`]), highest first.
 fn map_peaks(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> Vec<f64> {
     let period = law.twist_period_rad();
-    let t = |d: f64| {
-        law.torques(&AngleState::from_twist(d, theta_h, alpha))
-            .propeller_nm
-    };
+    let t = |d: f64| law.propeller_torque_nm(&AngleState::from_twist(d, theta_h, alpha));
     let h = period / steps as f64;
     let ds: Vec<f64> = (0..steps)
         .map(|i| -0.5 * period + (i as f64 + 0.5) * h)
@@ -421,10 +415,7 @@ fn golden_max(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64
 /// (max_δ T_h, argmax δ wrapped to (−P/2, P/2]) at fixed θh and α.
 fn pullout(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> (f64, f64) {
     let period = law.twist_period_rad();
-    let t = |d: f64| {
-        law.torques(&AngleState::from_twist(d, theta_h, alpha))
-            .propeller_nm
-    };
+    let t = |d: f64| law.propeller_torque_nm(&AngleState::from_twist(d, theta_h, alpha));
     let h = period / steps as f64;
     let (mut best_d, mut best) = (0.0, f64::NEG_INFINITY);
     for i in 0..steps {

@@ -249,6 +249,16 @@ impl<const K: usize> std::ops::Mul<Dual<K>> for f64 {
         o * self
     }
 }
+impl<const K: usize> std::ops::Sub<Dual<K>> for f64 {
+    type Output = Dual<K>;
+    #[inline]
+    fn sub(self, o: Dual<K>) -> Dual<K> {
+        Dual {
+            v: self - o.v,
+            d: o.d.map(|x| -x),
+        }
+    }
+}
 impl<const K: usize> std::ops::Add<Dual<K>> for f64 {
     type Output = Dual<K>;
     #[inline]
@@ -432,9 +442,17 @@ fn clip_length<const K: usize>(
     (t1 - t0) * d.length()
 }
 
-/// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc):
-/// with β = π/2, y = y₀ + βs and L·(1 − s/S) = c₀ + c₁s + c₂s² written as A/y + B + C·y,
-/// the integral is (1/β)·[A·ln(y₁/y₀′) + B·(y₁ − y₀′) + C·(y₁² − y₀′²)/2].
+/// ∫ L(s)·(1 − s/S)/(y₀ + πs/2) ds over [s0, s1] for L linear from l0 to l1 (module doc).
+/// With s = s0 + w·t (w = s1 − s0, t ∈ [0, 1]), y_a = y₀ + β·s0, β = π/2 and ε = β·w/y_a, the
+/// numerator is the quadratic p0 + p1·t + p2·t² (p0 = l0·q0, p1 = Δl·q0 − l0·w/S,
+/// p2 = −Δl·w/S, q0 = 1 − s0/S, Δl = l1 − l0) and the integral is
+/// (w/y_a)·(p0·I0 + p1·I1 + p2·I2), I_n(ε) = ∫₀¹ tⁿ/(1 + ε·t) dt: for ε ≥ 1/8 from
+/// I0 = ln(1 + ε)/ε and I_n = (1/n − I_{n−1})/ε, below it I2 = Σ_k (−ε)^k/(k + 3) (20 terms, the
+/// error under ε²⁰/23 < 10⁻¹⁹) and I_{n−1} = 1/n − ε·I_n. The same closed form as
+/// A·ln(y₁/y₀) + B·(y₁ − y₀) + C·(y₁² − y₀²)/2, but without its slope (l1 − l0)/w: for a
+/// narrow interval between two nearly coincident breakpoints (a limb edge nearly parallel to a
+/// face side) that form cancels terms ~1/w and its derivatives lose every digit (the torque
+/// jittered at the µrad scale, docs/models.md); this one has no division by w.
 fn tapered_over_tube<const K: usize>(
     s0: Dual<K>,
     s1: Dual<K>,
@@ -447,14 +465,29 @@ fn tapered_over_tube<const K: usize>(
     if s1.v <= s0.v {
         return Dual::c(0.0);
     }
-    let k = (l1 - l0) / (s1 - s0);
-    let d = l0 - k * s0;
-    let (c0, c1, c2) = (d, k - d / s_cap, -k / s_cap);
-    let a = c0 - c1 * y0 / beta + c2 * y0 * y0 / (beta * beta);
-    let b = c1 / beta - 2.0 * c2 * y0 / (beta * beta);
-    let c = c2 / (beta * beta);
-    let (ya, yb) = (y0 + beta * s0, y0 + beta * s1);
-    (a * (yb / ya).ln() + b * (yb - ya) + 0.5 * c * (yb * yb - ya * ya)) / beta
+    let w = s1 - s0;
+    let ya = y0 + beta * s0;
+    let eps = beta * w / ya;
+    let q0 = 1.0 - s0 / s_cap;
+    let dl = l1 - l0;
+    let ws = w / s_cap;
+    let (p0, p1, p2) = (l0 * q0, dl * q0 - l0 * ws, -(dl * ws));
+    let (i0, i1, i2) = if eps.v >= 0.125 {
+        let i0 = (1.0 + eps).ln() / eps;
+        let i1 = (1.0 - i0) / eps;
+        let i2 = (0.5 - i1) / eps;
+        (i0, i1, i2)
+    } else {
+        let mut i2 = Dual::c(0.0);
+        for k in (0..20).rev() {
+            // Horner: Σ_k (−ε)^k/(k + 3)
+            i2 = 1.0 / (k as f64 + 3.0) - eps * i2;
+        }
+        let i1 = 0.5 - eps * i2;
+        let i0 = 1.0 - eps * i1;
+        (i0, i1, i2)
+    };
+    w / ya * (p0 * i0 + p1 * i1 + p2 * i2)
 }
 
 /// Fringe integral of the convex counter-clockwise polygon `poly` over the convex polygon

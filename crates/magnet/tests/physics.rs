@@ -245,6 +245,72 @@ fn analytic_torque_matches_finite_difference_of_coenergy() {
     }
 }
 
+/// At the symmetric poses a map's grid hits (a limb edge parallel to a face side, two fringe
+/// breakpoints coinciding, and the poses µrad away from them) the torques are still the
+/// derivatives of the co-energy: 200 grid poses of the prototype (saturating and linear steel),
+/// within 10⁻⁷ N·m of the central difference of W′ (5·10⁻⁶ before the fringe integral was written
+/// without its 1/w slope).
+#[test]
+fn torque_is_the_coenergy_derivative_at_grid_poses() {
+    for m in [proto(), linear(proto(), 800.0)] {
+        let n = net(&m);
+        let p = 2.0 * PI / m.pole_count as f64;
+        let mut worst = 0.0f64;
+        for i in 0..200usize {
+            let s = AngleState::from_twist(
+                p * (i % 36) as f64 / 36.0 - 0.5 * p,
+                p * ((i / 36) % 4) as f64 / 4.0,
+                [0.0, 30f64, -15.0, 10.0][i % 4].to_radians(),
+            );
+            let t = n.evaluate(&s).unwrap().torques;
+            let (fm, fh) = fd_torques(&n, &s, 1e-5);
+            worst = worst
+                .max((t.motor_nm - fm).abs())
+                .max((t.propeller_nm - fh).abs());
+        }
+        assert!(worst < 1e-7, "{worst:e}");
+    }
+}
+
+/// Where a limb's side edge lies in the tilt plane (θh = half the limb span, here 25°, at
+/// α = 30°) it is parallel to the pole faces' sides in the chart, and near that pose two fringe
+/// breakpoints are nearly coincident. The propeller torque is smooth there: over twists 2 µrad
+/// apart its second differences stay at rounding level (they jittered by ±3·10⁻⁷ N·m, ±10 % of
+/// the stiffness, before), and it moves by no more than its slope allows when θh moves by
+/// 10⁻⁷ rad (it jumped by up to 5·10⁻⁵ N·m).
+#[test]
+fn torque_is_smooth_where_a_limb_edge_is_parallel_to_a_face_side() {
+    let d = Design::from_toml_str_with(
+        include_str!("../../../geometry/chocron2014.toml"),
+        &[
+            rmct_core::design::parse_override("magnetics.air_gap_mm=2.2").unwrap(),
+            rmct_core::design::parse_override("magnetics.limb_span_deg=50").unwrap(),
+            rmct_core::design::parse_override("magnetics.magnet_thickness_mm=5").unwrap(),
+        ],
+    )
+    .unwrap();
+    let n = ReluctanceNetwork::from_design(&d).unwrap();
+    let (th, a) = (25f64.to_radians(), 30f64.to_radians());
+    let t = |twist: f64, dth: f64| {
+        n.evaluate(&AngleState::from_twist(twist, th + dth, a))
+            .unwrap()
+            .torques
+            .propeller_nm
+    };
+    let ts: Vec<f64> = (-10..=10).map(|k| t(k as f64 * 2e-6, 0.0)).collect();
+    for w in ts.windows(3) {
+        let second = w[0] - 2.0 * w[1] + w[2];
+        assert!(second.abs() < 1e-10, "{second:e} in {ts:?}");
+    }
+    let slope = (ts[20] - ts[0]) / 4e-5;
+    assert!(slope > 0.1 && slope < 0.2, "{slope}");
+    let t0 = t(0.0, 0.0);
+    for k in [-3.0, -1.0, 1.0, 3.0] {
+        let dt = t(0.0, k * 1e-7) - t0;
+        assert!(dt.abs() < 1e-8, "θh + {k}e-7: {dt:e}");
+    }
+}
+
 #[test]
 fn non_convergence_and_bad_states_are_errors_not_nan() {
     let mut n = net(&proto());

@@ -311,6 +311,43 @@ fn torque_is_smooth_where_a_limb_edge_is_parallel_to_a_face_side() {
     }
 }
 
+/// The mirror image in the plane of the motor and servo axes maps (δ, θh, α) onto
+/// (−δ, −θh, α): the propeller torque is odd under it, so the stiffness dT_h/dδ at twist 0 is
+/// even in θh. Three designs of the 1 000-design sweep at α = 30°, θh every 5° over a pitch:
+/// within 10⁻⁵ (up to 30 % apart while the fringe integral's narrow intervals jittered).
+#[test]
+fn stiffness_is_even_in_theta_h() {
+    let mut worst = 0.0f64;
+    for (g, l, t) in [(2.6, 50.0, 5.0), (2.2, 50.0, 5.0), (1.2, 44.0, 10.0)] {
+        let d = Design::from_toml_str_with(
+            include_str!("../../../geometry/chocron2014.toml"),
+            &[
+                rmct_core::design::parse_override(&format!("magnetics.air_gap_mm={g}")).unwrap(),
+                rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={l}")).unwrap(),
+                rmct_core::design::parse_override(&format!("magnetics.magnet_thickness_mm={t}"))
+                    .unwrap(),
+            ],
+        )
+        .unwrap();
+        let n = ReluctanceNetwork::from_design(&d).unwrap();
+        let a = 30f64.to_radians();
+        let k = |th: f64| {
+            let h = 1e-5;
+            let f = |dl: f64| {
+                n.propeller_torque_nm(&AngleState::from_twist(dl, th, a))
+                    .unwrap()
+            };
+            (f(h) - f(-h)) / (2.0 * h)
+        };
+        for j in 1..18 {
+            let th = (5.0 * j as f64).to_radians();
+            let (kp, km) = (k(th), k(-th));
+            worst = worst.max((kp - km).abs() / kp.abs().max(1e-3));
+        }
+    }
+    assert!(worst < 1e-5, "{worst:e}");
+}
+
 #[test]
 fn non_convergence_and_bad_states_are_errors_not_nan() {
     let mut n = net(&proto());

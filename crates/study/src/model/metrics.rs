@@ -239,7 +239,9 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 /// - the law's θh-periodicity P = 2π/N at fixed twist (exact for the network: both rotors turn
 ///   one pitch) maps the M samples θh_j onto M/gcd-many distinct ones; each is evaluated once
 ///   (at α = 0 the network does not depend on θh: one);
-/// - stiffness: `direct`'s central difference at twist 0;
+/// - stiffness: `direct`'s central difference at twist 0, once for θh_j and −θh_j (the mirror
+///   symmetry T_h(δ, θh) = −T_h(−δ, −θh) makes it even in θh; the network holds it to 3·10⁻⁶,
+///   `crates/magnet/tests/physics.rs`);
 /// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, at every
 ///   local peak of the scan within 12 % (`PEAK_CANDIDATE_FRACTION`) of its highest; for each, on
 ///   `direct`, the parabola through δ* and δ* ± h (h = P/64), first walked uphill by steps of h
@@ -265,7 +267,9 @@ pub fn static_metrics_refined(
     for j in 0..m {
         // θh_j = 2πj/M reduced modulo the pitch, in units of 2π/(M·N)
         let key = if alpha_rad == 0.0 { 0 } else { (j * n) % m };
-        let k_key = key;
+        // the stiffness is even in θh (the mirror (δ, θh) → (−δ, −θh) maps T_h onto −T_h):
+        // θh_j and −θh_j share one central difference
+        let k_key = key.min((m - key) % m);
         k_sum += *stiffness.entry(k_key).or_insert_with(|| {
             let th = 2.0 * PI * k_key as f64 / (m * n) as f64;
             direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad))

@@ -80,6 +80,19 @@ fn maps(c: &mut Criterion) {
     g.bench_function("torque_map_slice_static_36x4_alpha30", |b| {
         b.iter(|| TorqueMap::slice(&net, 30f64.to_radians(), 36, 4).unwrap())
     });
+    // the map of a study row with a dynamic run at α = 30° (`build_coupling_for_alpha`)
+    g.bench_function("torque_map_build_row_3alpha_30", |b| {
+        let opts = TorqueMapOptions {
+            alpha_points: 3,
+            alpha_max_rad: 30f64.to_radians(),
+            ..Default::default()
+        };
+        b.iter(|| TorqueMap::build(&net, &opts).unwrap())
+    });
+    // the map of a study row without one (`build_coupling_static`): propeller torque alone
+    g.bench_function("torque_map_propeller_slice_36x4_alpha30", |b| {
+        b.iter(|| TorqueMap::propeller_slice(&net, 30f64.to_radians(), 36, 4).unwrap())
+    });
     let map = TorqueMap::build(&net, &TorqueMapOptions::default()).unwrap();
     g.finish();
     let s = AngleState::from_twist(0.2, 0.3, 0.35);

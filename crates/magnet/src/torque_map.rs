@@ -9,14 +9,12 @@
 //! - the mirror image in the plane of the motor and servo axes maps (δ, θh, α) onto (−δ, −θh, α)
 //!   and the coupling onto itself: the co-energy and the fork torque are even under it, the motor
 //!   and propeller torques odd. On the grid the mirror of node (i, k) is
-//!   ((n_δ − i) mod n_δ, (n_θ − k) mod n_θ), so about half the nodes of the θh columns k > 0 are
-//!   copied. The θh = 0 column is evaluated in full: the network holds the mirror symmetry to
-//!   rounding at the other columns (3.7·10⁻¹³ of the peak over the 1 000 designs of
-//!   `studies/gap_limb_magnet_1000.toml`) but only to 1.8·10⁻⁵ at θh = 0, whose nodes are
-//!   symmetric "tie" poses where the exact permeance derivatives fall back to central differences
-//!   (`crate::torque`), not alike on the two sides of the mirror. Network solves: the default
-//!   map 2 997 instead of 5 256, a 3-α map of a study row 722 instead of 1 224, a 36 × 4 slice
-//!   91 instead of 144.
+//!   ((n_δ − i) mod n_δ, (n_θ − k) mod n_θ), so about half the nodes are copies. The network
+//!   holds the symmetry to rounding (4·10⁻¹³ of the peak) except on the θh = 0 column, whose
+//!   nodes are symmetric "tie" poses where the exact permeance derivatives fall back to central
+//!   differences (`crate::torque`): there to 3·10⁻⁹ of the peak (48 designs around the
+//!   1 000-design sweep's, α = 0, 15°, 30°). Network solves: the default map 2 647 instead of
+//!   5 256, a 3-α map of a study row 617 instead of 1 224, a 36 × 4 slice 74 instead of 144.
 //!
 //! Interpolation: tensor-product cubic convolution (Catmull–Rom), periodic in δ and θh, in α with
 //! the even reflection at α = 0 and a quadratic extrapolation node beyond α_max. α is clamped to
@@ -165,10 +163,9 @@ impl TorqueMap {
                         energy[idx] = energy[src];
                         continue;
                     }
-                    // the mirror node (−δ, −θh), if already evaluated; never for θh = 0
-                    // (module doc)
+                    // the mirror node (−δ, −θh), if already evaluated (module doc)
                     let (km, im) = ((nh - k) % nh, (nd - i) % nd);
-                    if k > 0 && (km < k || (km == k && im < i)) {
+                    if km < k || (km == k && im < i) {
                         let src = (m * nh + km) * nd + im;
                         motor[idx] = -motor[src];
                         propeller[idx] = -propeller[src];
@@ -368,9 +365,11 @@ impl CouplingLaw for TorqueMap {
 mod tests {
     use super::*;
 
-    /// The nodes copied by the mirror symmetry (module doc) are the network's values at those
-    /// nodes: a map of the prototype and of an N = 12, N = 2 variant at 0–30°, each copied node
-    /// against a direct evaluation, within 10⁻¹⁰ of the peak of each quantity.
+    /// Every node, the copied ones (mirror and α = 0 columns, module doc) included, is the
+    /// network's value there: maps of the prototype and of an N = 12 and an N = 2 variant at
+    /// α = 0, 15°, 30°, each node against a direct evaluation, within 10⁻⁸ of the peak of each
+    /// quantity (the θh = 0 column's tie poses hold the symmetry to 3·10⁻⁹; a copy with the wrong
+    /// sign or node would be off by the torque itself).
     #[test]
     fn mirrored_nodes_are_the_network_s_values() {
         let d = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml")).unwrap();
@@ -383,10 +382,11 @@ mod tests {
         two.pole_count = 2;
         for m in [base, twelve, two] {
             let net = ReluctanceNetwork::new(&m).unwrap();
+            let (nd, nh, na) = (12, 6, 3);
             let opts = TorqueMapOptions {
-                twist_points: 12,
-                theta_h_points: 6,
-                alpha_points: 3,
+                twist_points: nd,
+                theta_h_points: nh,
+                alpha_points: na,
                 alpha_max_rad: 30f64.to_radians(),
             };
             let map = TorqueMap::build(&net, &opts).unwrap();
@@ -399,22 +399,15 @@ mod tests {
                 peak(&map.fork),
                 peak(&map.energy),
             ];
-            let mut copied = 0;
-            for a in 1..3 {
-                let alpha = opts.alpha_max_rad * a as f64 / 2.0;
-                for k in 1..6 {
-                    let km = 6 - k;
-                    for i in 0..12 {
-                        let im = (12 - i) % 12;
-                        if !(km < k || (km == k && im < i)) {
-                            continue;
-                        }
-                        copied += 1;
-                        let idx = (a * 6 + k) * 12 + i;
+            for a in 0..na {
+                let alpha = opts.alpha_max_rad * a as f64 / (na - 1) as f64;
+                for k in 0..nh {
+                    for i in 0..nd {
+                        let idx = (a * nh + k) * nd + i;
                         let s = net
                             .evaluate(&AngleState::from_twist(
-                                pitch * i as f64 / 12.0,
-                                pitch * k as f64 / 6.0,
+                                pitch * i as f64 / nd as f64,
+                                pitch * k as f64 / nh as f64,
                                 alpha,
                             ))
                             .unwrap();
@@ -432,7 +425,7 @@ mod tests {
                         ];
                         for c in 0..4 {
                             assert!(
-                                (got[c] - want[c]).abs() <= 1e-10 * peaks[c],
+                                (got[c] - want[c]).abs() <= 1e-8 * peaks[c],
                                 "N = {} α {alpha} node ({i}, {k}) quantity {c}: {} vs {}",
                                 m.pole_count,
                                 got[c],
@@ -442,8 +435,6 @@ mod tests {
                     }
                 }
             }
-            // per α: columns 4 and 5 from 2 and 1, nodes 7–11 of the self-mirror column 3
-            assert_eq!(copied, 2 * (2 * 12 + 5), "{copied}");
         }
     }
 

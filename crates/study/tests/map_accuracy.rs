@@ -177,9 +177,8 @@ fn static_map_grid_exploration() {
 }
 
 /// The static rows' slice (`TorqueMap::propeller_slice`: propeller torque alone, the mirror
-/// nodes (−δ, −θh) of the θh columns k > 0 copied) against the network solved at every node: to
-/// 1e-10 of the peak (the symmetry holds to ~4e-13 away from the θh = 0 column, which is solved
-/// in full), over the magnet_count designs (N = 2 to 12) and the corners of
+/// nodes (−δ, −θh) copied) against the network solved at every node: to 1e-8 of the peak (the
+/// symmetry holds to ~4e-13 away from the θh = 0 column, to 3e-9 on its tie poses), over the magnet_count designs (N = 2 to 12) and the corners of
 /// gap_limb_magnet_1000.toml at α = ±30°, 12.5° and 0.
 #[test]
 fn mirror_built_slice_equals_the_network_at_its_nodes() {
@@ -219,7 +218,7 @@ fn mirror_built_slice_equals_the_network_at_its_nodes() {
             let peak = want.iter().fold(1e-30f64, |m, x| m.max(x.abs()));
             for (idx, (a, b)) in got.iter().zip(&want).enumerate() {
                 assert!(
-                    (a - b).abs() <= 1e-10 * peak,
+                    (a - b).abs() <= 1e-8 * peak,
                     "N = {n}, alpha {alpha_deg}, node {idx}: {a} vs {b}"
                 );
             }

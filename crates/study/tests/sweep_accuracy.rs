@@ -261,20 +261,21 @@ fn solves_per_row() {
             let law = rmct_study::models::NetworkLaw::new(d).unwrap();
             let c = Counting(&law, AtomicUsize::new(0), AtomicUsize::new(0));
             rmct_study::metrics::static_metrics_refined(&slice, &c, alpha, &s.static_options);
-            // the slice's solves: every node of column 0 and of the columns up to the
-            // self-mirror one, half of that one (`TorqueMap`'s module doc)
+            // the slice's solves (`TorqueMap`'s module doc): every node of the columns
+            // between the self-mirror ones
             let (nd, nh) = (
                 rmct_study::models::STATIC_TWIST_POINTS,
                 rmct_study::models::STATIC_THETA_H_POINTS,
             );
+            // (the self-mirror columns θh = 0 and P/2 need half their nodes and one)
             let slice_solves = if alpha == 0.0 {
-                nd
+                nd / 2 + 1
             } else {
                 (0..nh)
                     .map(|k| match ((nh - k) % nh).cmp(&k) {
                         std::cmp::Ordering::Less => 0,
-                        std::cmp::Ordering::Equal if k > 0 => nd / 2 + 1,
-                        _ => nd,
+                        std::cmp::Ordering::Equal => nd / 2 + 1,
+                        std::cmp::Ordering::Greater => nd,
                     })
                     .sum()
             };

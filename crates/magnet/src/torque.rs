@@ -455,8 +455,8 @@ mod tests {
         ]
     }
 
-    #[test]
-    fn exact_permeance_derivatives_match_central_differences() {
+    /// The prototype, the FEM geometry and an N = 12 variant of the prototype.
+    fn three_geometries() -> [MagneticsDesign; 3] {
         let proto = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml"))
             .unwrap()
             .magnetics
@@ -469,13 +469,24 @@ mod tests {
         twelve.pole_count = 12;
         twelve.magnet_thickness_mm.value = 4.0;
         twelve.limb_span_deg.value = 18.0;
-        let mut x = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = || {
+        [proto, fem, twelve]
+    }
+
+    /// Uniform numbers in [0, 1) from a xorshift generator (fixed seed: the same states every run).
+    fn xorshift(seed: u64) -> impl FnMut() -> f64 {
+        let mut x = seed;
+        move || {
             x ^= x << 13;
             x ^= x >> 7;
             x ^= x << 17;
             (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        }
+    }
+
+    #[test]
+    fn exact_permeance_derivatives_match_central_differences() {
+        let [proto, fem, twelve] = three_geometries();
+        let mut next = xorshift(0x9e37_79b9_7f4a_7c15);
         let mut checked = 0;
         for m in [proto, fem, twelve] {
             let net = ReluctanceNetwork::new(&m).unwrap();
@@ -554,25 +565,8 @@ mod tests {
     /// to the central differences' error there.
     #[test]
     fn propeller_only_matches_evaluate() {
-        let proto = Design::from_toml_str(include_str!("../../../geometry/chocron2014.toml"))
-            .unwrap()
-            .magnetics
-            .unwrap();
-        let fem = Design::from_toml_str(include_str!("../../../geometry/fem_n4.toml"))
-            .unwrap()
-            .magnetics
-            .unwrap();
-        let mut twelve = proto.clone();
-        twelve.pole_count = 12;
-        twelve.magnet_thickness_mm.value = 4.0;
-        twelve.limb_span_deg.value = 18.0;
-        let mut x = 0x2545_f491_4f6c_dd1du64;
-        let mut next = || {
-            x ^= x << 13;
-            x ^= x >> 7;
-            x ^= x << 17;
-            (x >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let [proto, fem, twelve] = three_geometries();
+        let mut next = xorshift(0x2545_f491_4f6c_dd1d);
         let (mut exact, mut ties) = (0, 0);
         for m in [proto, fem, twelve] {
             let net = ReluctanceNetwork::new(&m).unwrap();

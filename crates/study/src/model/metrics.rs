@@ -219,18 +219,7 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
         k_sum += law.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad));
         pull.push(pullout(law, th, alpha_rad, o.twist_steps.max(4)));
     }
-    let &(slip, twist) = pull
-        .iter()
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-        .expect("at least one sample");
-    let hi = pull.iter().map(|p| p.0).fold(f64::NEG_INFINITY, f64::max);
-    let mean = pull.iter().map(|p| p.0).sum::<f64>() / m as f64;
-    StaticMetrics {
-        stiffness_nm_per_rad: k_sum / m as f64,
-        slip_torque_nm: slip,
-        pullout_twist_deg: twist.to_degrees(),
-        torque_ripple_pct: 100.0 * (hi - slip) / mean,
-    }
+    summarise(k_sum, &pull)
 }
 
 /// The static metrics (same definitions, module doc) of a law that is expensive to evaluate
@@ -288,6 +277,14 @@ pub fn static_metrics_refined(
         });
         pull.push(p);
     }
+    summarise(k_sum, &pull)
+}
+
+/// The metrics from the stiffness sum over the M propeller angles and each angle's (pull-out
+/// torque, its twist): mean stiffness, the lowest pull-out (slip torque and its twist) and the
+/// ripple 100·(highest − lowest)/mean (module doc).
+fn summarise(k_sum: f64, pull: &[(f64, f64)]) -> StaticMetrics {
+    let m = pull.len();
     let &(slip, twist) = pull
         .iter()
         .min_by(|a, b| a.0.total_cmp(&b.0))

@@ -76,20 +76,10 @@ impl Steel {
 
     /// Relative permeability at flux density `b_t` [T] (the Roschke form tends to 1, slope μ0,
     /// in deep saturation).
+    /// μr = 1 + (μi − 1 + c_a·b)/(1 + c_b·b + bⁿ), b = |B|/B_μmax (computed with its slope by
+    /// [`Self::mu_r_and_dln_mu_r_d_abs_b`], the one place of the formula).
     pub fn relative_permeability(&self, b_t: f64) -> f64 {
-        match *self {
-            Steel::Constant { mu_r } => mu_r,
-            Steel::Roschke {
-                mu_i,
-                b_mu_max_t,
-                c_a,
-                c_b,
-                n,
-            } => {
-                let b = b_t.abs() / b_mu_max_t;
-                1.0 + (mu_i - 1.0 + c_a * b) / (1.0 + c_b * b + b.powf(n))
-            }
-        }
+        self.mu_r_and_dln_mu_r_d_abs_b(b_t).0
     }
 
     /// d ln μr / d|B| [1/T] at flux density `b_t` (0 for linear steel): with b = |B|/B_μmax,
@@ -100,8 +90,8 @@ impl Steel {
 
     /// μr(B) and d ln μr / d|B| [1/T] at flux density `b_t` together
     /// ([`Self::relative_permeability`] and [`Self::dln_mu_r_d_abs_b`], the same formulas), with
-    /// one power bⁿ for both: bⁿ⁻¹ = bⁿ/b for b > 0. μr is bit-identical to
-    /// [`Self::relative_permeability`]; the saturation iteration needs both at every steel branch.
+    /// one power bⁿ for both: bⁿ⁻¹ = bⁿ/b for b > 0; the saturation iteration needs both at every
+    /// steel branch.
     pub fn mu_r_and_dln_mu_r_d_abs_b(&self, b_t: f64) -> (f64, f64) {
         match *self {
             Steel::Constant { mu_r } => (mu_r, 0.0),

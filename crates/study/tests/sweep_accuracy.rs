@@ -61,7 +61,12 @@ fn brute(d: &Design, alpha: f64, m: usize) -> [f64; 4] {
                 let (l, r) = (vs[(i + steps - 1) % steps], vs[(i + 1) % steps]);
                 if vs[i] >= l && vs[i] >= r && vs[i] >= hi - 0.2 * hi.abs() {
                     let hs = p / steps as f64;
-                    let c = golden(&|x| t(x, th), ds[i] - hs, ds[i] + hs, (vs[i], ds[i]));
+                    let c = rmct_study::metrics::golden_max(
+                        &|x| t(x, th),
+                        ds[i] - hs,
+                        ds[i] + hs,
+                        (vs[i], ds[i]),
+                    );
                     if c.0 > best.0 {
                         best = c;
                     }
@@ -82,33 +87,6 @@ fn brute(d: &Design, alpha: f64, m: usize) -> [f64; 4] {
         wrapped.to_degrees(),
         100.0 * (hi - slip) / mean,
     ]
-}
-
-fn golden(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64, f64) {
-    let g = (5f64.sqrt() - 1.0) / 2.0;
-    let (mut a, mut b) = (a, b);
-    let (mut c, mut d) = (b - g * (b - a), a + g * (b - a));
-    let (mut fc, mut fd) = (t(c), t(d));
-    while b - a > 1e-10 {
-        if fc > fd {
-            b = d;
-            (d, fd) = (c, fc);
-            c = b - g * (b - a);
-            fc = t(c);
-        } else {
-            a = c;
-            (c, fc) = (d, fd);
-            d = a + g * (b - a);
-            fd = t(d);
-        }
-    }
-    let x = 0.5 * (a + b);
-    let v = t(x);
-    if v >= start.0 {
-        (v, x)
-    } else {
-        start
-    }
 }
 
 const COLUMNS: [&str; 4] = [

@@ -216,21 +216,26 @@ mod tests {
     use super::*;
     use rmct_core::Sample;
 
+    /// Sample k of a made-up run at 1 kHz: smooth, with every digit count.
+    fn run_sample(k: usize) -> Sample {
+        let t = k as f64 * 1e-3;
+        Sample {
+            t_s: t,
+            omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
+            omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
+            current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
+            alpha_rad: 0.5,
+            theta_m_rad: 90.0 * t,
+            theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
+            ..Sample::default()
+        }
+    }
+
     #[test]
     fn block_writer_equals_one_pass_formatting() {
-        let sample = |k: usize| {
-            let t = k as f64 * 1e-3;
-            Sample {
-                t_s: t,
-                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
-                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
-                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
-                alpha_rad: 0.5,
-                theta_m_rad: 90.0 * t,
-                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
-                bushing_radial_load_n: k.is_multiple_of(3).then_some(k as f64),
-                ..Sample::default()
-            }
+        let sample = |k: usize| Sample {
+            bushing_radial_load_n: k.is_multiple_of(3).then_some(k as f64),
+            ..run_sample(k)
         };
         for n in [
             0,
@@ -257,19 +262,9 @@ mod tests {
 
     #[test]
     fn stream_writes_the_bytes_of_write_timeseries() {
-        let sample = |k: usize| {
-            let t = k as f64 * 1e-3;
-            Sample {
-                t_s: t,
-                omega_m_rad_per_s: 90.0 * (1.0 - (-t).exp()),
-                omega_h_rad_per_s: 90.0 * (1.0 - (-t).exp()) + (t * 200.0).sin(),
-                current_a: 0.6 + 3.0 * (-t * 10.0).exp(),
-                alpha_rad: 0.5,
-                theta_m_rad: 90.0 * t,
-                theta_h_rad: 90.0 * t - 0.01 * (t * 7.0).cos(),
-                bushing_friction_nm: k.is_multiple_of(5).then_some(t),
-                ..Sample::default()
-            }
+        let sample = |k: usize| Sample {
+            bushing_friction_nm: k.is_multiple_of(5).then_some(k as f64 * 1e-3),
+            ..run_sample(k)
         };
         for (n, block) in [
             (0, 7),

@@ -385,7 +385,7 @@ fn map_peaks(law: &dyn CouplingLaw, theta_h: f64, alpha: f64, steps: usize) -> V
 
 /// Golden-section maximisation of `t` on [a, b] to 1e-10 rad: (value, twist), or `start`
 /// (value, twist) when that is higher.
-fn golden_max(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64, f64) {
+pub fn golden_max(t: &dyn Fn(f64) -> f64, a: f64, b: f64, start: (f64, f64)) -> (f64, f64) {
     let g = (5f64.sqrt() - 1.0) / 2.0;
     let (mut a, mut b) = (a, b);
     let mut c = b - g * (b - a);

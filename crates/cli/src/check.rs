@@ -61,17 +61,29 @@ fn check_study(path: &Path) -> anyhow::Result<ExitCode> {
     let cpus = std::thread::available_parallelism()
         .map(|c| c.get())
         .unwrap_or(1);
-    // the estimate: the first point's time, times the points, over the CPUs
-    let t0 = Instant::now();
-    let first = rmct_study::evaluate(&study, &study.point(0));
-    let secs = t0.elapsed().as_secs_f64();
+    // the estimate: the mean time of the first, middle and last points, times the points,
+    // over the CPUs (a sweep's far end can cost more, or fail: both show here)
+    let mut timed: Vec<usize> = vec![0, n / 2, n.saturating_sub(1)];
+    timed.dedup();
+    let mut total = 0.0;
+    let mut failed = Vec::new();
+    for &i in &timed {
+        let t0 = Instant::now();
+        let row = rmct_study::evaluate(&study, &study.point(i));
+        total += t0.elapsed().as_secs_f64();
+        if let Some(e) = row.error {
+            failed.push(format!("point {i}: {e}"));
+        }
+    }
+    let secs = total / timed.len() as f64;
     println!(
-        "size: {n} design points; estimated run time {} on {cpus} CPUs (the first point took {secs:.3} s{})",
+        "size: {n} design points; estimated run time {} on {cpus} CPUs (points {} took {secs:.3} s each on average{})",
         human_secs(secs * n as f64 / cpus as f64),
-        if first.error.is_some() {
-            ", and failed"
+        timed.iter().map(|i| i.to_string()).collect::<Vec<_>>().join(", "),
+        if failed.is_empty() {
+            String::new()
         } else {
-            ""
+            format!("; failed: {}", failed.join("; "))
         }
     );
     if let Err(e) = Study::load(path) {
@@ -84,9 +96,11 @@ fn check_study(path: &Path) -> anyhow::Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-/// `42 s`, `12 min`, `3.5 h`, `2.1 days`.
+/// `0.25 s`, `42 s`, `12 min`, `3.5 h`, `2.1 days`.
 fn human_secs(s: f64) -> String {
-    if s < 120.0 {
+    if s < 10.0 {
+        format!("{s:.2} s")
+    } else if s < 120.0 {
         format!("{s:.0} s")
     } else if s < 7200.0 {
         format!("{:.0} min", s / 60.0)

@@ -2,7 +2,7 @@
 
 use crate::{ensure_parent, parse_list};
 use rmct_study::compare::{
-    compare, grid_poses, plot_overlay, to_markdown, write_points_csv, Pose, Side,
+    compare, compare_observed, grid_poses, plot_overlay, to_markdown, write_points_csv, Pose, Side,
 };
 use rmct_study::design_file::load_design;
 use rmct_study::models::{build_coupling, build_mesh_coupling, CouplingKind};
@@ -119,12 +119,20 @@ pub fn execute(a: &CompareArgs) -> anyhow::Result<ExitCode> {
         Fidelity::Mesh => &[(true, "")],
         Fidelity::Both => &[(false, "_network"), (true, "_mesh")],
     };
-    let mut laws = Vec::new();
+    refuse_clashes(a, levels)?;
+    // every side of every level is built, and its poses checked, before anything is computed:
+    // a level that cannot be built fails the command before the other prints its comparison
+    let mut prepared = Vec::new();
     for &(mesh, suffix) in levels {
         let level = mesh.then_some(a.mesh);
         let reference = side(&a.a, a.coupling_a, level)?;
         let candidate = side(&a.b, a.coupling_b, level)?;
-        if let Some(c) = run(a, &reference, &candidate, mesh, suffix)? {
+        let poses = poses(a, &reference, &candidate)?;
+        prepared.push((reference, candidate, poses, mesh, suffix));
+    }
+    let mut laws = Vec::new();
+    for (reference, candidate, poses, mesh, suffix) in &prepared {
+        if let Some(c) = run(a, reference, candidate, poses, *mesh, suffix)? {
             laws.push(c);
         }
     }
@@ -199,11 +207,21 @@ fn run(
     a: &CompareArgs,
     reference: &Side,
     candidate: &Side,
+    poses: &[Pose],
     mesh: bool,
     suffix: &str,
 ) -> anyhow::Result<Option<Side>> {
-    let poses = poses(a, reference, candidate)?;
-    let c = compare(reference, candidate, &poses)?;
+    let c = if mesh {
+        // seconds a pose: a progress bar on a terminal
+        let mut progress = crate::progress::PoseProgress::new(poses.len(), "mesh level");
+        let c = compare_observed(reference, candidate, poses, &mut |done, total| {
+            progress.update(done, total)
+        });
+        progress.finish();
+        c?
+    } else {
+        compare(reference, candidate, poses)?
+    };
     let level = if mesh {
         "mesh reluctance network (rmct_magnet::mesh)"
     } else {
@@ -235,4 +253,31 @@ fn run(
         }
     }
     Ok(rel)
+}
+
+/// Refuses an `--out-dir` whose files (for the levels run) would overwrite an input.
+fn refuse_clashes(a: &CompareArgs, levels: &[(bool, &str)]) -> anyhow::Result<()> {
+    let Some(dir) = &a.out_dir else {
+        return Ok(());
+    };
+    let mut files: Vec<PathBuf> = Vec::new();
+    for &(mesh, suffix) in levels {
+        files.push(dir.join(format!("compare{suffix}.csv")));
+        files.push(dir.join(format!("compare{suffix}.md")));
+        if !mesh {
+            files.push(dir.join(format!("compare{suffix}.svg")));
+        }
+    }
+    if levels.len() == 2 {
+        files.push(dir.join("compare_levels.md"));
+    }
+    let inputs = [
+        crate::paths::Named::new("A", &a.a),
+        crate::paths::Named::new("B", &a.b),
+    ];
+    let outputs: Vec<crate::paths::Named> = files
+        .iter()
+        .map(|f| crate::paths::Named::new("--out-dir", f))
+        .collect();
+    crate::paths::refuse_clashes(&inputs, &outputs)
 }

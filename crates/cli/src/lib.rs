@@ -7,6 +7,8 @@
 mod check;
 mod compare;
 mod merge;
+mod paths;
+mod progress;
 mod run;
 mod simulate;
 mod torque;

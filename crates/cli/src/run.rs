@@ -44,6 +44,10 @@ pub struct RunArgs {
     /// Continue a partial output directory of the same study (same final files as one run).
     #[arg(long)]
     pub resume: bool,
+    /// Replace the results of another study (or of an unknown one) in the output directory;
+    /// without it such a directory is refused.
+    #[arg(long, conflicts_with = "resume")]
+    pub overwrite: bool,
     /// Override a base-design value for every point: --set motor.resistance_ohm=1.6
     /// (repeatable; a swept key cannot be set).
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -113,6 +117,7 @@ pub fn execute(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let runner = Runner::new(&study, out)
         .shard(shard)
         .resume(args.resume)
+        .overwrite(args.overwrite)
         .stop_flag(stop)
         .jobs(jobs);
     let target = runner.target_dir();

@@ -1,10 +1,12 @@
 //! `studies simulate DESIGN`: a time series of one scenario.
 
 use crate::ensure_parent;
+use crate::paths::Named;
 use rmct_study::design_file::load_design;
 use rmct_study::models::{CouplingKind, DynamicKind};
 use rmct_study::simulate::{simulate_loaded_observed, SimulateRequest};
 use rmct_study::{csv_out, plot};
+use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -17,7 +19,8 @@ pub struct SimulateArgs {
     /// Dynamic model: reduced (eq. 14) or rigid (Rapier).
     #[arg(long, default_value_t = DynamicKind::Reduced)]
     model: DynamicKind,
-    /// Coupling law: fem-fit (eq. 15) or reluctance (network of the design's [magnetics]).
+    /// Coupling law: fem-fit (eq. 15), reluctance (network of the design's [magnetics]) or
+    /// table (the design's [coupling_table] CSV, interpolated).
     #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling: CouplingKind,
     /// Motor voltage step at t = 0 from rest [V].
@@ -55,7 +58,8 @@ pub struct SimulateArgs {
     /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     overrides: Vec<String>,
-    /// CSV output file (default: standard output).
+    /// CSV output file (default: standard output when it is a file or a pipe; on a terminal
+    /// only the summary is printed).
     #[arg(long)]
     out: Option<PathBuf>,
     /// SVG plot of speeds, current and torques.
@@ -68,6 +72,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         .simulation(a.duration, a.sample_interval, a.dt)
         .map_err(|(flag, m)| rmct_study::Error::argument(flag, m))?;
     let loaded = load_design(&a.design, &a.overrides)?;
+    refuse_clashes(&loaded.design, &a.design, a.out.as_deref(), a.plot.as_deref())?;
     let request = SimulateRequest {
         model: a.model,
         coupling: a.coupling,
@@ -85,9 +90,12 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     // reduced model's sampling thread; same bytes as csv_out::write_timeseries); the output is
     // opened at the first sample
     let out = a.out.clone();
+    // thousands of lines are no use on a terminal: there only the summary is printed
+    let to_terminal = out.is_none() && std::io::stdout().is_terminal();
     let open = move || -> std::io::Result<Box<dyn std::io::Write + Send>> {
         Ok(match out {
             Some(path) => Box::new(PathWriter::create(path)?),
+            None if to_terminal => Box::new(std::io::sink()),
             None => Box::new(std::io::BufWriter::new(std::io::stdout())),
         })
     };
@@ -110,6 +118,12 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
             a.coupling.as_str()
         );
         plot::plot_timeseries(path, &title, &ts)?;
+    }
+    if to_terminal {
+        eprintln!(
+            "note: the time series ({} samples) is not printed on a terminal: give --out FILE.csv, or redirect the output",
+            ts.samples.len()
+        );
     }
     if let Some(last) = ts.last() {
         eprintln!(
@@ -160,4 +174,23 @@ impl std::io::Write for PathWriter {
     fn flush(&mut self) -> std::io::Result<()> {
         self.file.flush().map_err(|e| self.named(e))
     }
+}
+
+/// Refuses a `--out` or `--plot` that is the design file, its torque table, or the other one.
+pub(crate) fn refuse_clashes(
+    design: &rmct_core::Design,
+    design_path: &std::path::Path,
+    out: Option<&std::path::Path>,
+    plot: Option<&std::path::Path>,
+) -> anyhow::Result<()> {
+    let table = design.coupling_table.as_ref().map(|t| PathBuf::from(&t.file));
+    let mut inputs = vec![Named::new("DESIGN", design_path)];
+    if let Some(t) = &table {
+        inputs.push(Named::new("the design's coupling_table.file", t));
+    }
+    let outputs: Vec<Named> = [("--out", out), ("--plot", plot)]
+        .into_iter()
+        .filter_map(|(n, p)| p.map(|p| Named::new(n, p)))
+        .collect();
+    crate::paths::refuse_clashes(&inputs, &outputs)
 }

@@ -15,7 +15,8 @@ use std::process::ExitCode;
 pub struct TorqueArgs {
     /// Design file (e.g. geometry/chocron2014.toml).
     design: PathBuf,
-    /// Coupling law: fem-fit (eq. 15) or reluctance.
+    /// Coupling law: fem-fit (eq. 15), reluctance (network of the design's [magnetics]) or
+    /// table (the design's [coupling_table] CSV, interpolated).
     #[arg(long, default_value_t = CouplingKind::FemFit)]
     coupling: CouplingKind,
     /// Reconfiguration angles α [deg], comma-separated.
@@ -58,6 +59,12 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
     let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
     let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
     let loaded = load_design(&a.design, &a.overrides)?;
+    crate::simulate::refuse_clashes(
+        &loaded.design,
+        &a.design,
+        a.out.as_deref(),
+        a.plot.as_deref(),
+    )?;
     let law = build_coupling(&loaded.design, a.coupling)?;
     let rows = torque_curves(law.as_ref(), &alphas, &thetas, a.step_deg)?;
     crate::write_output(a.out.as_deref(), |w| csv_out::write_torque(w, &rows))?;

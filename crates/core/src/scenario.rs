@@ -306,8 +306,17 @@ impl Scenario {
             }
         }
         let v = self.voltage.at(0.0).max(self.voltage.at(f64::MAX));
-        if !v.is_finite() || !self.load_torque_nm.is_finite() {
-            return Err(Error::invalid("voltage_v", "must be finite"));
+        if !v.is_finite() {
+            return Err(Error::invalid(
+                "voltage_v",
+                format!("must be finite, got {v}"),
+            ));
+        }
+        if !self.load_torque_nm.is_finite() {
+            return Err(Error::invalid(
+                "load_torque_nm",
+                format!("must be finite, got {}", self.load_torque_nm),
+            ));
         }
         Ok(())
     }

@@ -141,6 +141,7 @@ pub fn integrate_segment<const N: usize>(
     let mut h = step.h.min(tol.h_max);
     let mut rejected_last = false;
     while t < t1 {
+        step.charge(stats, t)?;
         let h_min = 1e-14 * t.abs().max(1.0);
         let last = t + h >= t1 - h_min;
         let h_try = if last { t1 - t } else { h };

@@ -58,19 +58,42 @@ pub struct Tolerances<const N: usize> {
     pub absolute_only: [bool; N],
 }
 
-/// State carried between segments: the step size to try next.
+/// State carried between segments: the step size to try next, and the step budget.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepState {
     /// Next step to try \[s\].
     pub h: f64,
     /// Error norm of the last accepted step (for the PI controller; start with 1e-4).
     pub err_prev: f64,
+    /// Most steps (accepted and rejected, counted in the [`SolverStats`]) before the
+    /// integration stops with [`Error::StepBudget`].
+    pub max_steps: u64,
 }
 
 impl StepState {
-    /// A first step `h` \[s\] with no error history.
+    /// A first step `h` \[s\] with no error history and no step budget.
     pub fn new(h: f64) -> Self {
-        Self { h, err_prev: 1e-4 }
+        Self {
+            h,
+            err_prev: 1e-4,
+            max_steps: u64::MAX,
+        }
+    }
+
+    /// The same state with a budget of `max_steps` steps.
+    pub fn with_budget(self, max_steps: u64) -> Self {
+        Self { max_steps, ..self }
+    }
+
+    /// `Err(StepBudget)` once the steps of `stats` reach the budget.
+    pub fn charge(&self, stats: &SolverStats, t_s: f64) -> Result<(), Error> {
+        if stats.steps + stats.rejected >= self.max_steps {
+            return Err(Error::StepBudget {
+                t_s,
+                steps: self.max_steps,
+            });
+        }
+        Ok(())
     }
 }
 
@@ -104,6 +127,7 @@ pub fn integrate_segment<const N: usize>(
     const BETA: f64 = 0.04;
     const EXPO: f64 = 0.2 - 0.75 * BETA;
     while t < t1 {
+        step.charge(stats, t)?;
         let h_min = 1e-14 * t.abs().max(1.0);
         let last = t + h >= t1 - h_min;
         let h_try = if last { t1 - t } else { h };

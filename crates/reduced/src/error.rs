@@ -22,6 +22,16 @@ pub enum Error {
         /// The rejected step \[s\].
         step_s: f64,
     },
+    /// The adaptive integrator used up its step budget ([`crate::step_budget`]): the run
+    /// asks for steps far below the model's time scales (a voltage or load far beyond the
+    /// motor's, or an extremely long run).
+    #[error("the integration stopped at t = {t_s} s after {steps} steps (its budget): the scenario drives the model far beyond its time scales (voltage, load or duration)")]
+    StepBudget {
+        /// Time reached \[s\].
+        t_s: f64,
+        /// The budget \[steps\].
+        steps: u64,
+    },
     /// The state or its derivative became NaN or infinite.
     #[error("non-finite state at t = {t_s} s")]
     NonFinite {

@@ -21,5 +21,5 @@ pub mod rk4;
 
 pub use error::Error;
 pub use model::{ReducedModel, ReducedParams, Run, State};
-pub use ode::SolverStats;
+pub use ode::{step_budget, SolverStats};
 pub use options::{Integrator, ReducedOptions};

@@ -338,7 +338,7 @@ impl ReducedModel {
             return Ok(stats);
         }
         let mut cursor = SampleCursor::new(&times[1..]);
-        let mut step = StepState::new(1e-5);
+        let mut step = StepState::new(1e-5).with_budget(crate::ode::step_budget(t_end));
         let breaks = breakpoints(scenario, t_end);
         let mut t0 = 0.0;
         for &t1 in &breaks {

@@ -12,6 +12,20 @@ pub struct SolverStats {
     pub rhs_evals: u64,
 }
 
+/// Steps per simulated second allowed to the adaptive integrators (a mean step of 1 µs, a
+/// thousand times below the electrical time constant of a small DC motor).
+pub const MAX_STEPS_PER_SIMULATED_S: f64 = 1e6;
+/// Steps always allowed, however short the run.
+pub const MIN_STEP_BUDGET: u64 = 1_000_000;
+
+/// The step budget of an adaptive run over `duration_s`: [`MAX_STEPS_PER_SIMULATED_S`] per
+/// simulated second, at least [`MIN_STEP_BUDGET`]. A run that needs more stops with
+/// [`crate::Error::StepBudget`] instead of running for hours.
+pub fn step_budget(duration_s: f64) -> u64 {
+    let n = (MAX_STEPS_PER_SIMULATED_S * duration_s).min(u64::MAX as f64);
+    (n as u64).max(MIN_STEP_BUDGET)
+}
+
 /// Output sample times not yet written, in increasing order.
 #[derive(Debug)]
 pub struct SampleCursor<'a> {

@@ -107,3 +107,44 @@ fn voltage_step_inside_the_run() {
         .fold(0.0, f64::max);
     assert!(max_dw < 1e-4, "{max_dw}");
 }
+
+/// A fast oscillation (ω = 1e5 rad/s, a period of 63 µs) over 10 s at a tight tolerance needs
+/// millions of steps: with a budget of 1 000 both adaptive integrators stop with the budget's
+/// error at the time reached, instead of running on.
+#[test]
+fn the_step_budget_ends_an_integration_that_needs_too_many_steps() {
+    let tol = Tolerances {
+        rtol: 1e-10,
+        atol: 1e-10,
+        h_max: 0.1,
+        absolute_only: [false, false],
+    };
+    let w = 1e5;
+    let f = |_t: f64, y: &[f64; 2]| [w * y[1], -w * y[0]];
+    let times = [10.0];
+    for pair in [dopri::integrate_segment, rmct_reduced::dop853::integrate_segment] {
+        let mut stats = SolverStats::default();
+        let r = pair(
+            &f,
+            0.0,
+            10.0,
+            [1.0, 0.0],
+            &tol,
+            &mut StepState::new(1e-6).with_budget(1000),
+            &mut SampleCursor::new(&times),
+            &mut |_, _| {},
+            &mut stats,
+        );
+        match r {
+            Err(Error::StepBudget { t_s, steps }) => {
+                assert_eq!(steps, 1000);
+                assert!(t_s > 0.0 && t_s < 10.0, "{t_s}");
+                assert_eq!(stats.steps + stats.rejected, 1000);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+    // the default budget: 1e6 steps per simulated second, at least 1e6
+    assert_eq!(rmct_reduced::step_budget(0.1), 1_000_000);
+    assert_eq!(rmct_reduced::step_budget(3.0), 3_000_000);
+}

@@ -197,8 +197,15 @@ pub fn parse_override(text: &str) -> Result<(String, toml::Value), Error> {
     let value = value.trim();
     let parsed = toml::from_str::<toml::Table>(&format!("v = {value}"))
         .ok()
-        .and_then(|mut t| t.remove("v"))
-        .unwrap_or_else(|| toml::Value::String(value.to_string()));
+        .and_then(|mut t| t.remove("v"));
+    // a number TOML cannot hold (1e400) is refused as a number, not read as a string
+    if parsed.is_none() && value.parse::<f64>().is_ok() {
+        return Err(Error::new(ErrorKind::Override {
+            key,
+            message: format!("`{value}` is not a finite number"),
+        }));
+    }
+    let parsed = parsed.unwrap_or_else(|| toml::Value::String(value.to_string()));
     Ok((key, parsed))
 }
 

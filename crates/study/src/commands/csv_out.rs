@@ -155,7 +155,9 @@ fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
             Some(rad_per_s_to_rpm(s.omega_m_rad_per_s)),
             Some(rad_per_s_to_rpm(s.omega_h_rad_per_s)),
             Some(s.current_a),
-            Some(rad_to_deg(s.alpha_rad)),
+            // α is set in degrees: rounded to 1e-9° it reads back as given (30, not
+            // 29.999999999999996)
+            Some((rad_to_deg(s.alpha_rad) * 1e9).round() / 1e9),
             Some(rad_to_deg(s.twist_rad())),
             Some(-s.motor_coupling_torque_nm),
             Some(s.propeller_coupling_torque_nm),

@@ -102,6 +102,7 @@ impl SimulateRequest {
                     "sample_interval_s" => "--sample-interval".to_string(),
                     "alpha_deg" => "--alpha-deg".to_string(),
                     "voltage_v" => "--voltage".to_string(),
+                    "load_torque_nm" => "--load-nm".to_string(),
                     k => k.to_string(),
                 },
                 _ => "scenario".to_string(),
@@ -112,6 +113,7 @@ impl SimulateRequest {
             };
             Error::argument(&key, message)
         })?;
+        crate::model::drive_bounds::check_scenario(design, &scenario, "--voltage", "--load-nm")?;
         Ok(scenario)
     }
 }

@@ -22,7 +22,11 @@ use std::sync::Arc;
 /// Reads a K_T/K_Q table: CSV rows `J,K_T,K_Q`; `#` comments, blank lines and one header line
 /// (a first row that is not numbers) are skipped. Errors name the file and the line.
 pub fn read_table(path: &Path) -> Result<OpenWaterTable, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = crate::model::input_file::read_capped(
+        path,
+        crate::model::input_file::MAX_TABLE_BYTES,
+        "a K_T/K_Q table",
+    )?;
     parse_table(&text, path)
 }
 

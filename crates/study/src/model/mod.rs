@@ -4,9 +4,11 @@
 //! metrics' noise floor), and [`table_file`] (the torque table of the `table` law). Computes and
 //! reads the two data files the laws need (torque table, K_T/K_Q table); writes nothing.
 
+pub mod drive_bounds;
 pub mod dynamic;
 pub mod health;
 pub mod hydro;
+pub mod input_file;
 pub mod metrics;
 pub mod models;
 pub mod precision;

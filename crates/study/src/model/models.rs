@@ -360,6 +360,12 @@ fn run_model(
     on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<TimeSeries, Error> {
     check_alpha_range(coupling, scenario.alpha.max_abs_alpha_rad(), "alpha")?;
+    crate::model::drive_bounds::check_scenario(
+        design,
+        scenario,
+        "operating.voltage_v",
+        "operating.load_torque_nm",
+    )?;
     match kind {
         DynamicKind::Reduced => {
             let opts = match options.dt_s {

@@ -7,6 +7,7 @@
 //! finite number; then the grid checks of [`rmct_table::TableLaw::new`] (duplicate pose, ragged
 //! or unsorted grid, too few twist points per period), mapped back to the file's lines.
 
+use crate::model::input_file;
 use crate::Error;
 use rmct_core::units::deg_to_rad;
 use rmct_table::{TableLaw, TablePose};
@@ -44,25 +45,36 @@ fn table_error(path: &Path, line: Option<usize>, column: Option<&str>, message: 
 }
 
 /// Reads the CSV file at `path` (columns above). The poses need not form a grid.
+/// The file is at most [`input_file::MAX_TABLE_BYTES`]; its header is checked before the rows
+/// are read.
 pub fn read_table(path: &Path) -> Result<TableFile, Error> {
-    let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let text = input_file::read_table_capped(path, "a torque table", |head| {
+        header_columns(&mut reader(head.as_bytes()), path).map(|_| ())
+    })?;
     parse_table(&text, path)
 }
 
-/// [`read_table`] on text (`path` for messages).
-pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
-    // Records end at \n only (a \r\n's \r is trimmed): a lone \r would otherwise end a record
-    // without ending a line, and two rows would be reported at one line.
-    let mut reader = csv::ReaderBuilder::new()
+/// A CSV reader of a table's text (records end at \n only: a \r\n's \r is trimmed, and a lone
+/// \r would otherwise end a record without ending a line, and two rows would be reported at one
+/// line).
+fn reader(bytes: &[u8]) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
         .flexible(true)
         .trim(csv::Trim::All)
         .terminator(csv::Terminator::Any(b'\n'))
-        .from_reader(text.as_bytes());
+        .from_reader(bytes)
+}
+
+/// The header's names, the index of each required column and of the fork column.
+type Columns = (Vec<String>, [usize; 5], Option<usize>);
+
+/// Checks the header (every required column once); its columns.
+fn header_columns(reader: &mut csv::Reader<&[u8]>, path: &Path) -> Result<Columns, Error> {
     let headers = reader
         .headers()
         .map_err(|e| table_error(path, Some(1), None, e.to_string()))?
         .clone();
-    let names: Vec<&str> = headers.iter().collect();
+    let names: Vec<String> = headers.iter().map(str::to_string).collect();
     let find = |name: &str| names.iter().position(|h| *h == name);
     for (i, h) in names.iter().enumerate() {
         if names[..i].contains(h) {
@@ -86,6 +98,13 @@ pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
         })?;
     }
     let fork = find(FORK_COLUMN);
+    Ok((names, idx, fork))
+}
+
+/// [`read_table`] on text (`path` for messages).
+pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
+    let mut reader = reader(text.as_bytes());
+    let (names, idx, fork) = header_columns(&mut reader, path)?;
     let mut poses = Vec::new();
     let mut lines = Vec::new();
     for record in reader.records() {
@@ -108,7 +127,7 @@ pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
                 table_error(
                     path,
                     Some(line),
-                    Some(names[i]),
+                    Some(names[i].as_str()),
                     format!("`{cell}` is not a number"),
                 )
             })?;
@@ -116,7 +135,7 @@ pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
                 return Err(table_error(
                     path,
                     Some(line),
-                    Some(names[i]),
+                    Some(names[i].as_str()),
                     format!("must be a finite number, got {cell}"),
                 ));
             }
@@ -147,6 +166,22 @@ impl TableFile {
     /// The table as a coupling law of an N = `pole_count` coupling; grid errors name the line.
     pub fn law(&self, pole_count: u32) -> Result<TableLaw, Error> {
         TableLaw::new(&self.poses, pole_count).map_err(|e| self.grid_error(e))
+    }
+
+    /// `Err` at the second of two rows with the same pose (within 1e-9 rad on each angle), as
+    /// the grid check of [`TableFile::law`] says it: a table that need not form a grid (the
+    /// side of `studies compare`) must still give one torque per pose.
+    pub fn check_distinct_poses(&self) -> Result<(), Error> {
+        let key = |x: f64| (x * 1e9).round() as i64;
+        let mut first = std::collections::HashMap::with_capacity(self.poses.len());
+        for (row, p) in self.poses.iter().enumerate() {
+            let k = (key(p.alpha_rad), key(p.theta_h_rad), key(p.twist_rad));
+            if let Some(&f) = first.get(&k) {
+                return Err(self.grid_error(rmct_table::Error::Duplicate { row, first: f }));
+            }
+            first.insert(k, row);
+        }
+        Ok(())
     }
 
     fn grid_error(&self, e: rmct_table::Error) -> Error {

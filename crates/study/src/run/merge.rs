@@ -139,8 +139,19 @@ fn read(p: &Path) -> Result<String, Error> {
     std::fs::read_to_string(p).map_err(|e| Error::io(p, e))
 }
 
-/// Merges shard directories into `out`.
+/// Merges shard directories into `out`. A failed merge leaves no `out` behind it created.
 pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
+    let created = !out.exists();
+    let result = merge_into(inputs, out);
+    if result.is_err() && created {
+        // only what this merge put there: the lock file, then the (then empty) directory
+        let _ = std::fs::remove_file(out.join(crate::run::lock::LOCK_FILE));
+        let _ = std::fs::remove_dir(out);
+    }
+    result
+}
+
+fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
     let dirs = expand_inputs(inputs)?;
     if dirs.is_empty() {
         return Err(Error::Merge("no input directories".into()));
@@ -170,6 +181,11 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         .as_str()
         .unwrap_or("study")
         .to_string();
+    let columns: Vec<String> = meta["columns"]
+        .as_array()
+        .map(|a| a.iter().filter_map(|c| c.as_str().map(String::from)).collect())
+        .unwrap_or_default();
+    let mut shard_count: Option<(usize, &PathBuf)> = None;
     let mut header: Option<String> = None;
     let mut csv_rows: BTreeMap<usize, (String, usize)> = BTreeMap::new();
     let mut json_rows: BTreeMap<usize, String> = BTreeMap::new();
@@ -189,6 +205,19 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
                     crate::Shard::parse(&format!("{i}/{n}")).ok()
                 })
                 .ok_or_else(|| Error::Merge(format!("{}: bad shard.json", d.display())))?;
+        match shard_count {
+            None => shard_count = Some((shard.count, d)),
+            Some((n, first)) if n != shard.count => {
+                return Err(Error::Merge(format!(
+                    "{} is shard {}/{} but {} is one of {n} shards: the shards come from runs with different shard counts; merge the shards of one run",
+                    d.display(),
+                    shard.index + 1,
+                    shard.count,
+                    first.display()
+                )))
+            }
+            _ => {}
+        }
         let csv = read(&d.join(files::RESULTS_CSV))?;
         let mut lines = csv.split_inclusive('\n');
         let h = lines.next().unwrap_or("").to_string();
@@ -257,6 +286,46 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         return Err(Error::Merge(
             "results.jsonl and results.csv hold different design points".into(),
         ));
+    }
+    // each row as --resume checks it: results.csv and results.jsonl say the same
+    let names: Vec<String> = header
+        .as_deref()
+        .and_then(|h| {
+            csv::ReaderBuilder::new()
+                .has_headers(false)
+                .from_reader(h.as_bytes())
+                .records()
+                .next()
+                .and_then(|r| r.ok())
+        })
+        .map(|r| r.iter().map(String::from).collect())
+        .unwrap_or_default();
+    let expected: Vec<String> = std::iter::once("point".to_string())
+        .chain(columns.iter().cloned())
+        .chain(
+            meta["metrics"]
+                .as_array()
+                .into_iter()
+                .flatten()
+                .filter_map(|m| m.as_str().map(String::from)),
+        )
+        .chain(std::iter::once("error".to_string()))
+        .collect();
+    if names != expected {
+        return Err(Error::Merge(format!(
+            "the results.csv header is not the columns of study.json ({})",
+            expected.join(",")
+        )));
+    }
+    for (p, (line, di)) in &csv_rows {
+        crate::run::row_check::csv_json_agree(&names, &columns, line, &json_rows[p]).map_err(
+            |why| {
+                Error::Merge(format!(
+                    "{}: results.csv and results.jsonl disagree at design point {p} ({why}); a file was edited or damaged: run the shard again",
+                    dirs[*di].display()
+                ))
+            },
+        )?;
     }
     let _ = std::fs::remove_dir_all(out.join(files::PLOTS_DIR));
     let csv_text: String = header

@@ -80,6 +80,7 @@ pub struct Runner<'a> {
     jobs: usize,
     shard: Option<Shard>,
     resume: bool,
+    overwrite: bool,
     stop: Arc<AtomicBool>,
     observer: Box<dyn Observer + 'a>,
 }
@@ -96,6 +97,7 @@ impl<'a> Runner<'a> {
                 .unwrap_or(1),
             shard: None,
             resume: false,
+            overwrite: false,
             stop: Arc::new(AtomicBool::new(false)),
             observer: Box::new(Silent),
         }
@@ -113,6 +115,12 @@ impl<'a> Runner<'a> {
     /// Continue a partial output directory of the same study.
     pub fn resume(mut self, resume: bool) -> Self {
         self.resume = resume;
+        self
+    }
+    /// Replace another study's results in the output directory (refused otherwise; see
+    /// [`crate::run::guard`]).
+    pub fn overwrite(mut self, overwrite: bool) -> Self {
+        self.overwrite = overwrite;
         self
     }
     /// A flag that stops the run cleanly when set (e.g. by a Ctrl-C handler).
@@ -141,16 +149,7 @@ impl<'a> Runner<'a> {
         let _lock = DirLock::acquire(&dir)?;
         let sj = study_json(self.study);
         let sj_path = dir.join(files::STUDY_JSON);
-        if self.resume {
-            if let Ok(old) = std::fs::read_to_string(&sj_path) {
-                if old != sj {
-                    return Err(Error::Output {
-                        path: dir.clone(),
-                        message: "--resume: this directory holds a different study (study.json differs: study, base design or tool version changed); use a fresh --out".into(),
-                    });
-                }
-            }
-        }
+        crate::run::guard::check_dir(&dir, &sj, self.resume, self.overwrite)?;
         // this run's slice: points first, first + step, … (computed one at a time)
         let (first, step) = self.shard.map_or((0, 1), |s| (s.index, s.count));
         let n_all = self.study.point_count();

@@ -18,7 +18,11 @@ pub struct LoadedDesign {
 
 /// Reads and validates the design file at `path`, applying `KEY=VALUE` overrides (`--set`).
 pub fn load_design(path: &Path, overrides: &[String]) -> Result<LoadedDesign, Error> {
-    let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+    let source = crate::model::input_file::read_capped(
+        path,
+        crate::model::input_file::MAX_TOML_BYTES,
+        "a design file",
+    )?;
     let parsed = overrides
         .iter()
         .map(|o| parse_override(o))

@@ -25,6 +25,9 @@ pub const HARD_MAX_STATIC_STEPS: u64 = 10_000_000;
 pub const MAX_DURATION_S: f64 = 10_000.0;
 /// Samples of one simulated time series (duration / sample interval) without `--force`.
 pub const MAX_SAMPLES: f64 = 10_000_000.0;
+/// Samples of one simulated time series even with `--force`: the series is held in memory
+/// (about 150 B a sample, 15 GB at this limit).
+pub const HARD_MAX_SAMPLES: f64 = 100_000_000.0;
 /// Fixed integration steps of one simulated run (duration / `--dt`) without `--force`.
 pub const MAX_STEPS: f64 = 100_000_000.0;
 
@@ -82,6 +85,15 @@ impl Limits {
         self.amount("a simulated time [s]", duration_s, MAX_DURATION_S)
             .map_err(|m| ("--duration", m))?;
         if sample_interval_s > 0.0 {
+            let samples = duration_s / sample_interval_s;
+            if samples > HARD_MAX_SAMPLES {
+                return Err((
+                    "--sample-interval",
+                    format!(
+                        "a number of samples (duration / sample interval) of {samples:e} is above the limit of {HARD_MAX_SAMPLES:e} (even with --force: the series is held in memory); shorten --duration or lengthen --sample-interval"
+                    ),
+                ));
+            }
             self.amount(
                 "a number of samples (duration / sample interval)",
                 duration_s / sample_interval_s,
@@ -128,5 +140,9 @@ mod tests {
             "--dt"
         );
         assert!(forced.simulation(1e5, 1e-3, None).is_ok());
+        assert_eq!(
+            forced.simulation(1e12, 1e-3, None).unwrap_err().0,
+            "--sample-interval"
+        );
     }
 }

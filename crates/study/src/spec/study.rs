@@ -101,7 +101,11 @@ impl Study {
 
     /// Reads and resolves the study file at `path` with `--set` overrides and limits.
     pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
-        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let source = crate::model::input_file::read_capped(
+            path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "a study file",
+        )?;
         Self::from_source_with(path, source, options)
     }
 
@@ -140,20 +144,18 @@ impl Study {
                 ),
             )
         })?;
-        let base_source = std::fs::read_to_string(&base_design_path)
-            .map_err(|e| Error::io(&base_design_path, e))?;
+        let base_source = crate::model::input_file::read_capped(
+            &base_design_path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "a design file",
+        )?;
         let overrides = options
             .overrides
             .iter()
             .map(|o| rmct_core::design::parse_override(o))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| Error::argument("--set", e.to_string()))?;
-        let mut base_design =
-            Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
-                path: base_design_path.clone(),
-                error: e,
-            })?;
-        crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
+        // a swept key cannot be set: said before the base design (with the value) is checked
         let sweep = Sweep::parse_with(&file.sweep, &source, path, limits)?;
         if let Some((k, _)) = overrides
             .iter()
@@ -164,6 +166,12 @@ impl Study {
                 format!("`{k}` is swept by the study: set it there, or sweep another key"),
             ));
         }
+        let mut base_design =
+            Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
+                path: base_design_path.clone(),
+                error: e,
+            })?;
+        crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
         for p in &sweep.params {
             crate::spec::params::check_param(p, &base_source, &|k, m| err(k, m))?;
         }

@@ -236,6 +236,15 @@ pub fn find_study(name: &str) -> Result<PathBuf, Error> {
     if p.is_file() {
         return Ok(p);
     }
+    if p.is_dir() {
+        return Err(Error::io(
+            p,
+            std::io::Error::new(
+                std::io::ErrorKind::InvalidInput,
+                "is a directory, not a study file (give the study's .toml file or its name)",
+            ),
+        ));
+    }
     let bare = p.components().count() == 1;
     if bare {
         for c in [
@@ -276,7 +285,11 @@ pub fn find_base_design(study_path: &Path, base: &str) -> Option<PathBuf> {
 /// has) rather than a design; a file that does not parse is a study when it lies in a
 /// `studies/` directory.
 pub fn looks_like_study(path: &Path) -> bool {
-    let Ok(text) = std::fs::read_to_string(path) else {
+    let Ok(text) = crate::model::input_file::read_capped(
+        path,
+        crate::model::input_file::MAX_TOML_BYTES,
+        "a study file",
+    ) else {
         return false;
     };
     match toml::from_str::<toml::Table>(&text) {

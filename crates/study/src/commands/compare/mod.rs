@@ -263,12 +263,15 @@ impl Side {
 
     /// A table file as a side.
     pub fn table(path: &Path) -> Result<Side, Error> {
+        let table = read_table(path)?;
+        // one torque per pose: the comparison would otherwise depend on the rows' order
+        table.check_distinct_poses()?;
         Ok(Side::Table {
             label: path.file_name().map_or_else(
                 || path.display().to_string(),
                 |f| f.to_string_lossy().into_owned(),
             ),
-            table: read_table(path)?,
+            table,
         })
     }
 }
@@ -317,8 +320,19 @@ fn pose_text(p: &Pose) -> String {
 
 /// Compares `candidate` with `reference` at `poses` (each must exist on both sides).
 pub fn compare(reference: &Side, candidate: &Side, poses: &[Pose]) -> Result<Comparison, Error> {
+    compare_observed(reference, candidate, poses, &mut |_, _| {})
+}
+
+/// [`compare`], calling `on_pose(done, total)` after each pose is evaluated on both sides (a
+/// mesh-level side takes seconds a pose: the command line shows a progress bar).
+pub fn compare_observed(
+    reference: &Side,
+    candidate: &Side,
+    poses: &[Pose],
+    on_pose: &mut dyn FnMut(usize, usize),
+) -> Result<Comparison, Error> {
     let mut points = Vec::with_capacity(poses.len());
-    for p in poses {
+    for (k, p) in poses.iter().enumerate() {
         let get = |s: &Side| {
             s.at(p).ok_or_else(|| {
                 Error::Unavailable(format!("{} has no pose {}", s.label(), pose_text(p)))
@@ -329,6 +343,7 @@ pub fn compare(reference: &Side, candidate: &Side, poses: &[Pose]) -> Result<Com
             reference: get(reference)?,
             candidate: get(candidate)?,
         });
+        on_pose(k + 1, poses.len());
     }
     if points.is_empty() {
         return Err(Error::Unavailable("no pose to compare".into()));

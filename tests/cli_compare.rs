@@ -253,3 +253,38 @@ fn reluctance_network_of_the_fem_geometry_against_the_fem_table() {
     // The command reports them; `crates/magnet/tests/fem.rs` guards the levels reached.
     assert!(c.stiffness_at(30.0).is_some() && c.theta_h.len() == 3);
 }
+
+/// `compare` applies the table law's limits to its poses: |α| ≥ 90° (outside every model) and a
+/// torque beyond 10⁶ N·m are refused with the file, line and column, exit 2 (they gave
+/// "RMS inf" or "NaN %" with exit 0), as the `[coupling_table]` loader refuses them.
+#[test]
+fn compare_refuses_alpha_of_90_deg_and_absurd_torques_like_the_table_loader() {
+    let head = "alpha_deg,theta_h_deg,twist_deg,motor_torque_nm,propeller_torque_nm\n";
+    let good = "0,0,10,-0.1,0.1\n0,0,20,-0.2,0.2\n";
+    for (bad, column) in [
+        ("90,0,10,-0.1,0.1\n", "alpha_deg"),
+        ("-95,0,10,-0.1,0.1\n", "alpha_deg"),
+        ("0,0,30,-1e300,0.1\n", "motor_torque_nm"),
+        ("0,0,30,-0.1,1e300\n", "propeller_torque_nm"),
+    ] {
+        let dir = tempfile::tempdir().unwrap();
+        let csv = dir.path().join("poses.csv");
+        std::fs::write(&csv, format!("{head}{good}{bad}")).unwrap();
+        let out = Command::cargo_bin("studies")
+            .unwrap()
+            .args(["compare"])
+            .arg(&csv)
+            .arg(path("geometry/chocron2014.toml"))
+            .args(["--coupling-b", "fem-fit", "--out-dir"])
+            .arg(dir.path().join("out"))
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{bad}: {err}");
+        assert!(
+            err.contains("poses.csv:4") && err.contains(column),
+            "{bad}: {err}"
+        );
+        assert!(!err.contains("NaN") && !err.contains("inf"), "{err}");
+    }
+}

@@ -233,3 +233,32 @@ fn streamed_csv_is_the_one_pass_csv() {
     assert!(stdout.status.success());
     assert!(stdout.stdout == one_pass, "standard output differs");
 }
+
+/// A fixed RK4 step above the method's stability limit on the electrical pole (|h·λ| ≤ 2.785
+/// with λ = −R/L, L/R = 0.654 ms on the prototype: 1.82 ms) is refused with exit 2 and the
+/// largest stable step named, instead of diverging to ω = 10²⁵⁷ r/min and writing it to the CSV;
+/// a step just inside the limit runs and matches a fine step's final speed.
+#[test]
+fn an_unstable_rk4_step_is_refused_naming_the_largest_stable_step() {
+    let dir = tempfile::tempdir().unwrap();
+    let out = dir.path().join("step.csv");
+    let run = Command::cargo_bin("studies")
+        .unwrap()
+        .args(["simulate", DESIGN, "--dt", "2e-3", "--duration", "1"])
+        .arg("--out")
+        .arg(&out)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("stability limit") && err.contains("1.82"),
+        "{err}"
+    );
+    assert!(!out.exists() || std::fs::read_to_string(&out).unwrap().lines().count() <= 1);
+    let (s, _) = simulate(&["--dt", "1.7e-3", "--duration", "1"]);
+    let (f, _) = simulate(&["--dt", "1e-4", "--duration", "1"]);
+    let (ws, wf) = (s.col("omega_m_rpm"), f.col("omega_m_rpm"));
+    let (a, b) = (ws[ws.len() - 1], wf[wf.len() - 1]);
+    assert!(a.abs() < 2e3 && (a - b).abs() < 0.01 * b.abs(), "{a} vs {b}");
+}

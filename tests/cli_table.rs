@@ -312,3 +312,46 @@ fn each_malformed_table_gets_one_error_line_naming_file_line_and_column_and_exit
         .unwrap()
         .contains("no [coupling_table] section"));
 }
+
+/// A fine twist axis (one θh, 20 000 twist rows: 0.0045° steps) is set up in O(n) (banded
+/// periodic spline solve instead of a dense n×n one, which needed 3.2 GB and aborted) and
+/// reproduces the fit between its nodes to the spline error (5/384)·h⁴·max|T⁗| ≈ 1e-15 N·m;
+/// more twist nodes than the documented limit are refused with exit 2.
+#[test]
+fn a_table_with_20000_twist_rows_runs_and_one_beyond_the_node_limit_is_refused() {
+    let dir = tempfile::tempdir().unwrap();
+    let design = fit_table(dir.path(), &[0.0], &[0.0], 90.0 / 20_000.0);
+    let out = studies()
+        .arg("torque")
+        .arg(&design)
+        .args(["--coupling", "table", "--step-deg", "0.3"])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "exit {:?}: {}",
+        out.status.code(),
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let fit = FemFit::default();
+    let r = rows(&String::from_utf8(out.stdout).unwrap());
+    assert_eq!(r.len(), 301);
+    for row in r {
+        let t = fit.torques(&AngleState::from_twist(row[2].to_radians(), 0.0, 0.0));
+        assert!((row[4] - t.propeller_nm).abs() < 1e-9, "{row:?} vs {t:?}");
+    }
+    // beyond rmct_table's MAX_TWIST_NODES (65 536)
+    let design = fit_table(dir.path(), &[0.0], &[0.0], 90.0 / 70_000.0);
+    let out = studies()
+        .arg("torque")
+        .arg(&design)
+        .args(["--coupling", "table"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("table.csv") && err.contains("twist_deg") && err.contains("65536"),
+        "{err}"
+    );
+}

@@ -139,3 +139,46 @@ fn a_bad_set_value_names_set_not_the_file_line() {
     );
     assert!(!err.contains("line "), "{err}");
 }
+
+/// Degenerate values that pass a "> 0" or "< 90°" check but describe no device are refused
+/// with their documented bounds (docs/design-file.md, docs/study-file.md): an armature resistance
+/// of 1e-300 Ω (bound 1e-4 Ω), a remanence of 1e-300 T (bound 0.05 T), and a study at α = 89.9°
+/// (bound 60°, twice the reconfiguration range), each exit 2 naming the key.
+#[test]
+fn degenerate_resistance_remanence_and_alpha_are_refused_with_their_bounds() {
+    for (set, key, bound) in [
+        ("motor.resistance_ohm=1e-300", "motor.resistance_ohm", "0.0001"),
+        ("magnetics.remanence_t=1e-300", "magnetics.remanence_t", "0.05"),
+    ] {
+        let out = Command::cargo_bin("studies")
+            .unwrap()
+            .args(["torque", DESIGN, "--coupling", "reluctance", "--set", set])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{set}: {err}");
+        assert!(err.contains(key) && err.contains(bound), "{set}: {err}");
+    }
+    let dir = tempfile::tempdir().unwrap();
+    std::fs::copy(DESIGN, dir.path().join("chocron2014.toml")).unwrap();
+    let study = dir.path().join("s.toml");
+    std::fs::write(
+        &study,
+        "name = \"s\"\nbase_design = \"chocron2014.toml\"\n[sweep]\n\"motor.inertia_kg_m2\" = [1e-5, 2e-5]\n[metrics]\nalpha_deg = [0, 89.9]\n",
+    )
+    .unwrap();
+    let out = Command::cargo_bin("studies")
+        .unwrap()
+        .arg("run")
+        .arg(&study)
+        .arg("--out")
+        .arg(dir.path().join("out"))
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(
+        err.contains("metrics.alpha_deg") && err.contains("60"),
+        "{err}"
+    );
+}

@@ -326,6 +326,9 @@ impl ReducedModel {
         mut out: &mut dyn FnMut(f64, &State),
     ) -> Result<SolverStats, Error> {
         scenario.validate()?;
+        if let Integrator::Rk4 { dt_s } = self.options.integrator {
+            self.check_rk4_step(coupling, scenario, dt_s)?;
+        }
         let n = sample_count(scenario) - 1;
         let times: Vec<f64> = (0..=n)
             .map(|k| k as f64 * scenario.sample_interval_s)
@@ -386,6 +389,53 @@ impl ReducedModel {
         }
         debug_assert!(cursor.done());
         Ok(stats)
+    }
+}
+
+impl ReducedModel {
+    /// Refuses a fixed RK4 step above its stability limit ([`rk4::stable_step_s`]) on the
+    /// linearised eq. 14: the electrical pole λ = −R/L (eq. 10) and the coupling mode
+    /// ω² = K·(1/I_z1 + 1/I_z3) (K/I_z3 with the motor locked; K the law's stiffness at twist 0,
+    /// the largest over the α the scenario visits). Beyond it the run diverges (to 10³⁰⁰ and
+    /// more) instead of failing.
+    fn check_rk4_step(
+        &self,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        dt_s: f64,
+    ) -> Result<(), Error> {
+        let (m, p) = (&self.params.motor, &self.params.propeller);
+        let tau_s = m.inductance_h / m.resistance_ohm;
+        let mut times = vec![0.0, scenario.duration_s];
+        times.extend(scenario.alpha.corner_times_s());
+        let k = times
+            .iter()
+            .map(|&t| {
+                let alpha_rad = scenario.alpha.at(t).alpha_rad;
+                coupling.stiffness_nm_per_rad(&AngleState::from_twist(0.0, 0.0, alpha_rad))
+            })
+            .filter(|k| k.is_finite())
+            .fold(0.0f64, f64::max);
+        let inv_inertia = if self.options.lock_motor {
+            1.0 / p.inertia_z_kg_m2
+        } else {
+            1.0 / m.inertia_kg_m2 + 1.0 / p.inertia_z_kg_m2
+        };
+        let omega = (k * inv_inertia).sqrt();
+        let limit = rk4::stable_step_s(tau_s, omega);
+        if dt_s <= limit {
+            return Ok(());
+        }
+        Err(Error::InvalidOption {
+            name: "rk4.dt_s",
+            message: format!(
+                "step {dt_s:e} s is above RK4's stability limit {limit:.3e} s for this design \
+                 (electrical pole L/R = {tau_s:.3e} s: dt <= {:.3e} s; coupling mode \
+                 sqrt(K/I) = {omega:.4} rad/s: dt <= {:.3e} s); use a step of at most {limit:.3e} s",
+                rk4::RK4_REAL_LIMIT * tau_s,
+                if omega > 0.0 { rk4::RK4_IMAGINARY_LIMIT / omega } else { f64::INFINITY },
+            ),
+        })
     }
 }
 

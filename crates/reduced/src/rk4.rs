@@ -3,6 +3,24 @@
 use crate::error::Error;
 use crate::ode::{all_finite, hermite, SampleCursor, SolverStats};
 
+/// Stability bound of classical RK4 on the negative real axis: |h·λ| ≤ 2.785 (the real root of
+/// 1 + z + z²/2 + z³/6 + z⁴/24 = ±1, Hairer & Wanner, *Solving ODEs II*, §IV.2).
+pub const RK4_REAL_LIMIT: f64 = 2.785;
+/// Stability bound of classical RK4 on the imaginary axis: |h·ω| ≤ 2√2.
+pub const RK4_IMAGINARY_LIMIT: f64 = 2.0 * std::f64::consts::SQRT_2;
+
+/// The largest stable RK4 step [s] for a real pole of time constant `tau_s` (the electrical pole
+/// L/R) and an undamped oscillation at `omega_rad_per_s` (the coupling mode √(K/I)):
+/// min(2.785·τ, 2√2/ω); an `omega` of 0 (no restoring coupling) bounds nothing.
+pub fn stable_step_s(tau_s: f64, omega_rad_per_s: f64) -> f64 {
+    let electrical = RK4_REAL_LIMIT * tau_s;
+    if omega_rad_per_s > 0.0 {
+        electrical.min(RK4_IMAGINARY_LIMIT / omega_rad_per_s)
+    } else {
+        electrical
+    }
+}
+
 /// One RK4 step: y1 = y0 + h/6·(k1 + 2k2 + 2k3 + k4), given k1 = f(t0, y0).
 pub fn rk4_step<const N: usize>(
     f: &impl Fn(f64, &[f64; N]) -> [f64; N],

@@ -58,6 +58,15 @@ pub enum Error {
     /// The worker pool could not be started.
     #[error("thread pool")]
     ThreadPool(#[from] rayon::ThreadPoolBuildError),
+    /// A static result fails the physical check of every coupling
+    /// ([`crate::model::static_check`]): the reason.
+    #[error("unphysical static result at alpha = {alpha_deg} deg: {reason}")]
+    Unphysical {
+        /// The row's α [deg].
+        alpha_deg: f64,
+        /// Which check failed, with the numbers.
+        reason: String,
+    },
     /// The requested model is not available for this design (e.g. no `[magnetics]` section).
     #[error("{0}")]
     Unavailable(String),

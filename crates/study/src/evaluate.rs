@@ -74,10 +74,14 @@ pub fn metrics_of(
     let mut design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
         .map_err(Error::InvalidDesign)?;
     crate::model::table_file::resolve_table_path(&mut design, &study.base_design_path);
-    if !inp.alpha_deg.is_finite() || inp.alpha_deg.abs() >= 90.0 {
+    let max_alpha = crate::spec::study::MAX_ALPHA_DEG;
+    if !inp.alpha_deg.is_finite() || inp.alpha_deg.abs() > max_alpha {
         return Err(Error::argument(
             "operating.alpha_deg",
-            format!("|alpha| must be below 90 deg, got {}", inp.alpha_deg),
+            format!(
+                "|alpha| must be at most {max_alpha} deg (twice the paper's reconfiguration range of 30 deg), got {}",
+                inp.alpha_deg
+            ),
         ));
     }
     let alpha = deg_to_rad(inp.alpha_deg);
@@ -117,6 +121,16 @@ pub fn metrics_of(
             static_metrics(coupling.as_ref(), alpha, &study.static_options)
         };
         let s = crate::model::precision::clean(raw);
+        crate::model::static_check::check_static(
+            coupling.as_ref(),
+            alpha,
+            &s,
+            &study.static_options,
+        )
+        .map_err(|reason| Error::Unphysical {
+            alpha_deg: inp.alpha_deg,
+            reason,
+        })?;
         pull_out_nm = Some(s.slip_torque_nm);
         out.insert(Metric::StiffnessNmPerRad, Some(s.stiffness_nm_per_rad));
         out.insert(Metric::SlipTorqueNm, Some(s.slip_torque_nm));

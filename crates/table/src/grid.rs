@@ -24,6 +24,10 @@ use std::f64::consts::PI;
 pub const NODE_TOL_RAD: f64 = 1e-9;
 /// Most α or θh nodes a table may have.
 pub const MAX_NODES: usize = 64;
+/// Most twist nodes per (α, θh) slice a table may have (as given, before a half-period mirror):
+/// 0.0055° steps at N = 2, far finer than any field solution; the twist splines cost O(n) each
+/// (`crate::spline`), so a slice of this size is set up in milliseconds.
+pub const MAX_TWIST_NODES: usize = 65_536;
 
 /// Largest |torque| a table may hold [N·m]: 10³ times the largest coupling a design may
 /// describe (eq. 15's amplitude is bounded by 10³ N·m), and far below where the splines'
@@ -343,6 +347,13 @@ fn twist_nodes(
     row: usize,
 ) -> Result<(Vec<f64>, Vec<NodeSource>, bool), Error> {
     let n = x.len();
+    if n > MAX_TWIST_NODES {
+        return Err(Error::Coverage {
+            row,
+            column: "twist_deg",
+            message: format!("at most {MAX_TWIST_NODES} twist nodes per slice, got {n}"),
+        });
+    }
     let half = period / 2.0;
     if half_ok && n >= 3 && same(x[0], 0.0) && same(x[n - 1], half) {
         // mirror (0, P/2) to (−P/2, 0); the node P/2 ≡ −P/2 is kept once, as given

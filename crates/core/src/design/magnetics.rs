@@ -22,6 +22,9 @@ pub const GAP_MIN_PER_RADIUS: f64 = 0.005;
 pub const GAP_MAX_PER_RADIUS: f64 = 0.5;
 /// Largest remanence, alone or times the leakage factor [T] (NdFeB N52: 1.43 T).
 pub const MAX_REMANENCE_T: f64 = 1.6;
+/// Smallest remanence [T]: the weakest permanent magnets (bonded and flexible ferrite sheets)
+/// have 0.1-0.2 T; below 0.05 T a "magnet" drives no coupling.
+pub const MIN_REMANENCE_T: f64 = 0.05;
 /// Largest flux leakage factor: 1 is no leakage; the margin above 1 leaves room for calibrating
 /// a network that over-counts its leakage paths.
 pub const MAX_LEAKAGE_FACTOR: f64 = 1.5;
@@ -392,9 +395,10 @@ impl MagneticsDesign {
         within(
             &m("remanence_t"),
             &self.remanence_t,
-            0.0,
+            MIN_REMANENCE_T,
             MAX_REMANENCE_T,
-            "T; no permanent magnet exceeds 1.5 T (sintered NdFeB N52: 1.43 T)",
+            "T; no permanent magnet exceeds 1.5 T (sintered NdFeB N52: 1.43 T), and the weakest \
+             (flexible ferrite, 0.1-0.2 T) exceed 0.05 T",
         )?;
         within(
             &m("recoil_permeability"),

@@ -62,6 +62,11 @@ pub fn validate_pole_count(key: &str, n: u32) -> Result<(), Error> {
     Ok(())
 }
 
+/// Smallest armature resistance [Ω]: a tenth of the brushes-and-leads resistance of a
+/// kilowatt DC motor (1e-3 Ω). Below it the electrical pole L/R leaves every integrator's range
+/// and the current I = U/R of a stalled motor is unbounded.
+pub const MIN_RESISTANCE_OHM: f64 = 1e-4;
+
 /// `[motor]`: brushed DC motor (eq. 10) and body S1 (motor shaft + magnet carrier).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -83,12 +88,13 @@ pub struct MotorDesign {
 impl MotorDesign {
     /// Checks the section's physical ranges.
     pub fn validate(&self) -> Result<(), Error> {
-        positive_up_to(
+        within(
             "motor.resistance_ohm",
             &self.resistance_ohm,
+            MIN_RESISTANCE_OHM,
             1e4,
-            "Ω; armature resistances of DC motors from kW to sub-watt are 1e-3 to 1e3; R -> 0 is \
-             the ideal lossless motor",
+            "Ω; armature resistances of DC motors from kW to sub-watt are 1e-3 to 1e3 (brushes and \
+             leads alone add 1e-3)",
         )?;
         within(
             "motor.inductance_h",

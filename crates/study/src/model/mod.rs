@@ -1,7 +1,7 @@
 //! Between a design point and the model crates: [`models`] (the one place coupling laws and
 //! dynamic models are built), the static [`metrics`], the [`dynamic`] and [`servo`] metrics of a
 //! time series, [`hydro`] (the propeller in water), [`health`] checks, [`precision`] (the
-//! metrics' noise floor), and [`table_file`] (the torque table of the `table` law). Computes and
+//! metrics' noise floor), [`static_check`] (the physical check of a static result), and [`table_file`] (the torque table of the `table` law). Computes and
 //! reads the two data files the laws need (torque table, K_T/K_Q table); writes nothing.
 
 pub mod dynamic;
@@ -11,4 +11,5 @@ pub mod metrics;
 pub mod models;
 pub mod precision;
 pub mod servo;
+pub mod static_check;
 pub mod table_file;

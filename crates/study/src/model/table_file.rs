@@ -4,11 +4,13 @@
 //! twist_deg, motor_torque_nm, propeller_torque_nm` (required) and `fork_torque_nm` (optional).
 //! Degrees are converted to radians here (the file edge). Every error names the file, the line
 //! and the column: a missing column, a row with the wrong number of fields, a cell that is not a
-//! finite number; then the grid checks of [`rmct_table::TableLaw::new`] (duplicate pose, ragged
+//! finite number, |α| ≥ 90° or a torque beyond `rmct_table::grid::MAX_TORQUE_NM` (the table
+//! law's limits, applied to `compare`'s poses too); then the grid checks of [`rmct_table::TableLaw::new`] (duplicate pose, ragged
 //! or unsorted grid, too few twist points per period), mapped back to the file's lines.
 
 use crate::Error;
 use rmct_core::units::deg_to_rad;
+use rmct_table::grid::MAX_TORQUE_NM;
 use rmct_table::{TableLaw, TablePose};
 use std::path::{Path, PathBuf};
 
@@ -123,13 +125,36 @@ pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
             Ok(x)
         };
         let v: Vec<f64> = idx.iter().map(|&i| number(i)).collect::<Result<_, _>>()?;
+        let fork_nm = fork.map(number).transpose()?;
+        // the limits of the table law, for every user of a table (`compare` takes any poses)
+        if v[0].abs() >= 90.0 {
+            return Err(table_error(
+                path,
+                Some(line),
+                Some(REQUIRED_COLUMNS[0]),
+                format!("|alpha| must be below 90 deg, got {}", v[0]),
+            ));
+        }
+        let torques = [(3, Some(v[3])), (4, Some(v[4])), (5, fork_nm)];
+        for (k, t) in torques {
+            let Some(t) = t.filter(|t| t.abs() > MAX_TORQUE_NM) else {
+                continue;
+            };
+            let column = if k == 5 { FORK_COLUMN } else { REQUIRED_COLUMNS[k] };
+            return Err(table_error(
+                path,
+                Some(line),
+                Some(column),
+                format!("|{t:e}| N·m exceeds {MAX_TORQUE_NM:e} N·m: no coupling's torque"),
+            ));
+        }
         poses.push(TablePose {
             alpha_rad: deg_to_rad(v[0]),
             theta_h_rad: deg_to_rad(v[1]),
             twist_rad: deg_to_rad(v[2]),
             motor_nm: v[3],
             propeller_nm: v[4],
-            fork_nm: fork.map(number).transpose()?,
+            fork_nm,
         });
         lines.push(line);
     }

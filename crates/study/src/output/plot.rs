@@ -60,12 +60,16 @@ pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), Error> {
         message: e,
     };
     let height = 380 * panels.len().max(1) as u32;
-    let root = SVGBackend::new(path, (900, height)).into_drawing_area();
+    // the legends go in a column right of the plot areas, where they cover no curve
+    let legend_width = 260;
+    let root = SVGBackend::new(path, (900 + legend_width, height)).into_drawing_area();
     root.fill(&WHITE).map_err(|e| err(e.to_string()))?;
     let areas = root.split_evenly((panels.len().max(1), 1));
-    for (panel, area) in panels.iter().zip(areas.iter()) {
+    for (panel, row) in panels.iter().zip(areas.iter()) {
+        let (area, side) = row.split_horizontally(900);
+        let mut labels = Vec::new();
         let ((x0, x1), (y0, y1)) = bounds(&panel.series);
-        let mut chart = ChartBuilder::on(area)
+        let mut chart = ChartBuilder::on(&area)
             .caption(&panel.title, ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(40)
@@ -96,18 +100,10 @@ pub fn draw_panels(path: &Path, panels: &[Panel]) -> Result<(), Error> {
             } else {
                 chart.draw_series(LineSeries::new(pts, style))
             };
-            drawn
-                .map_err(|e| err(e.to_string()))?
-                .label(s.label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], style));
+            drawn.map_err(|e| err(e.to_string()))?;
+            labels.push((s.label.clone(), color, s.dashed));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.85))
-            .border_style(BLACK)
-            .position(SeriesLabelPosition::LowerRight)
-            .draw()
-            .map_err(|e| err(e.to_string()))?;
+        crate::output::export::svg::draw_legend(&side, &labels).map_err(err)?;
     }
     root.present().map_err(|e| err(e.to_string()))
 }

@@ -22,6 +22,11 @@ pub use crate::spec::study_file::OPERATING_KEYS;
 
 /// The column that carries α when it is not swept.
 pub const ALPHA_COLUMN: &str = "operating.alpha_deg";
+/// Largest |α| a study evaluates [deg]: twice the RMCT's reconfiguration range of ±30° (paper
+/// section II). Beyond it the limb tips of a sphere tilted that far leave pole faces that wrap
+/// ±40° of latitude (the prototype's carrier), and the propeller-axis torque of every law falls
+/// as cos α towards 0 at 90°: metrics there look valid and mean nothing.
+pub const MAX_ALPHA_DEG: f64 = 60.0;
 
 /// Operating point defaults of the dynamic runs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -173,10 +178,13 @@ impl Study {
         if alpha_deg.is_empty() {
             return Err(err("metrics.alpha_deg", "empty list".into()));
         }
-        if let Some(a) = alpha_deg.iter().find(|a| !a.is_finite() || a.abs() >= 90.0) {
+        if let Some(a) = alpha_deg
+            .iter()
+            .find(|a| !a.is_finite() || a.abs() > MAX_ALPHA_DEG)
+        {
             return Err(err(
                 "metrics.alpha_deg",
-                format!("|alpha| must be below 90 deg, got {a}"),
+                format!("|alpha| must be at most {MAX_ALPHA_DEG} deg (twice the paper's reconfiguration range of 30 deg), got {a}"),
             ));
         }
         if swept(ALPHA_COLUMN) && alpha_deg.len() > 1 {

@@ -2,6 +2,10 @@
 //! designs — the best by `slip_torque_nm` (one row per distinct value), else the first rows
 //! without error.
 //!
+//! Each curve is named by the design's swept values (`pole_count = 6, alpha = 0 deg`: the
+//! parameters that tell the rows apart, [`super::labels::distinguishing_columns`]), in a legend
+//! right of the plot area.
+//!
 //! The designs are rebuilt from `study.json` (the parsed base design) and the row's parameter
 //! cells, not from the study file, so a merge of shards draws the same bytes as a single run.
 
@@ -79,10 +83,18 @@ fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Cur
             )
         })
         .collect();
-    Some((
-        format!("point {} (alpha {alpha_deg} deg)", t.rows[r][0]),
-        pts,
-    ))
+    let named = super::labels::distinguishing_columns(t);
+    let mut label: Vec<String> = named
+        .iter()
+        .map(|&c| super::labels::assignment(&t.headers[c], &t.rows[r][c]))
+        .collect();
+    if t.column("operating.alpha_deg").is_none_or(|c| !named.contains(&c)) {
+        label.push(format!("alpha = {alpha_deg} deg"));
+    }
+    if label.len() == 1 && named.is_empty() {
+        label.insert(0, format!("point {}", t.rows[r][0]));
+    }
+    Some((label.join(", "), pts))
 }
 
 /// Writes `plots/torque_twist.svg` into `plots_dir` (nothing if no row can be drawn).
@@ -113,8 +125,11 @@ pub fn write_torque_curves(
 fn draw(curves: &[Curve]) -> Result<String, String> {
     let mut out = String::new();
     {
-        let root = SVGBackend::with_string(&mut out, (720, 460)).into_drawing_area();
+        let legend_width = 300;
+        let root =
+            SVGBackend::with_string(&mut out, (720 + legend_width, 460)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let (plot, side) = root.split_horizontally(720);
         let all = curves.iter().flat_map(|c| c.1.iter());
         let (x0, x1) = all
             .clone()
@@ -125,9 +140,9 @@ fn draw(curves: &[Curve]) -> Result<String, String> {
             (a.min(p.1), b.max(p.1))
         });
         let pad = 0.05 * (y1 - y0).max(1e-9);
-        let mut chart = ChartBuilder::on(&root)
+        let mut chart = ChartBuilder::on(&plot)
             .caption(
-                "propeller torque vs twist (theta_h = 0)",
+                "propeller torque vs twist (θh = 0)",
                 ("sans-serif", 18),
             )
             .margin(12)
@@ -137,24 +152,19 @@ fn draw(curves: &[Curve]) -> Result<String, String> {
             .map_err(|e| e.to_string())?;
         chart
             .configure_mesh()
-            .x_desc("twist_deg")
-            .y_desc("propeller_torque_nm")
+            .x_desc("twist [deg]")
+            .y_desc("propeller torque [N·m]")
             .draw()
             .map_err(|e| e.to_string())?;
+        let mut labels = Vec::new();
         for (i, (label, pts)) in curves.iter().enumerate() {
             let color = Palette99::pick(i).to_rgba();
             chart
                 .draw_series(LineSeries::new(pts.iter().copied(), color.stroke_width(2)))
-                .map_err(|e| e.to_string())?
-                .label(label.as_str())
-                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 20, y)], color));
+                .map_err(|e| e.to_string())?;
+            labels.push((label.clone(), color, false));
         }
-        chart
-            .configure_series_labels()
-            .background_style(WHITE.mix(0.8))
-            .border_style(BLACK)
-            .draw()
-            .map_err(|e| e.to_string())?;
+        super::svg::draw_legend(&side, &labels)?;
         root.present().map_err(|e| e.to_string())?;
     }
     Ok(out)

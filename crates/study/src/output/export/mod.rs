@@ -4,6 +4,7 @@
 
 pub mod curves;
 pub mod jsonl;
+pub mod labels;
 pub mod rows;
 pub mod slip_boundary;
 pub mod study_json;

@@ -115,6 +115,8 @@ pub fn boundary_markdown(t: &ResultsTable) -> String {
     for r in &rows {
         let kept = match (r.largest_kept_mm, r.smallest_slipping_mm) {
             (None, Some(_)) => "none (all slip)".to_string(),
+            // no slip up to the sweep's end: the boundary lies beyond it
+            (k, None) => format!("{} (sweep's end)", cell(k, 1)),
             (k, _) => cell(k, 1),
         };
         let slipping = match r.smallest_slipping_mm {
@@ -133,9 +135,11 @@ pub fn boundary_markdown(t: &ResultsTable) -> String {
     s
 }
 
-/// Writes `plots/slip_boundary.svg`: the largest diameter kept (and the interpolated margin = 1
-/// diameter, dashed) against voltage, one curve per α. Nothing when there is no boundary or no
-/// voltage sweep.
+/// Writes `plots/slip_boundary.svg`: the largest diameter kept where a larger one slips (and the
+/// interpolated margin = 1 diameter, dashed) against voltage, one curve per α; where no swept
+/// diameter slips, the sweep's end is not a boundary: those voltages are a separate dotted
+/// series "no slip up to the sweep's end". Nothing when there is no boundary or no voltage
+/// sweep.
 pub fn write_boundary_plot(dir: &Path, t: &ResultsTable) -> Result<(), Error> {
     let Some(rows) = slip_boundary(t) else {
         return Ok(());
@@ -160,9 +164,23 @@ pub fn write_boundary_plot(dir: &Path, t: &ResultsTable) -> Result<(), Error> {
         };
         series.push(Series {
             label: format!("{label}: largest D kept"),
-            points: pick(|r| r.largest_kept_mm),
+            points: pick(|r| r.smallest_slipping_mm.and(r.largest_kept_mm)),
             dashed: false,
         });
+        let open = pick(|r| {
+            if r.smallest_slipping_mm.is_none() {
+                r.largest_kept_mm
+            } else {
+                None
+            }
+        });
+        if !open.is_empty() {
+            series.push(Series {
+                label: format!("{label}: no slip up to the sweep's end"),
+                points: open,
+                dashed: true,
+            });
+        }
         series.push(Series {
             label: format!("{label}: D at slip_margin = 1"),
             points: pick(|r| r.margin_one_mm),
@@ -200,5 +218,26 @@ mod tests {
         assert!((b[0].margin_one_mm.unwrap() - expect).abs() < 1e-9);
         assert_eq!(b[1].largest_kept_mm, None);
         assert!(boundary_markdown(&t).contains("| 12.00 | — | none (all slip) | 80.0 |"));
+    }
+
+    /// A voltage at which no swept diameter slips has no boundary inside the sweep: the summary
+    /// and the plot say "no slip up to the sweep's end" instead of drawing the sweep's last
+    /// diameter as the boundary.
+    #[test]
+    fn no_slip_up_to_the_sweep_end_is_marked_not_drawn_as_a_boundary() {
+        let csv = "point,propeller.hydro.diameter_mm,operating.voltage_v,slips,slip_margin,error\n\
+                   0,80,6,0,3.0,\n1,120,6,0,1.6,\n2,80,9,0,2.0,\n3,120,9,1,0.8,\n\
+                   4,80,12,1,0.9,\n5,120,12,1,0.5,\n";
+        let t = ResultsTable::parse(csv, Path::new("r.csv")).unwrap();
+        assert!(
+            boundary_markdown(&t).contains("| 6.00 | — | 120.0 (sweep's end) | none slips |"),
+            "{}",
+            boundary_markdown(&t)
+        );
+        let dir = tempfile::tempdir().unwrap();
+        write_boundary_plot(dir.path(), &t).unwrap();
+        let svg = std::fs::read_to_string(dir.path().join("slip_boundary.svg")).unwrap();
+        assert!(svg.contains("no slip up to the sweep&apos;s end") || svg.contains("no slip up to the sweep's end"), "{svg}");
+        assert!(svg.contains("motor voltage [V]") && svg.contains("propeller diameter [mm]"));
     }
 }

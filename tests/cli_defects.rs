@@ -273,7 +273,7 @@ fn input_files_are_capped_and_a_table_header_is_read_first() {
         let p = tmp.path().join("T.toml");
         std::fs::write(
             &p,
-            read(&repo().join(DESIGN)) + &format!("\n[coupling_table]\nfile = \"{file}\"\n"),
+            read(&repo().join(DESIGN)) + &format!("\n[coupling_table]\nfile = \"{file}\"\npole_count = 4\n"),
         )
         .unwrap();
         p

@@ -7,26 +7,30 @@
 use std::path::{Path, PathBuf};
 
 /// The absolute, symlink-free form of `p`, or of its nearest existing ancestor joined with
-/// the rest (for a file not created yet).
+/// the rest (for a file not created yet; there `.` and `..` are applied to the path's text, as
+/// creating the missing directories and then the file does).
 pub(crate) fn resolved(p: &Path) -> PathBuf {
-    let mut rest = Vec::new();
-    let mut cur = p.to_path_buf();
-    loop {
-        if let Ok(c) = cur.canonicalize() {
-            return rest.into_iter().rev().fold(c, |acc, part| acc.join(part));
-        }
-        match (cur.file_name().map(|n| n.to_os_string()), cur.parent()) {
-            (Some(n), Some(parent)) => {
-                rest.push(n);
-                cur = if parent.as_os_str().is_empty() {
-                    PathBuf::from(".")
-                } else {
-                    parent.to_path_buf()
-                };
+    use std::path::Component;
+    let abs = std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf());
+    let parts: Vec<Component> = abs.components().collect();
+    // the longest prefix that exists, resolved; the rest applied to its text
+    for k in (1..=parts.len()).rev() {
+        let prefix: PathBuf = parts[..k].iter().collect();
+        let Ok(mut out) = prefix.canonicalize() else {
+            continue;
+        };
+        for c in &parts[k..] {
+            match c {
+                Component::CurDir => {}
+                Component::ParentDir => {
+                    out.pop();
+                }
+                other => out.push(other.as_os_str()),
             }
-            _ => return std::path::absolute(p).unwrap_or_else(|_| p.to_path_buf()),
         }
+        return out;
     }
+    abs
 }
 
 /// A file a command reads or writes, with what names it on the command line (`DESIGN`,
@@ -88,6 +92,7 @@ mod tests {
     fn a_file_not_created_yet_resolves_through_its_parent() {
         let here = std::env::current_dir().unwrap().canonicalize().unwrap();
         assert_eq!(resolved(Path::new("./no/such/file.csv")), here.join("no/such/file.csv"));
+        assert_eq!(resolved(Path::new("no/such/../../x.csv")), here.join("x.csv"));
         let design = Path::new("Cargo.toml");
         let same = here.join("Cargo.toml");
         let e = refuse_clashes(

@@ -50,12 +50,10 @@ fn same(cell: &str, value: &serde_json::Value) -> bool {
         V::Null => cell.is_empty(),
         V::String(s) => s == cell,
         V::Bool(b) => cell == if *b { "true" } else { "false" },
-        V::Number(n) => match (n.as_i64(), cell.parse::<i64>()) {
-            (Some(i), Ok(c)) => i == c,
-            _ => n
-                .as_f64()
-                .is_some_and(|x| cell.parse::<f64>().is_ok_and(|c| c == x)),
-        },
+        // the cell read by the same parser as the JSON (serde_json's float parsing is not
+        // always the nearest double: both sides must round alike)
+        V::Number(n) => serde_json::from_str::<serde_json::Number>(cell)
+            .is_ok_and(|c| c == *n || (c.as_f64().is_some() && c.as_f64() == n.as_f64())),
         _ => false,
     }
 }
@@ -72,6 +70,9 @@ mod tests {
         let columns = vec!["n".to_string(), "kind".to_string()];
         let json = r#"{"point":3,"params":{"n":4,"kind":"a"},"metrics":{"torque_nm":0.25},"error":null}"#;
         assert!(csv_json_agree(&header, &columns, "3,4,a,0.25,\n", json).is_ok());
+        // a number serde_json does not parse to the nearest double agrees with itself
+        let json17 = json.replace("0.25", "0.11499999999999999");
+        assert!(csv_json_agree(&header, &columns, "3,4,a,0.11499999999999999,\n", &json17).is_ok());
         let e = csv_json_agree(&header, &columns, "3,4,a,0.26,\n", json).unwrap_err();
         assert!(e.contains("torque_nm"), "{e}");
         assert!(csv_json_agree(&header, &columns, "3,6,a,0.25,\n", json).is_err());

@@ -28,7 +28,8 @@ fn run(dir: &std::path::Path, gaps: &str) -> (String, String) {
         .arg(&out)
         .output()
         .unwrap();
-    assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
+    // failed points: exit 1, every row written
+    assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
     (
         std::fs::read_to_string(out.join("results.csv")).unwrap(),
         std::fs::read_to_string(out.join("summary.md")).unwrap(),
@@ -51,7 +52,8 @@ fn anti_restoring_small_gap_designs_are_error_rows_not_ranked() {
     let ok: Vec<&str> = rows[3].split(',').collect();
     assert!(ok.last().unwrap().is_empty(), "{}", rows[3]);
     let num = |i: usize| ok[i].parse::<f64>().unwrap();
-    assert!(num(2) > 0.0 && num(3) > 0.0 && num(4) > 0.0, "{}", rows[3]);
+    // stiffness, slip torque, pull-out twist (after point, air gap, alpha)
+    assert!(num(3) > 0.0 && num(4) > 0.0 && num(5) > 0.0, "{}", rows[3]);
     // summary: 3 failed, and no failed point ranked
     assert!(md.contains("4 design points, 3 failed"), "{md}");
     for line in md.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| point")) {

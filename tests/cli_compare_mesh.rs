@@ -43,6 +43,10 @@ fn fidelity_both_prints_both_levels_and_their_distance() {
         "{}",
         String::from_utf8_lossy(&out.stderr)
     );
+    // the mesh level takes seconds a pose: its progress is reported (plain lines off a
+    // terminal, the last at the end)
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("progress: mesh level: 5/5 poses"), "{err}");
     let md = String::from_utf8(out.stdout).unwrap();
     assert!(md.contains("fast reluctance network (torque map)"), "{md}");
     assert!(md.contains("mesh reluctance network"), "{md}");

@@ -64,14 +64,21 @@ fn an_output_that_is_an_input_or_another_output_is_refused() {
         let same = tmp.path().join(".").join("D.toml");
         let e = refused(
             studies()
-                .args([cmd, "--duration", "0.01"].iter().take(if cmd == "simulate" { 3 } else { 1 }))
+                .args(
+                    [cmd, "--duration", "0.01"]
+                        .iter()
+                        .take(if cmd == "simulate" { 3 } else { 1 }),
+                )
                 .arg(&d)
                 .arg(flag)
                 .arg(&same)
                 .output()
                 .unwrap(),
         );
-        assert!(e.contains(flag) && e.contains("DESIGN"), "{cmd} {flag}: {e}");
+        assert!(
+            e.contains(flag) && e.contains("DESIGN"),
+            "{cmd} {flag}: {e}"
+        );
         assert_eq!(read(&d), text, "{cmd} {flag} overwrote the design");
     }
     let x = tmp.path().join("x.csv");
@@ -204,7 +211,10 @@ fn a_run_into_another_studys_results_needs_overwrite() {
     assert!(run_small(&first, &out, &[]).status.success());
     let csv = read(&out.join("results.csv"));
     let e = refused(run_small(&second, &out, &[]));
-    assert!(e.contains("different study") && e.contains("--overwrite"), "{e}");
+    assert!(
+        e.contains("different study") && e.contains("--overwrite"),
+        "{e}"
+    );
     assert_eq!(read(&out.join("results.csv")), csv);
     // the same study again is fine (same bytes), and --overwrite replaces the other's
     assert!(run_small(&first, &out, &[]).status.success());
@@ -234,7 +244,10 @@ fn voltages_and_loads_beyond_the_motor_are_refused_at_once() {
                 .output()
                 .unwrap(),
         );
-        assert!(e.contains(&format!("error: {flag}:")) && e.contains("motor"), "{e}");
+        assert!(
+            e.contains(&format!("error: {flag}:")) && e.contains("motor"),
+            "{e}"
+        );
     }
     // in a study: an error row, and the run ends; `check` times the failing point too
     let tmp = tempfile::tempdir().unwrap();
@@ -251,10 +264,18 @@ fn voltages_and_loads_beyond_the_motor_are_refused_at_once() {
         .timeout(Duration::from_secs(120))
         .output()
         .unwrap();
-    assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(
+        r.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
     let csv = read(&out.join("results.csv"));
     let last = csv.lines().nth(2).unwrap();
-    assert!(last.contains("operating.voltage_v") && last.contains("motor"), "{last}");
+    assert!(
+        last.contains("operating.voltage_v") && last.contains("motor"),
+        "{last}"
+    );
     let c = studies()
         .arg("check")
         .arg(&study)
@@ -273,7 +294,8 @@ fn input_files_are_capped_and_a_table_header_is_read_first() {
         let p = tmp.path().join("T.toml");
         std::fs::write(
             &p,
-            read(&repo().join(DESIGN)) + &format!("\n[coupling_table]\nfile = \"{file}\"\npole_count = 4\n"),
+            read(&repo().join(DESIGN))
+                + &format!("\n[coupling_table]\nfile = \"{file}\"\npole_count = 4\n"),
         )
         .unwrap();
         p
@@ -312,7 +334,10 @@ fn input_files_are_capped_and_a_table_header_is_read_first() {
             .output()
             .unwrap(),
     );
-    assert!(e.contains("garbage.csv:1") && e.contains("missing column"), "{e}");
+    assert!(
+        e.contains("garbage.csv:1") && e.contains("missing column"),
+        "{e}"
+    );
     // a design file that is a device
     let e = refused(
         studies()
@@ -333,7 +358,10 @@ fn a_huge_forced_duration_is_an_error_not_an_abort() {
             .output()
             .unwrap(),
     );
-    assert!(e.contains("--sample-interval") && e.contains("even with --force"), "{e}");
+    assert!(
+        e.contains("--sample-interval") && e.contains("even with --force"),
+        "{e}"
+    );
 }
 
 // ---- messages --------------------------------------------------------------------------------
@@ -354,10 +382,19 @@ fn refusals_name_the_flag_or_key_at_fault() {
             .output()
             .unwrap(),
     );
-    assert!(e.contains("1e400") && e.contains("not a finite number"), "{e}");
+    assert!(
+        e.contains("1e400") && e.contains("not a finite number"),
+        "{e}"
+    );
     let e = refused(
         studies()
-            .args(["run", "magnet_count", "--set", "magnetics.pole_count=6", "--out"])
+            .args([
+                "run",
+                "magnet_count",
+                "--set",
+                "magnetics.pole_count=6",
+                "--out",
+            ])
             .arg(tmp.path().join("o"))
             .output()
             .unwrap(),
@@ -387,7 +424,10 @@ fn merge_of_shards_of_different_counts_says_so_and_leaves_no_out() {
             .output()
             .unwrap(),
     );
-    assert!(e.contains("different shard counts") && !e.contains("twice"), "{e}");
+    assert!(
+        e.contains("different shard counts") && !e.contains("twice"),
+        "{e}"
+    );
     assert!(!merged.exists());
 }
 
@@ -441,7 +481,11 @@ fn compare_fidelity_both_on_saturating_steel_fails_before_printing() {
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
-    assert!(out.stdout.is_empty(), "{}", String::from_utf8_lossy(&out.stdout));
+    assert!(
+        out.stdout.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&out.stdout)
+    );
 }
 
 #[test]
@@ -479,16 +523,31 @@ fn help_readme_and_csv_say_what_the_commands_do() {
             .split("--coupling")
             .nth(1)
             .unwrap_or_else(|| panic!("{help}"));
-        assert!(coupling[..400.min(coupling.len())].contains("table"), "{cmd}: {help}");
+        assert!(
+            coupling[..400.min(coupling.len())].contains("table"),
+            "{cmd}: {help}"
+        );
     }
     // the README lists every column of simulate's CSV
     let readme = read(&repo().join("README.md")).replace('\n', " ");
     for c in rmct_study::csv_out::TIMESERIES_COLUMNS {
-        assert!(readme.contains(&format!(" {c},")) || readme.contains(&format!(" {c}`")) || readme.contains(&format!("`{c},")), "README lacks {c}");
+        assert!(
+            readme.contains(&format!(" {c},"))
+                || readme.contains(&format!(" {c}`"))
+                || readme.contains(&format!("`{c},")),
+            "README lacks {c}"
+        );
     }
     // α as given: 30, not 29.999999999999996
     let out = studies()
-        .args(["simulate", DESIGN, "--alpha-deg", "30", "--duration", "0.01"])
+        .args([
+            "simulate",
+            DESIGN,
+            "--alpha-deg",
+            "30",
+            "--duration",
+            "0.01",
+        ])
         .output()
         .unwrap();
     let csv = String::from_utf8_lossy(&out.stdout);

@@ -29,7 +29,12 @@ fn run(dir: &std::path::Path, gaps: &str) -> (String, String) {
         .output()
         .unwrap();
     // failed points: exit 1, every row written
-    assert_eq!(r.status.code(), Some(1), "{}", String::from_utf8_lossy(&r.stderr));
+    assert_eq!(
+        r.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
     (
         std::fs::read_to_string(out.join("results.csv")).unwrap(),
         std::fs::read_to_string(out.join("summary.md")).unwrap(),
@@ -56,7 +61,10 @@ fn anti_restoring_small_gap_designs_are_error_rows_not_ranked() {
     assert!(num(3) > 0.0 && num(4) > 0.0 && num(5) > 0.0, "{}", rows[3]);
     // summary: 3 failed, and no failed point ranked
     assert!(md.contains("4 design points, 3 failed"), "{md}");
-    for line in md.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| point")) {
+    for line in md
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| point"))
+    {
         assert!(line.starts_with("| 3 |"), "{line}");
     }
 }

@@ -11,7 +11,10 @@ fn magnet_count_summary_and_plots_are_readable() {
     let out = dir.path().join("out");
     let r = Command::cargo_bin("studies")
         .unwrap()
-        .args(["run", concat!(env!("CARGO_MANIFEST_DIR"), "/studies/magnet_count.toml")])
+        .args([
+            "run",
+            concat!(env!("CARGO_MANIFEST_DIR"), "/studies/magnet_count.toml"),
+        ])
         .arg("--out")
         .arg(&out)
         .output()
@@ -19,7 +22,10 @@ fn magnet_count_summary_and_plots_are_readable() {
     assert!(r.status.success(), "{}", String::from_utf8_lossy(&r.stderr));
     let md = std::fs::read_to_string(out.join("summary.md")).unwrap();
     // 4 significant digits: no cell with more than 4 digits after the leading zeros
-    for line in md.lines().filter(|l| l.starts_with("| ") && !l.starts_with("| point")) {
+    for line in md
+        .lines()
+        .filter(|l| l.starts_with("| ") && !l.starts_with("| point"))
+    {
         for cell in line.split('|').map(str::trim).filter(|c| !c.is_empty()) {
             let digits: String = cell
                 .split('e')
@@ -32,8 +38,14 @@ fn magnet_count_summary_and_plots_are_readable() {
             assert!(significant.len() <= 4, "{cell} in {line}");
         }
     }
-    assert!(md.contains("stiffness [N·m/rad]") && md.contains("slip_torque [N·m]"), "{md}");
-    assert!(md.contains("limb_span [deg]") && md.contains("alpha [deg]"), "{md}");
+    assert!(
+        md.contains("stiffness [N·m/rad]") && md.contains("slip_torque [N·m]"),
+        "{md}"
+    );
+    assert!(
+        md.contains("limb_span [deg]") && md.contains("alpha [deg]"),
+        "{md}"
+    );
     // ripple: α = 0 rows left out, and said so
     let ripple = md.split("## Best by `torque_ripple_pct`").nth(1).unwrap();
     let ripple = ripple.split("\n## ").next().unwrap();

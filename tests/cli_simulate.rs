@@ -260,5 +260,8 @@ fn an_unstable_rk4_step_is_refused_naming_the_largest_stable_step() {
     let (f, _) = simulate(&["--dt", "1e-4", "--duration", "1"]);
     let (ws, wf) = (s.col("omega_m_rpm"), f.col("omega_m_rpm"));
     let (a, b) = (ws[ws.len() - 1], wf[wf.len() - 1]);
-    assert!(a.abs() < 2e3 && (a - b).abs() < 0.01 * b.abs(), "{a} vs {b}");
+    assert!(
+        a.abs() < 2e3 && (a - b).abs() < 0.01 * b.abs(),
+        "{a} vs {b}"
+    );
 }

@@ -147,8 +147,16 @@ fn a_bad_set_value_names_set_not_the_file_line() {
 #[test]
 fn degenerate_resistance_remanence_and_alpha_are_refused_with_their_bounds() {
     for (set, key, bound) in [
-        ("motor.resistance_ohm=1e-300", "motor.resistance_ohm", "1e-4"),
-        ("magnetics.remanence_t=1e-300", "magnetics.remanence_t", "0.05"),
+        (
+            "motor.resistance_ohm=1e-300",
+            "motor.resistance_ohm",
+            "1e-4",
+        ),
+        (
+            "magnetics.remanence_t=1e-300",
+            "magnetics.remanence_t",
+            "0.05",
+        ),
     ] {
         let out = Command::cargo_bin("studies")
             .unwrap()

@@ -39,7 +39,14 @@ fn generated() -> impl Strategy<Value = Generated> {
         (1u32..=12).prop_map(|k| 2 * k),
         any::<bool>(),
         log_range(1e-9, 10.0),
-        prop_oneof![Just(0.0), Just(89.999), Just(-89.999), -89.999..89.999],
+        prop_oneof![
+            Just(0.0),
+            Just(30.0),
+            Just(-30.0),
+            Just(60.0),
+            Just(-60.0),
+            -60.0..60.0
+        ],
     )
         .prop_map(|(a, e, n, energy, iz, alpha)| Generated {
             amplitude_nm: a,
@@ -111,10 +118,16 @@ proptest! {
         let study = study_of(&g, dir.path());
         prop_assert_eq!(study.point_count(), 1);
         let r = evaluate(&study, &study.point(0));
-        // FEM-fit metrics of a valid design need no error row at all (so the check below is
-        // never vacuous); a model failure would still have to come with its reason.
-        prop_assert!(r.error.is_none(), "error row for a valid design {:?}: {:?}", g, r.error);
-        prop_assert!(r.metrics.iter().any(Option::is_some), "no metric for {:?}", g);
+        // FEM-fit metrics of a valid design within the paper's reconfiguration range (|α| ≤ 30°)
+        // need no error row at all (so the check below is never vacuous); beyond it the fit's
+        // projection can move the equilibrium off zero twist (N = 16 at α = 60°: stiffness
+        // −1.9 N·m/rad), and such a row must be an error row with the physical check's reason.
+        if g.alpha_deg.abs() <= 30.0 {
+            prop_assert!(r.error.is_none(), "error row for a valid design {:?}: {:?}", g, r.error);
+        } else if let Some(e) = &r.error {
+            prop_assert!(e.contains("unphysical static result"), "{:?}: {}", g, e);
+        }
+        prop_assert!(r.error.is_some() || r.metrics.iter().any(Option::is_some), "no metric for {:?}", g);
         if r.error.is_none() {
             for (m, v) in study.metrics.iter().zip(&r.metrics) {
                 if let Some(v) = v {

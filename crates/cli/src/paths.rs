@@ -91,8 +91,14 @@ mod tests {
     #[test]
     fn a_file_not_created_yet_resolves_through_its_parent() {
         let here = std::env::current_dir().unwrap().canonicalize().unwrap();
-        assert_eq!(resolved(Path::new("./no/such/file.csv")), here.join("no/such/file.csv"));
-        assert_eq!(resolved(Path::new("no/such/../../x.csv")), here.join("x.csv"));
+        assert_eq!(
+            resolved(Path::new("./no/such/file.csv")),
+            here.join("no/such/file.csv")
+        );
+        assert_eq!(
+            resolved(Path::new("no/such/../../x.csv")),
+            here.join("x.csv")
+        );
         let design = Path::new("Cargo.toml");
         let same = here.join("Cargo.toml");
         let e = refuse_clashes(
@@ -103,9 +109,15 @@ mod tests {
         assert!(e.to_string().contains("DESIGN"), "{e}");
         let e = refuse_clashes(
             &[],
-            &[Named::new("--out", Path::new("x.csv")), Named::new("--plot", Path::new("./x.csv"))],
+            &[
+                Named::new("--out", Path::new("x.csv")),
+                Named::new("--plot", Path::new("./x.csv")),
+            ],
         )
         .unwrap_err();
-        assert!(e.to_string().contains("--plot") && e.to_string().contains("--out"), "{e}");
+        assert!(
+            e.to_string().contains("--plot") && e.to_string().contains("--out"),
+            "{e}"
+        );
     }
 }

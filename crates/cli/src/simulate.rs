@@ -72,7 +72,12 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         .simulation(a.duration, a.sample_interval, a.dt)
         .map_err(|(flag, m)| rmct_study::Error::argument(flag, m))?;
     let loaded = load_design(&a.design, &a.overrides)?;
-    refuse_clashes(&loaded.design, &a.design, a.out.as_deref(), a.plot.as_deref())?;
+    refuse_clashes(
+        &loaded.design,
+        &a.design,
+        a.out.as_deref(),
+        a.plot.as_deref(),
+    )?;
     let request = SimulateRequest {
         model: a.model,
         coupling: a.coupling,
@@ -183,7 +188,10 @@ pub(crate) fn refuse_clashes(
     out: Option<&std::path::Path>,
     plot: Option<&std::path::Path>,
 ) -> anyhow::Result<()> {
-    let table = design.coupling_table.as_ref().map(|t| PathBuf::from(&t.file));
+    let table = design
+        .coupling_table
+        .as_ref()
+        .map(|t| PathBuf::from(&t.file));
     let mut inputs = vec![Named::new("DESIGN", design_path)];
     if let Some(t) = &table {
         inputs.push(Named::new("the design's coupling_table.file", t));

@@ -122,7 +122,10 @@ fn the_step_budget_ends_an_integration_that_needs_too_many_steps() {
     let w = 1e5;
     let f = |_t: f64, y: &[f64; 2]| [w * y[1], -w * y[0]];
     let times = [10.0];
-    for pair in [dopri::integrate_segment, rmct_reduced::dop853::integrate_segment] {
+    for pair in [
+        dopri::integrate_segment,
+        rmct_reduced::dop853::integrate_segment,
+    ] {
         let mut stats = SolverStats::default();
         let r = pair(
             &f,

@@ -503,8 +503,14 @@ mod banded_tests {
         for n in [3usize, 4, 5, 8, 13, 36, 64, DENSE_MAX_NODES] {
             let period = 2.0 * PI / 4.0;
             let x = nodes(n, period);
-            let y: Vec<f64> = x.iter().map(|v| (4.0 * v).sin() + 0.3 * (12.0 * v).cos()).collect();
-            for s in [Spline::periodic(x.clone(), period), Spline::natural(x.clone())] {
+            let y: Vec<f64> = x
+                .iter()
+                .map(|v| (4.0 * v).sin() + 0.3 * (12.0 * v).cos())
+                .collect();
+            for s in [
+                Spline::periodic(x.clone(), period),
+                Spline::natural(x.clone()),
+            ] {
                 assert!(s.dense());
                 let dense = s.second_derivatives(&y);
                 let banded = s.banded_second_derivatives(&y);
@@ -544,7 +550,10 @@ mod banded_tests {
         for t in 0..1000 {
             let q = -7.0 + 14.0 * t as f64 / 1000.0;
             let v = s.locate(q).value(&y, &m);
-            assert!((v - q.sin()).abs() <= 1e-15 + 5.0 / 384.0 * h.powi(4), "{q}: {v}");
+            assert!(
+                (v - q.sin()).abs() <= 1e-15 + 5.0 / 384.0 * h.powi(4),
+                "{q}: {v}"
+            );
         }
     }
 }

@@ -77,8 +77,8 @@ mod tests {
 
     #[test]
     fn the_prototype_runs_at_its_voltage_and_not_at_a_thousand_times_it() {
-        let d = Design::from_toml_str(include_str!("../../../../geometry/chocron2014.toml"))
-            .unwrap();
+        let d =
+            Design::from_toml_str(include_str!("../../../../geometry/chocron2014.toml")).unwrap();
         let (u_max, load_max) = drive_limits(&d);
         // λ = 0.06 N·m/A: 100 000 r/min is 628 V; R = 1.53 Ω: 24.6 N·m at stall
         assert!((u_max - 0.06 * 100_000.0 * std::f64::consts::PI / 30.0).abs() < 1e-9);

@@ -124,8 +124,8 @@ mod tests {
     fn a_device_is_read_up_to_the_cap_only() {
         let e = read_capped(Path::new("/dev/zero"), 1 << 10, "a design file").unwrap_err();
         assert!(e.to_string().contains("limit"), "{e}");
-        let e = read_table_capped(Path::new("/dev/zero"), "a torque table", |_| Ok(()))
-            .unwrap_err();
+        let e =
+            read_table_capped(Path::new("/dev/zero"), "a torque table", |_| Ok(())).unwrap_err();
         assert!(e.to_string().contains("header line"), "{e}");
     }
 }

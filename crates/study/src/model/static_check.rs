@@ -14,16 +14,25 @@
 //! - **continuous**: over a scan of one period (`twist_steps` samples, step h = P/steps), no two
 //!   neighbouring samples differ by more than [`JUMP_FRACTION`] of the largest |T_h|. A smooth
 //!   T_h changes by at most max|∂T_h/∂δ|·h between them: 2π/steps·T_max for a sinusoid (0.098
-//!   at 64 samples), so 0.5 is only exceeded by a step in the torque.
+//!   at 64 samples); a steeper region (the onset of limb bridging in a reluctance network) may
+//!   exceed it, so such an interval is bisected [`BISECTIONS`] times toward its larger change,
+//!   and only a change that keeps more than half its size is a step.
 
 use crate::model::metrics::{StaticMetrics, StaticOptions};
 use rmct_core::{AngleState, CouplingLaw};
 
-/// Largest anti-restoring torque tolerated before the pull-out twist, in slip torques (rounding
-/// and interpolation noise near δ = 0, where T_h → 0).
-pub const REVERSAL_TOLERANCE: f64 = 1e-3;
-/// Largest change of T_h between neighbouring scan samples, in largest |T_h| of the scan.
+/// Largest anti-restoring torque tolerated before the pull-out twist, in slip torques: the
+/// interpolation error of a tabulated law (the reluctance torque map's cubic convolution
+/// overshoots by up to 6.5 % of the peak at a steep onset, and by 0.3 % in the flat dead band of
+/// an N = 2 coupling with 110° limbs). The small-gap faults this check exists for reverse by
+/// several slip torques.
+pub const REVERSAL_TOLERANCE: f64 = 0.05;
+/// Largest change of T_h between neighbouring scan samples, in largest |T_h| of the scan,
+/// before the interval is bisected.
 pub const JUMP_FRACTION: f64 = 0.5;
+/// Bisections of an interval with a large change: a step keeps more than half of the change
+/// over 1/2⁸ of the interval, a continuous torque (bounded slope) keeps about 1/256 of it.
+pub const BISECTIONS: usize = 8;
 
 /// `Err(reason)` if the static metrics `s` of `law` at `alpha_rad` fail the module's checks.
 pub fn check_static(
@@ -74,17 +83,36 @@ pub fn check_static(
         })
         .collect();
     let t_max = scan.iter().map(|p| p.1.abs()).fold(0.0f64, f64::max);
-    if let Some(w) = scan
-        .windows(2)
-        .find(|w| !(w[1].1 - w[0].1).abs().le(&(JUMP_FRACTION * t_max)))
-    {
+    // a large change between neighbours is a step only if it survives bisection: a steep but
+    // continuous torque (the onset of limb bridging) changes by ever less over halved intervals
+    let step = scan.windows(2).find_map(|w| {
+        let jump = (w[1].1 - w[0].1).abs();
+        if jump.le(&(JUMP_FRACTION * t_max)) {
+            return None;
+        }
+        let (mut a, mut b) = (w[0], w[1]);
+        for _ in 0..BISECTIONS {
+            let m = 0.5 * (a.0 + b.0);
+            let mid = (m, t(m));
+            if (mid.1 - a.1).abs() >= (b.1 - mid.1).abs() {
+                b = mid;
+            } else {
+                a = mid;
+            }
+        }
+        let left = (b.1 - a.1).abs();
+        (!left.le(&(0.5 * jump))).then_some((w[0], w[1], a, b))
+    });
+    if let Some((w0, w1, a, b)) = step {
         return Err(format!(
-            "torque discontinuous: {:.4} N·m at {:.3} deg twist, {:.4} N·m at {:.3} deg (more than {JUMP_FRACTION} of the largest {:.4} N·m)",
-            w[0].1,
-            w[0].0.to_degrees(),
-            w[1].1,
-            w[1].0.to_degrees(),
-            t_max
+            "torque discontinuous: {:.4} N·m at {:.3} deg twist, {:.4} N·m at {:.3} deg (more than {JUMP_FRACTION} of the largest {:.4} N·m; still {:.4} N·m over {:.2e} deg)",
+            w0.1,
+            w0.0.to_degrees(),
+            w1.1,
+            w1.0.to_degrees(),
+            t_max,
+            (b.1 - a.1).abs(),
+            (b.0 - a.0).to_degrees()
         ));
     }
     let floor = -REVERSAL_TOLERANCE * s.slip_torque_nm;
@@ -163,5 +191,11 @@ mod tests {
         );
         let e = check(|d| 0.2 * (4.0 * d).sin() + if d > 0.3 { 0.3 } else { 0.0 }).unwrap_err();
         assert!(e.contains("discontinuous"), "{e}");
+        // as steep (a ramp of 0.3 N·m over 0.01 rad, narrower than the scan's 0.025 rad step)
+        // but continuous: bisection finds no step
+        check(|d| {
+            0.2 * (4.0 * d).sin() + 0.15 * (((d - 0.3) / 0.01).tanh() - ((-d - 0.3) / 0.01).tanh())
+        })
+        .unwrap();
     }
 }

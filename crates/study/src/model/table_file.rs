@@ -159,7 +159,11 @@ pub fn parse_table(text: &str, path: &Path) -> Result<TableFile, Error> {
             let Some(t) = t.filter(|t| t.abs() > MAX_TORQUE_NM) else {
                 continue;
             };
-            let column = if k == 5 { FORK_COLUMN } else { REQUIRED_COLUMNS[k] };
+            let column = if k == 5 {
+                FORK_COLUMN
+            } else {
+                REQUIRED_COLUMNS[k]
+            };
             return Err(table_error(
                 path,
                 Some(line),

@@ -183,7 +183,11 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         .to_string();
     let columns: Vec<String> = meta["columns"]
         .as_array()
-        .map(|a| a.iter().filter_map(|c| c.as_str().map(String::from)).collect())
+        .map(|a| {
+            a.iter()
+                .filter_map(|c| c.as_str().map(String::from))
+                .collect()
+        })
         .unwrap_or_default();
     let mut shard_count: Option<(usize, &PathBuf)> = None;
     let mut header: Option<String> = None;

@@ -68,7 +68,8 @@ mod tests {
             .map(String::from)
             .to_vec();
         let columns = vec!["n".to_string(), "kind".to_string()];
-        let json = r#"{"point":3,"params":{"n":4,"kind":"a"},"metrics":{"torque_nm":0.25},"error":null}"#;
+        let json =
+            r#"{"point":3,"params":{"n":4,"kind":"a"},"metrics":{"torque_nm":0.25},"error":null}"#;
         assert!(csv_json_agree(&header, &columns, "3,4,a,0.25,\n", json).is_ok());
         // a number serde_json does not parse to the nearest double agrees with itself
         let json17 = json.replace("0.25", "0.11499999999999999");

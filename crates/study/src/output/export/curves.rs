@@ -88,7 +88,9 @@ fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Cur
         .iter()
         .map(|&c| super::labels::assignment(&t.headers[c], &t.rows[r][c]))
         .collect();
-    if t.column("operating.alpha_deg").is_none_or(|c| !named.contains(&c)) {
+    if t.column("operating.alpha_deg")
+        .is_none_or(|c| !named.contains(&c))
+    {
         label.push(format!("alpha = {alpha_deg} deg"));
     }
     if label.len() == 1 && named.is_empty() {
@@ -126,8 +128,7 @@ fn draw(curves: &[Curve]) -> Result<String, String> {
     let mut out = String::new();
     {
         let legend_width = 300;
-        let root =
-            SVGBackend::with_string(&mut out, (720 + legend_width, 460)).into_drawing_area();
+        let root = SVGBackend::with_string(&mut out, (720 + legend_width, 460)).into_drawing_area();
         root.fill(&WHITE).map_err(|e| e.to_string())?;
         let (plot, side) = root.split_horizontally(720);
         let all = curves.iter().flat_map(|c| c.1.iter());
@@ -141,10 +142,7 @@ fn draw(curves: &[Curve]) -> Result<String, String> {
         });
         let pad = 0.05 * (y1 - y0).max(1e-9);
         let mut chart = ChartBuilder::on(&plot)
-            .caption(
-                "propeller torque vs twist (θh = 0)",
-                ("sans-serif", 18),
-            )
+            .caption("propeller torque vs twist (θh = 0)", ("sans-serif", 18))
             .margin(12)
             .x_label_area_size(40)
             .y_label_area_size(64)

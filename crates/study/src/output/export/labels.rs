@@ -79,7 +79,11 @@ pub fn sig4(cell: &str) -> String {
         let decimals = (3 - e).max(0) as usize;
         let s = format!("{v:.decimals$}");
         // rounding up can add a digit (9.9996 → 10.000): one decimal fewer
-        if s.trim_start_matches('-').replace('.', "").trim_start_matches('0').len() > 4
+        if s.trim_start_matches('-')
+            .replace('.', "")
+            .trim_start_matches('0')
+            .len()
+            > 4
             && decimals > 0
         {
             format!("{v:.prec$}", prec = decimals - 1)
@@ -98,7 +102,10 @@ pub fn distinguishing_columns(t: &ResultsTable) -> Vec<usize> {
     let params = t.param_columns();
     let mut keep: Vec<usize> = Vec::new();
     for &c in &params {
-        let varies = t.rows.iter().any(|r| r.get(c) != t.rows.first().and_then(|f| f.get(c)));
+        let varies = t
+            .rows
+            .iter()
+            .any(|r| r.get(c) != t.rows.first().and_then(|f| f.get(c)));
         if varies && !keep.iter().any(|&k| is_function_of(t, c, k)) {
             keep.push(c);
         }

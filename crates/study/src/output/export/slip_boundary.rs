@@ -237,7 +237,11 @@ mod tests {
         let dir = tempfile::tempdir().unwrap();
         write_boundary_plot(dir.path(), &t).unwrap();
         let svg = std::fs::read_to_string(dir.path().join("slip_boundary.svg")).unwrap();
-        assert!(svg.contains("no slip up to the sweep&apos;s end") || svg.contains("no slip up to the sweep's end"), "{svg}");
+        assert!(
+            svg.contains("no slip up to the sweep&apos;s end")
+                || svg.contains("no slip up to the sweep's end"),
+            "{svg}"
+        );
         assert!(svg.contains("motor voltage [V]") && svg.contains("propeller diameter [mm]"));
     }
 }

@@ -66,11 +66,12 @@ pub fn write_plots(dir: &Path, t: &ResultsTable) -> Result<(), Error> {
                 })
                 .collect();
             let name = format!("{}__vs__{}.svg", metric.name(), t.headers[pc]);
-            let svg = scatter_svg(&groups, &label(&t.headers[pc]), &label(metric.name()))
-                .map_err(|m| Error::Output {
+            let svg = scatter_svg(&groups, &label(&t.headers[pc]), &label(metric.name())).map_err(
+                |m| Error::Output {
                     path: dir.join(&name),
                     message: m,
-                })?;
+                },
+            )?;
             let p = dir.join(name);
             std::fs::write(&p, svg).map_err(|e| Error::io(&p, e))?;
         }

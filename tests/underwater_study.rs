@@ -200,6 +200,16 @@ fn the_underwater_study_runs_and_names_the_slip_boundary() {
     let md = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
     assert!(md.contains("## Slip boundary"), "{md}");
     assert!(dir.path().join("plots/slip_boundary.svg").exists());
+    // at 6.44 V no swept diameter slips: the sweep's end is no boundary, and both say so
+    assert!(
+        md.contains("| 6.44 | 0 | 200.0 (sweep's end) | none slips |"),
+        "{md}"
+    );
+    let svg = std::fs::read_to_string(dir.path().join("plots/slip_boundary.svg")).unwrap();
+    assert!(
+        svg.contains("no slip up to the sweep&apos;s end"),
+        "slip boundary legend"
+    );
     let row = md
         .lines()
         .find(|l| l.starts_with("| 12.00 | 0 |"))

@@ -228,7 +228,8 @@ pub fn static_metrics(law: &dyn CouplingLaw, alpha_rad: f64, o: &StaticOptions) 
 /// - the law's θh-periodicity P = 2π/N at fixed twist (exact for the network: both rotors turn
 ///   one pitch) maps the M samples θh_j onto M/gcd-many distinct ones; each is evaluated once
 ///   (at α = 0 the network does not depend on θh: one);
-/// - stiffness: `direct`'s central difference at twist 0, once for θh_j and −θh_j (the mirror
+/// - stiffness: `direct`'s central difference at twist 0 (across a step of the torque, the
+///   median one-sided slope: [`stiffness_across_steps`]), once for θh_j and −θh_j (the mirror
 ///   symmetry T_h(δ, θh) = −T_h(−δ, −θh) makes it even in θh; the network holds it to 3·10⁻⁶,
 ///   `crates/magnet/tests/physics.rs`);
 /// - pull-out at θh_j: the scan and golden section of [`static_metrics`] on `map`, at every
@@ -261,7 +262,7 @@ pub fn static_metrics_refined(
         let k_key = key.min((m - key) % m);
         k_sum += *stiffness.entry(k_key).or_insert_with(|| {
             let th = 2.0 * PI * k_key as f64 / (m * n) as f64;
-            direct.stiffness_nm_per_rad(&AngleState::from_twist(0.0, th, alpha_rad))
+            stiffness_across_steps(map, direct, th, alpha_rad)
         });
         let &mut p = peaks.entry(key).or_insert_with(|| {
             let th = 2.0 * PI * key as f64 / (m * n) as f64;
@@ -278,6 +279,44 @@ pub fn static_metrics_refined(
         pull.push(p);
     }
     summarise(k_sum, &pull)
+}
+
+/// Largest disagreement of `direct`'s central difference with the map's slope at twist 0, in
+/// the map's slope (plus [`STEP_SUSPECT_FLOOR`]), before the central difference is taken for a
+/// step in the torque: the map's interpolation error is a few per cent.
+pub const STEP_SUSPECT_FRACTION: f64 = 0.5;
+/// Absolute part of that disagreement [N·m/rad] (noise in a dead band, where both are ~0).
+pub const STEP_SUSPECT_FLOOR: f64 = 1e-6;
+
+/// `direct`'s stiffness at twist 0, θh = `th`: its central difference (step 10⁻⁵ rad,
+/// [`CouplingLaw::stiffness_nm_per_rad`]), unless that disagrees with the smooth `map`'s slope
+/// by more than [`STEP_SUSPECT_FRACTION`]: then a step of the torque lies inside ±10⁻⁵ rad (the
+/// network's flux-tube construction has one wherever a limb edge crosses the boundary between two
+/// stator faces, here at alignment; 3.7·10⁻⁴ N·m gave −18.7 N·m/rad against a slope of
+/// 0.73 N·m/rad at 10⁻² rad), and the stiffness is the median of the four one-sided slopes over
+/// [−2h, 2h], one of which holds the step.
+fn stiffness_across_steps(
+    map: &dyn CouplingLaw,
+    direct: &dyn CouplingLaw,
+    th: f64,
+    alpha_rad: f64,
+) -> f64 {
+    let at = |d: f64| AngleState::from_twist(d, th, alpha_rad);
+    let k = direct.stiffness_nm_per_rad(&at(0.0));
+    let k_map = map.stiffness_nm_per_rad(&at(0.0));
+    if !((k - k_map).abs() > STEP_SUSPECT_FRACTION * k_map.abs() + STEP_SUSPECT_FLOOR) {
+        return k;
+    }
+    let h = 1e-5;
+    let t: Vec<f64> = (-2..=2)
+        .map(|i| direct.propeller_torque_nm(&at(i as f64 * h)))
+        .collect();
+    let mut slopes: Vec<f64> = t.windows(2).map(|w| (w[1] - w[0]) / h).collect();
+    if slopes.iter().any(|s| !s.is_finite()) {
+        return k;
+    }
+    slopes.sort_by(f64::total_cmp);
+    0.5 * (slopes[1] + slopes[2])
 }
 
 /// The metrics from the stiffness sum over the M propeller angles and each angle's (pull-out

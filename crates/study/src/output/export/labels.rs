@@ -95,6 +95,25 @@ pub fn sig4(cell: &str) -> String {
     }
 }
 
+/// A parameter cell (an input, exact as written): as written when it has at most 4
+/// significant digits (`6.44`, not `6.440`), else [`sig4`] (`36.666667` → `36.67`).
+pub fn param4(cell: &str) -> String {
+    let digits = cell
+        .split(['e', 'E'])
+        .next()
+        .unwrap_or("")
+        .chars()
+        .filter(char::is_ascii_digit)
+        .collect::<String>();
+    if cell.parse::<f64>().is_ok()
+        && digits.trim_start_matches('0').trim_end_matches('0').len() <= 4
+    {
+        cell.to_string()
+    } else {
+        sig4(cell)
+    }
+}
+
 /// The parameter columns that vary over the table's rows and are not a function of an earlier
 /// one (a zipped sweep's companions, such as the limb span that follows the pole count): the
 /// columns that name a design point.
@@ -148,5 +167,8 @@ mod tests {
         assert_eq!(sig4("0"), "0");
         assert_eq!(sig4("1234.56"), "1235");
         assert_eq!(assignment("operating.alpha_deg", "30"), "alpha = 30 deg");
+        assert_eq!(param4("6.44"), "6.44");
+        assert_eq!(param4("36.666667"), "36.67");
+        assert_eq!(param4("0.8"), "0.8");
     }
 }

@@ -4,7 +4,7 @@
 //! `torque_ripple_pct` ranks only rows at α ≠ 0: at α = 0 the coupling does not depend on θh
 //! (axial symmetry), so its ripple is 0 by symmetry, not by design.
 
-use super::labels::{label, sig4};
+use super::labels::{label, param4, sig4};
 use super::table::ResultsTable;
 use crate::model::metrics::Metric;
 
@@ -67,7 +67,7 @@ pub fn summary_markdown(study_name: &str, t: &ResultsTable) -> String {
         s.push_str(&format!("|{}\n", "---|".repeat(head.len())));
         for &(r, _) in vals.iter().take(BEST_PER_METRIC) {
             let mut cells = vec![t.rows[r][0].clone()];
-            cells.extend(params.iter().map(|&c| sig4(&t.rows[r][c])));
+            cells.extend(params.iter().map(|&c| param4(&t.rows[r][c])));
             cells.push(sig4(&t.rows[r][col]));
             s.push_str(&format!("| {} |\n", cells.join(" | ")));
         }

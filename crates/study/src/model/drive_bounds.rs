@@ -35,7 +35,7 @@ pub fn check_drive(
     load_key: &str,
 ) -> Result<(), Error> {
     let (u_max, load_max) = drive_limits(design);
-    if !(voltage_v.abs() <= u_max) {
+    if !voltage_v.abs().le(&u_max) {
         return Err(Error::argument(
             voltage_key,
             format!(
@@ -44,7 +44,7 @@ pub fn check_drive(
             ),
         ));
     }
-    if !(load_nm.abs() <= load_max) {
+    if !load_nm.abs().le(&load_max) {
         return Err(Error::argument(
             load_key,
             format!(

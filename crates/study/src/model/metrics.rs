@@ -304,7 +304,10 @@ fn stiffness_across_steps(
     let at = |d: f64| AngleState::from_twist(d, th, alpha_rad);
     let k = direct.stiffness_nm_per_rad(&at(0.0));
     let k_map = map.stiffness_nm_per_rad(&at(0.0));
-    if !((k - k_map).abs() > STEP_SUSPECT_FRACTION * k_map.abs() + STEP_SUSPECT_FLOOR) {
+    if !(k - k_map)
+        .abs()
+        .gt(&(STEP_SUSPECT_FRACTION * k_map.abs() + STEP_SUSPECT_FLOOR))
+    {
         return k;
     }
     let h = 1e-5;

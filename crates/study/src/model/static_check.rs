@@ -120,7 +120,7 @@ pub fn check_static(
     for i in 1..=k {
         let d = pull * i as f64 / k as f64;
         let v = t(d);
-        if !(v >= floor) {
+        if !v.ge(&floor) {
             return Err(format!(
                 "anti-restoring torque {v:.4} N·m at +{:.3} deg twist, before the pull-out at {:.3} deg",
                 d.to_degrees(),

@@ -16,6 +16,9 @@ use std::path::Path;
 /// Most groups drawn in their own colour; beyond, one colour and no legend.
 pub const MAX_GROUPS: usize = 12;
 
+/// Points keyed by the other swept parameters' `name = value` cells.
+type KeyedGroup = (Vec<String>, Vec<(f64, f64)>);
+
 /// One group of points: legend label (empty: no legend) and points, by increasing x.
 pub type Group = (String, Vec<(f64, f64)>);
 
@@ -45,7 +48,7 @@ pub fn write_plots(dir: &Path, t: &ResultsTable) -> Result<(), Error> {
                     .map(|&c| assignment(&t.headers[c], &t.rows[r][c]))
                     .collect()
             };
-            let mut groups: Vec<(Vec<String>, Vec<(f64, f64)>)> = Vec::new();
+            let mut groups: Vec<KeyedGroup> = Vec::new();
             for &(r, x, y) in &pts {
                 let k = key(r);
                 match groups.iter_mut().find(|g| g.0 == k) {

@@ -22,6 +22,11 @@ pub use crate::spec::study_file::OPERATING_KEYS;
 
 /// The column that carries α when it is not swept.
 pub const ALPHA_COLUMN: &str = "operating.alpha_deg";
+/// Largest |α| a study evaluates [deg]: twice the RMCT's reconfiguration range of ±30° (paper
+/// section II). Beyond it the limb tips of a sphere tilted that far leave pole faces that wrap
+/// ±40° of latitude (the prototype's carrier), and the propeller-axis torque of every law falls
+/// as cos α towards 0 at 90°: metrics there look valid and mean nothing.
+pub const MAX_ALPHA_DEG: f64 = 60.0;
 
 /// Operating point defaults of the dynamic runs.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -101,7 +106,11 @@ impl Study {
 
     /// Reads and resolves the study file at `path` with `--set` overrides and limits.
     pub fn load_with(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
-        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let source = crate::model::input_file::read_capped(
+            path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "a study file",
+        )?;
         Self::from_source_with(path, source, options)
     }
 
@@ -140,20 +149,18 @@ impl Study {
                 ),
             )
         })?;
-        let base_source = std::fs::read_to_string(&base_design_path)
-            .map_err(|e| Error::io(&base_design_path, e))?;
+        let base_source = crate::model::input_file::read_capped(
+            &base_design_path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "a design file",
+        )?;
         let overrides = options
             .overrides
             .iter()
             .map(|o| rmct_core::design::parse_override(o))
             .collect::<Result<Vec<_>, _>>()
             .map_err(|e| Error::argument("--set", e.to_string()))?;
-        let mut base_design =
-            Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
-                path: base_design_path.clone(),
-                error: e,
-            })?;
-        crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
+        // a swept key cannot be set: said before the base design (with the value) is checked
         let sweep = Sweep::parse_with(&file.sweep, &source, path, limits)?;
         if let Some((k, _)) = overrides
             .iter()
@@ -164,6 +171,12 @@ impl Study {
                 format!("`{k}` is swept by the study: set it there, or sweep another key"),
             ));
         }
+        let mut base_design =
+            Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
+                path: base_design_path.clone(),
+                error: e,
+            })?;
+        crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
         for p in &sweep.params {
             crate::spec::params::check_param(p, &base_source, &|k, m| err(k, m))?;
         }
@@ -173,10 +186,13 @@ impl Study {
         if alpha_deg.is_empty() {
             return Err(err("metrics.alpha_deg", "empty list".into()));
         }
-        if let Some(a) = alpha_deg.iter().find(|a| !a.is_finite() || a.abs() >= 90.0) {
+        if let Some(a) = alpha_deg
+            .iter()
+            .find(|a| !a.is_finite() || a.abs() > MAX_ALPHA_DEG)
+        {
             return Err(err(
                 "metrics.alpha_deg",
-                format!("|alpha| must be below 90 deg, got {a}"),
+                format!("|alpha| must be at most {MAX_ALPHA_DEG} deg (twice the paper's reconfiguration range of 30 deg), got {a}"),
             ));
         }
         if swept(ALPHA_COLUMN) && alpha_deg.len() > 1 {

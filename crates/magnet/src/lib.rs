@@ -12,6 +12,7 @@
 //!
 //! Modules:
 //! - [`geometry`]: the design's `[magnetics]` section in SI, lumped steel and leakage elements;
+//! - [`mass`]: volumes, masses, the rotor's inertia and the envelope of the bodies;
 //! - [`material`]: steel μr(B) (constant or Roschke AISI 430), co-energy density;
 //! - [`flux_tube`]: 3-D air-gap permeances between the stator faces (pole faces and the magnets'
 //!   inner faces) and the limb tips (overlap by clipping,
@@ -31,6 +32,7 @@
 pub mod error;
 pub mod flux_tube;
 pub mod geometry;
+pub mod mass;
 pub mod material;
 pub mod mesh;
 pub mod network;
@@ -40,6 +42,7 @@ pub mod torque_map;
 
 pub use error::Error;
 pub use geometry::Geometry;
+pub use mass::{mass_properties, Densities, MassProperties};
 pub use material::Steel;
 pub use mesh::grid::MeshResolution;
 pub use mesh::{MeshCoupling, MeshModel, MeshSolution};

@@ -98,6 +98,7 @@ pub fn metrics_of(
         Metric::PulloutTwistDeg,
         Metric::TorqueRipplePct,
         Metric::NaturalFreqHz,
+        Metric::TorqueDensityNmPerKg,
     ]
     .into_iter()
     .any(want);
@@ -129,6 +130,13 @@ pub fn metrics_of(
                 design.propeller.inertia_z_kg_m2.value,
             ),
         );
+    }
+    if study.metrics.iter().any(|m| m.is_mass()) {
+        out.extend(crate::model::mass::mass_metrics(
+            &design,
+            &study.mass_keys,
+            pull_out_nm,
+        )?);
     }
     if want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT) {
         let h = crate::model::health::magnet_health(&design, inp.coupling, alpha)?;

@@ -78,6 +78,33 @@ pub enum Metric {
     /// Servo torque limit over `servo_torque_peak_nm` [-].
     #[serde(rename = "servo_margin")]
     ServoMargin,
+    /// Total magnet volume N·t·l·h [m³].
+    #[serde(rename = "magnet_volume_m3")]
+    MagnetVolumeM3,
+    /// Total magnet mass [kg].
+    #[serde(rename = "magnet_mass_kg")]
+    MagnetMassKg,
+    /// Steel mass of the carrier's pole pieces [kg].
+    #[serde(rename = "carrier_steel_mass_kg")]
+    CarrierSteelMassKg,
+    /// Steel mass of the inner rotor (core and limbs) [kg].
+    #[serde(rename = "rotor_steel_mass_kg")]
+    RotorSteelMassKg,
+    /// The inner rotor's moment of inertia about its own axis, from its geometry [kg·m²].
+    #[serde(rename = "rotor_inertia_kg_m2")]
+    RotorInertiaKgM2,
+    /// Carrier's outer diameter (the envelope) [m].
+    #[serde(rename = "carrier_outer_diameter_m")]
+    CarrierOuterDiameterM,
+    /// Carrier's axial length along the motor axis (the envelope) [m].
+    #[serde(rename = "carrier_axial_length_m")]
+    CarrierAxialLengthM,
+    /// Slip torque over magnet mass [N·m/kg].
+    #[serde(rename = "torque_density_nm_per_kg")]
+    TorqueDensityNmPerKg,
+    /// Magnet mass times `magnet_cost_usd_per_kg` [USD].
+    #[serde(rename = "magnet_cost_usd")]
+    MagnetCostUsd,
 }
 
 impl rmct_core::Named for Metric {
@@ -86,7 +113,7 @@ impl rmct_core::Named for Metric {
 
 impl Metric {
     /// Every metric, in column order.
-    pub const ALL: [Metric; 20] = [
+    pub const ALL: [Metric; 29] = [
         Metric::StiffnessNmPerRad,
         Metric::SlipTorqueNm,
         Metric::PulloutTwistDeg,
@@ -107,6 +134,15 @@ impl Metric {
         Metric::HydroTorqueNm,
         Metric::ServoHoldingTorqueNm,
         Metric::ServoMargin,
+        Metric::MagnetVolumeM3,
+        Metric::MagnetMassKg,
+        Metric::CarrierSteelMassKg,
+        Metric::RotorSteelMassKg,
+        Metric::RotorInertiaKgM2,
+        Metric::CarrierOuterDiameterM,
+        Metric::CarrierAxialLengthM,
+        Metric::TorqueDensityNmPerKg,
+        Metric::MagnetCostUsd,
     ];
 
     /// Column name: the serde name above ([`rmct_core::names::variant_name`]).
@@ -151,6 +187,23 @@ impl Metric {
         )
     }
 
+    /// A metric of the bodies' geometry and materials (`[magnetics]`, `rmct_magnet::mass`):
+    /// computed only when listed in `metrics.compute` (not in the default list).
+    pub fn is_mass(&self) -> bool {
+        matches!(
+            self,
+            Metric::MagnetVolumeM3
+                | Metric::MagnetMassKg
+                | Metric::CarrierSteelMassKg
+                | Metric::RotorSteelMassKg
+                | Metric::RotorInertiaKgM2
+                | Metric::CarrierOuterDiameterM
+                | Metric::CarrierAxialLengthM
+                | Metric::TorqueDensityNmPerKg
+                | Metric::MagnetCostUsd
+        )
+    }
+
     /// Which way is better, for the summary: `Some(true)` larger, `Some(false)` smaller.
     pub fn larger_is_better(&self) -> Option<bool> {
         match self {
@@ -162,14 +215,23 @@ impl Metric {
             | Metric::SlipMargin
             | Metric::MaxSpeedBeforeSlipRpm
             | Metric::ThrustN
-            | Metric::ServoMargin => Some(true),
+            | Metric::ServoMargin
+            | Metric::TorqueDensityNmPerKg => Some(true),
             Metric::TorqueRipplePct
             | Metric::SteelMaxBT
             | Metric::SpeedRippleRpm
             | Metric::SpeedLossRpm
             | Metric::ServoTorquePeakNm
             | Metric::Slips
-            | Metric::ServoHoldingTorqueNm => Some(false),
+            | Metric::ServoHoldingTorqueNm
+            | Metric::MagnetVolumeM3
+            | Metric::MagnetMassKg
+            | Metric::CarrierSteelMassKg
+            | Metric::RotorSteelMassKg
+            | Metric::RotorInertiaKgM2
+            | Metric::CarrierOuterDiameterM
+            | Metric::CarrierAxialLengthM
+            | Metric::MagnetCostUsd => Some(false),
             Metric::PulloutTwistDeg
             | Metric::ThrustAxialN
             | Metric::ThrustLateralN

@@ -1,12 +1,13 @@
 //! Between a design point and the model crates: [`models`] (the one place coupling laws and
 //! dynamic models are built), the static [`metrics`], the [`dynamic`] and [`servo`] metrics of a
-//! time series, [`hydro`] (the propeller in water), [`health`] checks, [`precision`] (the
+//! time series, [`hydro`] (the propeller in water), [`mass`] (masses, envelope, cost), [`health`] checks, [`precision`] (the
 //! metrics' noise floor), and [`table_file`] (the torque table of the `table` law). Computes and
 //! reads the two data files the laws need (torque table, K_T/K_Q table); writes nothing.
 
 pub mod dynamic;
 pub mod health;
 pub mod hydro;
+pub mod mass;
 pub mod metrics;
 pub mod models;
 pub mod precision;

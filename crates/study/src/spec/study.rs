@@ -74,6 +74,8 @@ pub struct Study {
     pub operating: Operating,
     /// Static-metric sampling.
     pub static_options: StaticOptions,
+    /// Densities and price of the mass metrics.
+    pub mass_keys: crate::model::mass::MassKeys,
     /// Parameter columns: the swept keys in file order, then `operating.alpha_deg` if not swept.
     pub columns: Vec<String>,
     /// `run --set KEY=VALUE` overrides applied to the base design (before the sweep's).
@@ -222,6 +224,17 @@ impl Study {
                 .count("steps", n as u64, soft, Some(limits::HARD_MAX_STATIC_STEPS))
                 .map_err(|msg| err(key, msg))?;
         }
+        for (key, v, max) in [
+            ("metrics.magnet_density_kg_per_m3", m.magnet_density_kg_per_m3, 30_000.0),
+            ("metrics.steel_density_kg_per_m3", m.steel_density_kg_per_m3, 30_000.0),
+            ("metrics.magnet_cost_usd_per_kg", m.magnet_cost_usd_per_kg, 1e6),
+        ] {
+            // densities: the densest element (osmium) is 22 600 kg/m³
+            let ok = v.is_finite() && v <= max && (v > 0.0 || (v == 0.0 && key.ends_with("per_kg")));
+            if !ok {
+                return Err(err(key, format!("must be in (0, {max}], got {v}")));
+            }
+        }
         limits
             .amount("a simulated time [s]", m.duration_s, limits::MAX_DURATION_S)
             .map_err(|msg| err("metrics.duration_s", msg))?;
@@ -251,6 +264,7 @@ impl Study {
             None => Metric::ALL
                 .into_iter()
                 .filter(|x| !x.is_dynamic() || dynamic_possible)
+                .filter(|x| !x.is_mass())
                 .filter(|x| !x.is_hydro() || base_design.propeller.hydro.is_some())
                 .collect(),
         };
@@ -289,6 +303,11 @@ impl Study {
             static_options: StaticOptions {
                 theta_h_steps: m.theta_h_steps,
                 twist_steps: m.twist_steps,
+            },
+            mass_keys: crate::model::mass::MassKeys {
+                magnet_density_kg_per_m3: m.magnet_density_kg_per_m3,
+                steel_density_kg_per_m3: m.steel_density_kg_per_m3,
+                magnet_cost_usd_per_kg: m.magnet_cost_usd_per_kg,
             },
             columns,
             overrides,

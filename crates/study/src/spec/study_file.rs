@@ -130,6 +130,15 @@ pub struct MetricsSection {
     /// Twist samples over one twist period for the pull-out search (default 64).
     #[serde(default = "default_twist_steps")]
     pub twist_steps: usize,
+    /// Magnet density of the mass metrics [kg/m³] (default 7500, sintered NdFeB).
+    #[serde(default = "default_magnet_density")]
+    pub magnet_density_kg_per_m3: f64,
+    /// Steel density of the mass metrics [kg/m³] (default 7700, AISI 430).
+    #[serde(default = "default_steel_density")]
+    pub steel_density_kg_per_m3: f64,
+    /// Magnet price of `magnet_cost_usd` [USD/kg] (default 80, estimated).
+    #[serde(default = "default_magnet_cost")]
+    pub magnet_cost_usd_per_kg: f64,
 }
 
 impl Default for MetricsSection {
@@ -175,6 +184,15 @@ fn default_theta_h_steps() -> usize {
 }
 fn default_twist_steps() -> usize {
     64
+}
+fn default_magnet_density() -> f64 {
+    crate::model::mass::NDFEB_DENSITY_KG_PER_M3
+}
+fn default_steel_density() -> f64 {
+    crate::model::mass::AISI430_DENSITY_KG_PER_M3
+}
+fn default_magnet_cost() -> f64 {
+    crate::model::mass::NDFEB_COST_USD_PER_KG
 }
 
 impl StudyFile {

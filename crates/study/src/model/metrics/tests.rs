@@ -93,7 +93,16 @@ fn metric_names_are_the_documented_ones() {
             "thrust_lateral_n",
             "hydro_torque_nm",
             "servo_holding_torque_nm",
-            "servo_margin"
+            "servo_margin",
+            "magnet_volume_m3",
+            "magnet_mass_kg",
+            "carrier_steel_mass_kg",
+            "rotor_steel_mass_kg",
+            "rotor_inertia_kg_m2",
+            "carrier_outer_diameter_m",
+            "carrier_axial_length_m",
+            "torque_density_nm_per_kg",
+            "magnet_cost_usd"
         ]
     );
     for m in Metric::ALL {

@@ -136,8 +136,8 @@ fn the_cycle_check_finds_a_cycle() {
 }
 
 /// crates/study's groups in layer order (ARCHITECTURE.md): each may use only those before it.
-const STUDY_LAYERS: [&str; 9] = [
-    "error", "number", "model", "spec", "evaluate", "output", "run", "commands", "lib",
+const STUDY_LAYERS: [&str; 10] = [
+    "error", "number", "model", "spec", "evaluate", "output", "run", "optimize", "commands", "lib",
 ];
 
 #[test]

@@ -7,6 +7,7 @@
 mod check;
 mod compare;
 mod merge;
+mod optimize;
 mod run;
 mod simulate;
 mod torque;
@@ -35,6 +36,9 @@ enum Command {
     Simulate(simulate::SimulateArgs),
     /// Static torque–twist curves of a design's coupling law.
     Torque(torque::TorqueArgs),
+    /// Multi-objective design optimisation (NSGA-II / NSGA-III) over a study's models and
+    /// metrics: history.csv, front.csv, convergence, Pareto plot, summary.md; resumable.
+    Optimize(optimize::OptimizeArgs),
     /// Merge shard outputs of `studies run --shard` into one result set.
     Merge(merge::MergeArgs),
     /// Validate a design or study file and print the resolved values.
@@ -51,6 +55,7 @@ pub fn main() -> ExitCode {
         Command::Run(a) => run::execute(a),
         Command::Simulate(a) => simulate::execute(a),
         Command::Torque(a) => torque::execute(a),
+        Command::Optimize(a) => optimize::execute(a),
         Command::Merge(a) => merge::execute(a),
         Command::Check(a) => check::execute(a),
         Command::Compare(a) => compare::execute(a),

@@ -62,13 +62,18 @@ pub const MAX_JOBS: usize = 1024;
 
 /// The worker count: `--jobs`, capped at the CPUs unless `--oversubscribe` (with a note).
 fn jobs(args: &RunArgs) -> anyhow::Result<usize> {
+    worker_count(args.jobs, args.oversubscribe)
+}
+
+/// `--jobs` / `--oversubscribe` → the worker count (shared by `run` and `optimize`).
+pub(crate) fn worker_count(jobs: Option<usize>, oversubscribe: bool) -> anyhow::Result<usize> {
     let cpus = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
-    match args.jobs {
+    match jobs {
         None => Ok(cpus),
         Some(0) => Err(rmct_study::Error::argument("--jobs", "must be at least 1").into()),
-        Some(j) if j > cpus && !args.oversubscribe => {
+        Some(j) if j > cpus && !oversubscribe => {
             eprintln!(
                 "note: --jobs {j} capped at {cpus}, the number of CPUs (give --oversubscribe to run more threads than CPUs)"
             );

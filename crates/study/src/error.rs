@@ -55,6 +55,9 @@ pub enum Error {
         /// `metrics.window_s` [s].
         window_s: f64,
     },
+    /// The optimiser refused a configuration or a batch.
+    #[error("optimiser")]
+    Optimize(#[from] rmct_optimize::Error),
     /// The worker pool could not be started.
     #[error("thread pool")]
     ThreadPool(#[from] rayon::ThreadPoolBuildError),

@@ -23,6 +23,8 @@
 //! - [`evaluate`] (one row);
 //! - [`output`]: [`export`] (file formats), [`plot`];
 //! - [`run`]: [`runner`] (parallel, ordered, resumable), [`shard`], [`merge`], [`lock`];
+//! - [`optimize`]: the `studies optimize` search ([`optimize::spec`] → [`optimize::driver`] →
+//!   [`optimize::report`]), evaluating through [`evaluate`];
 //! - [`commands`]: [`simulate`], [`torque`], [`compare`], [`csv_out`].
 //!
 //! This crate (with the binary) is the only one that reads and writes files; it never prints
@@ -34,6 +36,7 @@ pub mod error;
 pub mod evaluate;
 pub mod model;
 pub mod number;
+pub mod optimize;
 pub mod output;
 pub mod run;
 pub mod spec;

@@ -133,3 +133,25 @@ fn volumes_agree_with_the_mesh_bodies_sampled_at_random() {
         }
     }
 }
+
+/// Limbs spanning the whole turn in a thin slab h ≪ r_c: the rotor is the core ball plus the
+/// flat annulus r_c < ρ ≤ R_s of thickness h, I = ρ_s·((8/15)π r_c⁵ + π h (R_s⁴ − r_c⁴)/2)
+/// and m = ρ_s·((4/3)π r_c³ + π h (R_s² − r_c²)), to O(h³); half the limb span halves the
+/// annulus' share.
+#[test]
+fn thin_full_limbs_make_a_ball_and_an_annulus() {
+    let mut g = proto();
+    let (rc, rs, h) = (g.core_radius_m, g.sphere_radius_m, 1e-5);
+    g.limb_span_rad = g.pitch_rad;
+    g.limb_height_m = h;
+    let m = mass_properties(&g, &D);
+    let ball_i = 8.0 / 15.0 * PI * rc.powi(5);
+    let ring_i = PI * h * (rs.powi(4) - rc.powi(4)) / 2.0;
+    let ball_v = 4.0 / 3.0 * PI * rc.powi(3);
+    let ring_v = PI * h * (rs * rs - rc * rc);
+    assert!(close(m.rotor_inertia_kg_m2, 7700.0 * (ball_i + ring_i), 1e-9));
+    assert!(close(m.rotor_steel_mass_kg, 7700.0 * (ball_v + ring_v), 1e-9));
+    g.limb_span_rad = 0.5 * g.pitch_rad;
+    let half = mass_properties(&g, &D);
+    assert!(close(half.rotor_inertia_kg_m2, 7700.0 * (ball_i + 0.5 * ring_i), 1e-9));
+}

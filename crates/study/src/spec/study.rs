@@ -119,6 +119,17 @@ impl Study {
         options: &LoadOptions,
     ) -> Result<Self, Error> {
         let file = StudyFile::from_toml_str(&source, path)?;
+        Self::from_study_file(path, source, file, options)
+    }
+
+    /// Resolves an already parsed study file (`source` is the text errors are located in: the
+    /// study file, or an optimisation file that holds the same sections).
+    pub fn from_study_file(
+        path: &Path,
+        source: String,
+        file: StudyFile,
+        options: &LoadOptions,
+    ) -> Result<Self, Error> {
         let limits = options.limits;
         let err = |key: &str, m: String| error_at(path, &source, key, m);
         if file.name.trim().is_empty()

@@ -95,7 +95,9 @@ fn same_bytes_at_one_and_two_jobs_and_the_front_is_the_history_front() {
     let mut lines = hist.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
     let col = |name: &str| head.iter().position(|h| *h == name).unwrap();
-    let rows: Vec<Vec<String>> = lines.map(|l| l.split(',').map(String::from).collect()).collect();
+    let rows: Vec<Vec<String>> = lines
+        .map(|l| l.split(',').map(String::from).collect())
+        .collect();
     assert_eq!(rows.len(), 12 * 7);
     let (slip, stiff, mass, feas) = (
         col("slip_torque_nm@30deg"),
@@ -159,8 +161,14 @@ fn kill_9_then_resume_gives_the_same_bytes() {
         .replace("coupling = \"fem-fit\"", "coupling = \"reluctance\"")
         .replace("generations = 6", "generations = 16")
         .replace("population = 12", "population = 6")
-        .replace("key = \"fem_fit.amplitude_nm\"\nmin = 0.05\nmax = 0.2", "key = \"magnetics.air_gap_mm\"\nmin = 1.0\nmax = 3.0")
-        .replace("fem_fit.pole_count\"\nkind = \"integer\"\nmin = 2\nmax = 8", "magnetics.pole_count\"\nkind = \"integer\"\nmin = 2\nmax = 4");
+        .replace(
+            "key = \"fem_fit.amplitude_nm\"\nmin = 0.05\nmax = 0.2",
+            "key = \"magnetics.air_gap_mm\"\nmin = 1.0\nmax = 3.0",
+        )
+        .replace(
+            "fem_fit.pole_count\"\nkind = \"integer\"\nmin = 2\nmax = 8",
+            "magnetics.pole_count\"\nkind = \"integer\"\nmin = 2\nmax = 4",
+        );
     let file = study_file(dir.path(), "slow", &body);
     let whole = dir.path().join("whole");
     let o = optimize(&file, &whole, &["--jobs", "2", "--oversubscribe"]);
@@ -215,7 +223,10 @@ fn exported_designs_carry_the_front_values_and_load() {
         let path = out.join("designs").join(format!("design-{}.toml", r[0]));
         let d = rmct::core::Design::from_toml_str(&read(&path)).unwrap();
         let m = d.magnetics.unwrap();
-        assert_eq!(d.fem_fit.pole_count.to_string(), r[col("fem_fit.pole_count")]);
+        assert_eq!(
+            d.fem_fit.pole_count.to_string(),
+            r[col("fem_fit.pole_count")]
+        );
         let t: f64 = r[col("magnetics.magnet_thickness_mm")].parse().unwrap();
         assert_eq!(m.magnet_thickness_mm.value, t);
         let a: f64 = r[col("fem_fit.amplitude_nm")].parse().unwrap();
@@ -232,28 +243,57 @@ fn refused(body: &str, needle: &str) {
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
     assert!(!err.contains("panicked"), "{err}");
-    assert!(err.contains("bad.toml") && err.contains(needle), "{needle}: {err}");
-    assert!(err.contains("line "), "{err}");
+    assert!(err.contains(needle), "{needle}: {err}");
+    // file:line:
+    let at = err.find("bad.toml:").expect("names the file") + "bad.toml:".len();
+    assert!(err[at..].starts_with(|c: char| c.is_ascii_digit()), "{err}");
 }
 
 #[test]
 fn bad_input_is_one_line_and_exit_2() {
     refused(
-        &FAST.replace("metric = \"stiffness_nm_per_rad\"", "metric = \"stiffnes_nm_per_rad\""),
+        &FAST.replace(
+            "metric = \"stiffness_nm_per_rad\"",
+            "metric = \"stiffnes_nm_per_rad\"",
+        ),
         "unknown metric `stiffnes_nm_per_rad`",
     );
-    refused(&FAST.replace("min = 2.0\nmax = 12.0", "min = 12.0\nmax = 2.0"), "reversed bounds");
-    refused(&FAST.replace("min = 2.0\nmax = 12.0", "min = 2.0\nmax = 2.0"), "empty or reversed bounds");
-    refused(&FAST.replace("min = 2\nmax = 8", "min = 2\nmax = 8.5"), "non-integer bound: max = 8.5");
-    refused(&FAST.replace("min = 2\nmax = 8", "min = 3\nmax = 8"), "even");
     refused(
-        &FAST.replace("[optimize]", "[metrics]\ncompute = [\"slip_torque_nm\", \"stiffness_nm_per_rad\"]\n\n[optimize]"),
+        &FAST.replace("min = 2.0\nmax = 12.0", "min = 12.0\nmax = 2.0"),
+        "reversed bounds",
+    );
+    refused(
+        &FAST.replace("min = 2.0\nmax = 12.0", "min = 2.0\nmax = 2.0"),
+        "empty or reversed bounds",
+    );
+    refused(
+        &FAST.replace("min = 2\nmax = 8", "min = 2\nmax = 8.5"),
+        "non-integer bound: max = 8.5",
+    );
+    refused(
+        &FAST.replace("min = 2\nmax = 8", "min = 3\nmax = 8"),
+        "even",
+    );
+    refused(
+        &FAST.replace(
+            "[optimize]",
+            "[metrics]\ncompute = [\"slip_torque_nm\", \"stiffness_nm_per_rad\"]\n\n[optimize]",
+        ),
         "`magnet_mass_kg` is not computed",
     );
     refused(
-        &FAST.replace("metric = \"magnet_mass_kg\"", "metric = \"servo_holding_torque_nm\""),
+        &FAST.replace(
+            "metric = \"magnet_mass_kg\"",
+            "metric = \"servo_holding_torque_nm\"",
+        ),
         "`servo_holding_torque_nm` is not computed",
     );
-    refused(&FAST.replace("population = 12", "population = 0"), "optimize.population");
-    refused(&FAST.replace("population = 12", "population = 1000000000"), "optimize.population");
+    refused(
+        &FAST.replace("population = 12", "population = 0"),
+        "optimize.population",
+    );
+    refused(
+        &FAST.replace("population = 12", "population = 1000000000"),
+        "optimize.population",
+    );
 }

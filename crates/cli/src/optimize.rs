@@ -81,7 +81,9 @@ pub fn execute(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
         let quiet = args.quiet;
         let _ = ctrlc::set_handler(move || {
             if !stop.swap(true, Ordering::SeqCst) && !quiet {
-                eprintln!("\ninterrupted: finishing the generation in progress (continue with --resume)");
+                eprintln!(
+                    "\ninterrupted: finishing the generation in progress (continue with --resume)"
+                );
             }
         });
     }

@@ -149,9 +149,21 @@ fn thin_full_limbs_make_a_ball_and_an_annulus() {
     let ring_i = PI * h * (rs.powi(4) - rc.powi(4)) / 2.0;
     let ball_v = 4.0 / 3.0 * PI * rc.powi(3);
     let ring_v = PI * h * (rs * rs - rc * rc);
-    assert!(close(m.rotor_inertia_kg_m2, 7700.0 * (ball_i + ring_i), 1e-9));
-    assert!(close(m.rotor_steel_mass_kg, 7700.0 * (ball_v + ring_v), 1e-9));
+    assert!(close(
+        m.rotor_inertia_kg_m2,
+        7700.0 * (ball_i + ring_i),
+        1e-9
+    ));
+    assert!(close(
+        m.rotor_steel_mass_kg,
+        7700.0 * (ball_v + ring_v),
+        1e-9
+    ));
     g.limb_span_rad = 0.5 * g.pitch_rad;
     let half = mass_properties(&g, &D);
-    assert!(close(half.rotor_inertia_kg_m2, 7700.0 * (ball_i + 0.5 * ring_i), 1e-9));
+    assert!(close(
+        half.rotor_inertia_kg_m2,
+        7700.0 * (ball_i + 0.5 * ring_i),
+        1e-9
+    ));
 }

@@ -62,7 +62,10 @@ pub fn mass_metrics(
     out.insert(Metric::CarrierSteelMassKg, Some(p.carrier_steel_mass_kg));
     out.insert(Metric::RotorSteelMassKg, Some(p.rotor_steel_mass_kg));
     out.insert(Metric::RotorInertiaKgM2, Some(p.rotor_inertia_kg_m2));
-    out.insert(Metric::CarrierOuterDiameterM, Some(p.carrier_outer_diameter_m));
+    out.insert(
+        Metric::CarrierOuterDiameterM,
+        Some(p.carrier_outer_diameter_m),
+    );
     out.insert(Metric::CarrierAxialLengthM, Some(p.carrier_axial_length_m));
     out.insert(
         Metric::TorqueDensityNmPerKg,

@@ -101,10 +101,12 @@ impl Checkpoint {
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(None),
             Err(e) => return Err(Error::io(&path, e)),
         };
-        serde_json::from_str(&text).map(Some).map_err(|e| Error::Output {
-            path,
-            message: format!("--resume: unreadable checkpoint ({e})"),
-        })
+        serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| Error::Output {
+                path,
+                message: format!("--resume: unreadable checkpoint ({e})"),
+            })
     }
 }
 

@@ -115,7 +115,11 @@ impl State {
             .population
             .iter()
             .map(|m| (m.x.clone(), m.eval.clone()))
-            .chain(self.records[first..].iter().map(|r| (r.x.clone(), r.eval.clone())))
+            .chain(
+                self.records[first..]
+                    .iter()
+                    .map(|r| (r.x.clone(), r.eval.clone())),
+            )
             .collect();
         let s = opt.survive(set, g)?;
         for (j, rec) in self.records[first..].iter_mut().enumerate() {
@@ -172,7 +176,11 @@ fn replay(
                 .filter(|s| s.generation == g)
                 .ok_or_else(|| bad(format!("generation {g} is incomplete")))?;
             let genes = s.genes().ok_or_else(|| bad("corrupt genes".into()))?;
-            if genes.iter().map(|v| v.to_bits()).ne(x.iter().map(|v| v.to_bits())) {
+            if genes
+                .iter()
+                .map(|v| v.to_bits())
+                .ne(x.iter().map(|v| v.to_bits()))
+            {
                 return Err(bad(format!(
                     "generation {g}'s designs differ from this study's search"
                 )));
@@ -271,7 +279,11 @@ pub fn optimize(
         out_dir: out_dir.to_path_buf(),
         resumed_generations,
         evaluations: state.records.len(),
-        feasible: state.records.iter().filter(|r| r.eval.is_feasible()).count(),
+        feasible: state
+            .records
+            .iter()
+            .filter(|r| r.eval.is_feasible())
+            .count(),
         front_size: front.len(),
         interrupted,
     })

@@ -67,7 +67,9 @@ pub fn pareto_svg(
             let (lo, hi) = pts
                 .iter()
                 .map(f)
-                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| {
+                    (a.min(v), b.max(v))
+                });
             if !lo.is_finite() {
                 (0.0, 1.0)
             } else if hi - lo < 1e-12 * lo.abs().max(1e-300) {
@@ -105,12 +107,20 @@ pub fn pareto_svg(
         let grey = RGBColor(170, 170, 170).filled();
         let pink = RGBColor(240, 160, 160).filled();
         chart
-            .draw_series(pts.iter().filter(|p| !p.2).map(|p| Circle::new((p.0, p.1), 2, pink)))
+            .draw_series(
+                pts.iter()
+                    .filter(|p| !p.2)
+                    .map(|p| Circle::new((p.0, p.1), 2, pink)),
+            )
             .map_err(|e| err(e.to_string()))?
             .label("infeasible")
             .legend(move |(x, y)| Circle::new((x + 10, y), 3, pink));
         chart
-            .draw_series(pts.iter().filter(|p| p.2).map(|p| Circle::new((p.0, p.1), 2, grey)))
+            .draw_series(
+                pts.iter()
+                    .filter(|p| p.2)
+                    .map(|p| Circle::new((p.0, p.1), 2, grey)),
+            )
             .map_err(|e| err(e.to_string()))?
             .label("feasible")
             .legend(move |(x, y)| Circle::new((x + 10, y), 3, grey));

@@ -34,7 +34,13 @@ pub const DESIGNS_DIR: &str = "designs";
 
 /// Removes the end-of-search reports (a run in progress has only history and checkpoint).
 pub fn remove_reports(dir: &Path) {
-    for f in [FRONT_CSV, CONVERGENCE_CSV, CONVERGENCE_SVG, PARETO_SVG, SUMMARY_MD] {
+    for f in [
+        FRONT_CSV,
+        CONVERGENCE_CSV,
+        CONVERGENCE_SVG,
+        PARETO_SVG,
+        SUMMARY_MD,
+    ] {
         let _ = std::fs::remove_file(dir.join(f));
     }
     let _ = std::fs::remove_dir_all(dir.join(DESIGNS_DIR));
@@ -136,7 +142,10 @@ pub fn write_history(os: &OptimizeStudy, records: &[Record], dir: &Path) -> Resu
 pub fn front(_os: &OptimizeStudy, records: &[Record]) -> Vec<usize> {
     let feasible: Vec<&Record> = records.iter().filter(|r| r.eval.is_feasible()).collect();
     let pts: Vec<Vec<f64>> = feasible.iter().map(|r| r.eval.objectives.clone()).collect();
-    let mut ids: Vec<usize> = pareto_filter(&pts).into_iter().map(|i| feasible[i].id).collect();
+    let mut ids: Vec<usize> = pareto_filter(&pts)
+        .into_iter()
+        .map(|i| feasible[i].id)
+        .collect();
     ids.sort_by(|&a, &b| {
         records[a].eval.objectives[0]
             .total_cmp(&records[b].eval.objectives[0])
@@ -197,7 +206,10 @@ pub fn convergence(records: &[Record], front: &[usize]) -> Vec<ConvergenceRow> {
                 pts.push(normalise(&r.eval.objectives, &lo, &range));
             }
         }
-        pts = pareto_filter(&pts).into_iter().map(|i| pts[i].clone()).collect();
+        pts = pareto_filter(&pts)
+            .into_iter()
+            .map(|i| pts[i].clone())
+            .collect();
         out.push(ConvergenceRow {
             generation: g,
             evaluations: n,
@@ -209,7 +221,11 @@ pub fn convergence(records: &[Record], front: &[usize]) -> Vec<ConvergenceRow> {
 }
 
 fn normalise(f: &[f64], lo: &[f64], range: &[f64]) -> Vec<f64> {
-    f.iter().zip(lo).zip(range).map(|((f, l), r)| (f - l) / r).collect()
+    f.iter()
+        .zip(lo)
+        .zip(range)
+        .map(|((f, l), r)| (f - l) / r)
+        .collect()
 }
 
 /// The knee: the front member with the smallest sum of normalised objectives, the one
@@ -218,7 +234,11 @@ fn normalise(f: &[f64], lo: &[f64], range: &[f64]) -> Vec<f64> {
 pub fn knee(records: &[Record], front: &[usize]) -> Option<usize> {
     let (lo, range) = normalisation(records, front);
     front.iter().copied().min_by(|&a, &b| {
-        let s = |i: usize| normalise(&records[i].eval.objectives, &lo, &range).iter().sum::<f64>();
+        let s = |i: usize| {
+            normalise(&records[i].eval.objectives, &lo, &range)
+                .iter()
+                .sum::<f64>()
+        };
         s(a).total_cmp(&s(b)).then(a.cmp(&b))
     })
 }
@@ -237,7 +257,12 @@ pub fn write_reports(
     s.push('\n');
     for &i in front {
         let r = &records[i];
-        s.push_str(&format!("{},{},{}\n", r.id, r.generation, design_values(os, r).join(",")));
+        s.push_str(&format!(
+            "{},{},{}\n",
+            r.id,
+            r.generation,
+            design_values(os, r).join(",")
+        ));
     }
     write(&dir.join(FRONT_CSV), &s)?;
     let conv = convergence(records, front);
@@ -254,7 +279,10 @@ pub fn write_reports(
     write(&dir.join(CONVERGENCE_CSV), &c)?;
     plots::convergence_svg(&dir.join(CONVERGENCE_SVG), &conv)?;
     plots::pareto_svg(&dir.join(PARETO_SVG), os, records, front)?;
-    write(&dir.join(SUMMARY_MD), &summary_md(os, records, front, &conv))?;
+    write(
+        &dir.join(SUMMARY_MD),
+        &summary_md(os, records, front, &conv),
+    )?;
     if export_designs {
         crate::optimize::designs::export(os, records, front, &dir.join(DESIGNS_DIR))?;
     }
@@ -276,10 +304,16 @@ fn design_table(os: &OptimizeStudy, records: &[Record], rows: &[(String, usize)]
         s.push_str(&format!(" {} |", v.key));
     }
     for o in &os.objectives {
-        s.push_str(&format!(" {} |", metric_column(o.metric.name(), o.alpha_deg)));
+        s.push_str(&format!(
+            " {} |",
+            metric_column(o.metric.name(), o.alpha_deg)
+        ));
     }
     for c in &os.constraints {
-        s.push_str(&format!(" {} |", metric_column(c.metric.name(), c.alpha_deg)));
+        s.push_str(&format!(
+            " {} |",
+            metric_column(c.metric.name(), c.alpha_deg)
+        ));
     }
     s.push('\n');
     s.push_str(&"|---".repeat(2 + os.variables.len() + os.objectives.len() + os.constraints.len()));
@@ -290,7 +324,11 @@ fn design_table(os: &OptimizeStudy, records: &[Record], rows: &[(String, usize)]
         for (v, x) in os.variables.iter().zip(&r.x) {
             s.push_str(&format!(" {} |", fmt_value(&v.value(*x))));
         }
-        let cell = |m, a| metric_value(os, &r.rows, m, a).map(fmt_f64).unwrap_or_default();
+        let cell = |m, a| {
+            metric_value(os, &r.rows, m, a)
+                .map(fmt_f64)
+                .unwrap_or_default()
+        };
         for o in &os.objectives {
             s.push_str(&format!(" {} |", cell(o.metric, o.alpha_deg)));
         }
@@ -311,7 +349,10 @@ pub fn summary_md(
 ) -> String {
     let c = &os.config;
     let feasible = records.iter().filter(|r| r.eval.is_feasible()).count();
-    let failed = records.iter().filter(|r| r.eval.violation.is_infinite()).count();
+    let failed = records
+        .iter()
+        .filter(|r| r.eval.violation.is_infinite())
+        .count();
     let mut s = format!("# Optimisation `{}`\n\n", os.study.name);
     if !os.study.description.is_empty() {
         s.push_str(&format!("{}\n\n", os.study.description));
@@ -324,7 +365,12 @@ pub fn summary_md(
         }, c.population, os.generations, c.seed, records.len(), feasible, failed, front.len()
     ));
     s.push_str("Objectives: ");
-    s.push_str(&(0..os.objectives.len()).map(|k| objective_label(os, k)).collect::<Vec<_>>().join(", "));
+    s.push_str(
+        &(0..os.objectives.len())
+            .map(|k| objective_label(os, k))
+            .collect::<Vec<_>>()
+            .join(", "),
+    );
     s.push_str(".\n");
     if !os.constraints.is_empty() {
         s.push_str("Constraints: ");
@@ -367,7 +413,9 @@ pub fn summary_md(
             .expect("front not empty");
         rows.push((format!("best: {}", objective_label(os, k)), best));
     }
-    s.push_str("The knee (the smallest sum of normalised objectives) and the extremes of the front:\n\n");
+    s.push_str(
+        "The knee (the smallest sum of normalised objectives) and the extremes of the front:\n\n",
+    );
     s.push_str(&design_table(os, records, &rows));
     s
 }

@@ -8,7 +8,9 @@ use crate::error::Error;
 use crate::model::metrics::Metric;
 use crate::number::as_f64;
 use crate::spec::study::{LoadOptions, Study};
-use crate::spec::study_file::{error_at, DynamicChoice, MetricsSection, ModelsSection, OneOrMany, StudyFile};
+use crate::spec::study_file::{
+    error_at, DynamicChoice, MetricsSection, ModelsSection, OneOrMany, StudyFile,
+};
 use rmct_core::design::line_of_offset;
 use rmct_core::Named;
 use rmct_optimize::{Algorithm, Config, Variable, MAX_POPULATION};
@@ -123,7 +125,11 @@ impl Constraint {
     /// g ≤ 0 when satisfied, scaled by |bound| (or 1 for a zero bound) so that constraints of
     /// different units add up in the total violation: (v − b)/s for ≤, (b − v)/s for ≥.
     pub fn g(&self, value: f64) -> f64 {
-        let s = if self.bound != 0.0 { self.bound.abs() } else { 1.0 };
+        let s = if self.bound != 0.0 {
+            self.bound.abs()
+        } else {
+            1.0
+        };
         if self.upper {
             (value - self.bound) / s
         } else {
@@ -195,11 +201,18 @@ impl OptimizeStudy {
         if o.objectives.is_empty() {
             return Err(err("optimize.objectives", "no objective".into()));
         }
-        let default_alpha = file.metrics.alpha_deg.to_vec().first().copied().unwrap_or(0.0);
+        let default_alpha = file
+            .metrics
+            .alpha_deg
+            .to_vec()
+            .first()
+            .copied()
+            .unwrap_or(0.0);
         let mut variables = Vec::new();
         for (i, v) in o.variables.iter().enumerate() {
             let name = format!("optimize.variables[{}] ({})", i + 1, v.get_ref().key);
-            let var = resolve_variable(v.get_ref()).map_err(|m| at_span(v.span(), name.clone(), m))?;
+            let var =
+                resolve_variable(v.get_ref()).map_err(|m| at_span(v.span(), name.clone(), m))?;
             if variables.iter().any(|w: &OptVariable| w.key == var.key) {
                 return Err(at_span(v.span(), name, "the key is given twice".into()));
             }
@@ -218,18 +231,26 @@ impl OptimizeStudy {
             let bad = |m: String| at_span(s.span(), name.clone(), m);
             let metric = metric_of(&g.metric).map_err(&bad)?;
             if g.min.is_some() || g.max.is_some() {
-                return Err(bad("an objective takes `goal`, not `min`/`max` (those are for constraints)".into()));
+                return Err(bad(
+                    "an objective takes `goal`, not `min`/`max` (those are for constraints)".into(),
+                ));
             }
             let maximize = match g.goal.as_deref() {
                 Some("max") => true,
                 Some("min") => false,
                 other => {
-                    return Err(bad(format!("goal must be \"min\" or \"max\", got {other:?}")))
+                    return Err(bad(format!(
+                        "goal must be \"min\" or \"max\", got {other:?}"
+                    )))
                 }
             };
             let alpha_deg = check_alpha(g.alpha_deg.unwrap_or(default_alpha)).map_err(&bad)?;
             use_alpha(alpha_deg);
-            objectives.push(Objective { metric, maximize, alpha_deg });
+            objectives.push(Objective {
+                metric,
+                maximize,
+                alpha_deg,
+            });
         }
         let mut constraints = Vec::new();
         for (i, s) in o.constraints.iter().enumerate() {
@@ -243,23 +264,42 @@ impl OptimizeStudy {
             let (bound, upper) = match (g.max, g.min) {
                 (Some(b), None) => (b, true),
                 (None, Some(b)) => (b, false),
-                _ => return Err(bad("give exactly one of `max` (metric <= max) or `min` (metric >= min)".into())),
+                _ => {
+                    return Err(bad(
+                        "give exactly one of `max` (metric <= max) or `min` (metric >= min)".into(),
+                    ))
+                }
             };
             if !bound.is_finite() {
                 return Err(bad(format!("the bound must be finite, got {bound}")));
             }
             let alpha_deg = check_alpha(g.alpha_deg.unwrap_or(default_alpha)).map_err(&bad)?;
             use_alpha(alpha_deg);
-            constraints.push(Constraint { metric, bound, upper, alpha_deg });
+            constraints.push(Constraint {
+                metric,
+                bound,
+                upper,
+                alpha_deg,
+            });
         }
         // the metrics computed: those named, unless the file lists its own (then they must be in it)
         let named: Vec<(String, std::ops::Range<usize>, Metric)> = o
             .objectives
             .iter()
             .enumerate()
-            .map(|(i, s)| (format!("optimize.objectives[{}]", i + 1), s.span(), objectives[i].metric))
+            .map(|(i, s)| {
+                (
+                    format!("optimize.objectives[{}]", i + 1),
+                    s.span(),
+                    objectives[i].metric,
+                )
+            })
             .chain(o.constraints.iter().enumerate().map(|(i, s)| {
-                (format!("optimize.constraints[{}]", i + 1), s.span(), constraints[i].metric)
+                (
+                    format!("optimize.constraints[{}]", i + 1),
+                    s.span(),
+                    constraints[i].metric,
+                )
             }))
             .collect();
         let mut metrics = file.metrics.clone();
@@ -269,7 +309,10 @@ impl OptimizeStudy {
                     return Err(at_span(
                         span.clone(),
                         format!("{name} ({})", m.name()),
-                        format!("`{}` is not computed: it is not in metrics.compute", m.name()),
+                        format!(
+                            "`{}` is not computed: it is not in metrics.compute",
+                            m.name()
+                        ),
                     ));
                 }
                 list.clone()
@@ -283,7 +326,10 @@ impl OptimizeStudy {
                 return Err(at_span(
                     span.clone(),
                     format!("{name} ({})", m.name()),
-                    format!("`{}` is not computed: it needs models.dynamic = \"reduced\" or \"rigid\"", m.name()),
+                    format!(
+                        "`{}` is not computed: it needs models.dynamic = \"reduced\" or \"rigid\"",
+                        m.name()
+                    ),
                 ));
             }
         }
@@ -387,8 +433,12 @@ fn check_alpha(a: f64) -> Result<f64, String> {
 }
 
 fn metric_of(name: &str) -> Result<Metric, String> {
-    Metric::from_name(name)
-        .ok_or_else(|| format!("unknown metric `{name}`, expected one of {}", Metric::expected()))
+    Metric::from_name(name).ok_or_else(|| {
+        format!(
+            "unknown metric `{name}`, expected one of {}",
+            Metric::expected()
+        )
+    })
 }
 
 fn insert_dotted(t: &mut toml::Table, key: &str, v: toml::Value) {
@@ -415,7 +465,9 @@ fn resolve_variable(v: &VariableSpec) -> Result<OptVariable, String> {
         (None, None) => "real",
     };
     let num = |name: &str, x: &Option<toml::Value>| -> Result<f64, String> {
-        let x = x.as_ref().ok_or_else(|| format!("a {kind} variable needs `{name}`"))?;
+        let x = x
+            .as_ref()
+            .ok_or_else(|| format!("a {kind} variable needs `{name}`"))?;
         as_f64(x)
             .filter(|f| f.is_finite())
             .ok_or_else(|| format!("`{name}` must be a finite number, got {x}"))
@@ -431,26 +483,37 @@ fn resolve_variable(v: &VariableSpec) -> Result<OptVariable, String> {
                 return Err("empty `choices`".into());
             }
             if pole {
-                if let Some(c) = choices.iter().find(|c| !matches!(c, toml::Value::Integer(n) if n % 2 == 0 && *n >= 2)) {
-                    return Err(format!("a pole count must be an even integer >= 2, got {c}"));
+                if let Some(c) = choices
+                    .iter()
+                    .find(|c| !matches!(c, toml::Value::Integer(n) if n % 2 == 0 && *n >= 2))
+                {
+                    return Err(format!(
+                        "a pole count must be an even integer >= 2, got {c}"
+                    ));
                 }
             }
             Ok(OptVariable {
                 key: v.key.clone(),
-                variable: Variable::Choice { count: choices.len() },
+                variable: Variable::Choice {
+                    count: choices.len(),
+                },
                 choices,
             })
         }
         "real" | "integer" => {
             if v.choices.is_some() {
-                return Err(format!("a {kind} variable takes `min` and `max`, not `choices`"));
+                return Err(format!(
+                    "a {kind} variable takes `min` and `max`, not `choices`"
+                ));
             }
             if pole && kind == "real" {
                 return Err("a pole count is an integer variable: kind = \"integer\"".into());
             }
             let (lo, hi) = (num("min", &v.min)?, num("max", &v.max)?);
             if lo >= hi {
-                return Err(format!("empty or reversed bounds: min = {lo} >= max = {hi}"));
+                return Err(format!(
+                    "empty or reversed bounds: min = {lo} >= max = {hi}"
+                ));
             }
             if kind == "real" {
                 if v.step.is_some() {
@@ -464,7 +527,9 @@ fn resolve_variable(v: &VariableSpec) -> Result<OptVariable, String> {
             }
             let int = |name: &str, x: f64| -> Result<i64, String> {
                 if x.fract() != 0.0 || x.abs() > 1e15 {
-                    Err(format!("integer variable with a non-integer bound: {name} = {x}"))
+                    Err(format!(
+                        "integer variable with a non-integer bound: {name} = {x}"
+                    ))
                 } else {
                     Ok(x as i64)
                 }
@@ -487,6 +552,8 @@ fn resolve_variable(v: &VariableSpec) -> Result<OptVariable, String> {
                 choices: Vec::new(),
             })
         }
-        other => Err(format!("unknown kind `{other}`, expected real, integer or choice")),
+        other => Err(format!(
+            "unknown kind `{other}`, expected real, integer or choice"
+        )),
     }
 }

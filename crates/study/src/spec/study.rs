@@ -236,12 +236,25 @@ impl Study {
                 .map_err(|msg| err(key, msg))?;
         }
         for (key, v, max) in [
-            ("metrics.magnet_density_kg_per_m3", m.magnet_density_kg_per_m3, 30_000.0),
-            ("metrics.steel_density_kg_per_m3", m.steel_density_kg_per_m3, 30_000.0),
-            ("metrics.magnet_cost_usd_per_kg", m.magnet_cost_usd_per_kg, 1e6),
+            (
+                "metrics.magnet_density_kg_per_m3",
+                m.magnet_density_kg_per_m3,
+                30_000.0,
+            ),
+            (
+                "metrics.steel_density_kg_per_m3",
+                m.steel_density_kg_per_m3,
+                30_000.0,
+            ),
+            (
+                "metrics.magnet_cost_usd_per_kg",
+                m.magnet_cost_usd_per_kg,
+                1e6,
+            ),
         ] {
             // densities: the densest element (osmium) is 22 600 kg/m³
-            let ok = v.is_finite() && v <= max && (v > 0.0 || (v == 0.0 && key.ends_with("per_kg")));
+            let ok =
+                v.is_finite() && v <= max && (v > 0.0 || (v == 0.0 && key.ends_with("per_kg")));
             if !ok {
                 return Err(err(key, format!("must be in (0, {max}], got {v}")));
             }

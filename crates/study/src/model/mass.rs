@@ -79,3 +79,51 @@ pub fn mass_metrics(
     );
     Ok(out)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn proto() -> Design {
+        Design::from_toml_str(include_str!("../../../../geometry/chocron2014.toml")).unwrap()
+    }
+
+    /// The prototype's four 8 × 15 × 20 mm NdFeB blocks: V = 4·8·15·20 mm³ = 9.6 cm³,
+    /// m = 7500 kg/m³ · V = 72 g; the cost and the torque density follow from the mass.
+    #[test]
+    fn the_prototype_magnets_weigh_72_g() {
+        let m = mass_metrics(&proto(), &MassKeys::default(), Some(0.23)).unwrap();
+        let v = 4.0 * 8e-3 * 15e-3 * 20e-3;
+        let get = |k| m[&k].unwrap();
+        assert!((get(Metric::MagnetVolumeM3) - v).abs() < 1e-18);
+        assert!((get(Metric::MagnetMassKg) - 0.072).abs() < 1e-12);
+        assert!((get(Metric::MagnetCostUsd) - 0.072 * 80.0).abs() < 1e-9);
+        assert!((get(Metric::TorqueDensityNmPerKg) - 0.23 / 0.072).abs() < 1e-9);
+        // envelope: the magnets span the ring's depth (l_m = l_p = 15 mm), so their flat outer
+        // faces' corners, at √((R_i + l_m)² + (t_m/2)²) = √(36.5² + 4²) mm, stand out of the
+        // ring's cylinder R_o = 36.5 mm; the axial length is the pole height
+        let corner = (36.5e-3f64.powi(2) + 4e-3f64.powi(2)).sqrt();
+        assert!((get(Metric::CarrierOuterDiameterM) - 2.0 * corner).abs() < 1e-12);
+        assert!((get(Metric::CarrierAxialLengthM) - 28e-3).abs() < 1e-12);
+        // another density and price scale mass and cost only
+        let keys = MassKeys {
+            magnet_density_kg_per_m3: 3750.0,
+            steel_density_kg_per_m3: 7700.0,
+            magnet_cost_usd_per_kg: 0.0,
+        };
+        let h = mass_metrics(&proto(), &keys, None).unwrap();
+        assert!((h[&Metric::MagnetMassKg].unwrap() - 0.036).abs() < 1e-12);
+        assert_eq!(h[&Metric::MagnetCostUsd], Some(0.0));
+        assert_eq!(h[&Metric::TorqueDensityNmPerKg], None);
+        assert_eq!(h[&Metric::RotorInertiaKgM2], m[&Metric::RotorInertiaKgM2]);
+    }
+
+    #[test]
+    fn a_design_without_magnetics_has_no_mass_metrics() {
+        let mut d = proto();
+        d.magnetics = None;
+        assert!(mass_metrics(&d, &MassKeys::default(), Some(0.2))
+            .unwrap()
+            .is_empty());
+    }
+}

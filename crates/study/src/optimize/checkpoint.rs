@@ -125,7 +125,7 @@ mod tests {
             metrics: vec![Some(0.1 + 0.2), None],
             error: None,
         };
-        let s = StoredEvaluation::new(3, &[1.0 / 3.0], &[row.clone()]);
+        let s = StoredEvaluation::new(3, &[1.0 / 3.0], std::slice::from_ref(&row));
         assert_eq!(s.genes().unwrap(), vec![1.0 / 3.0]);
         assert_eq!(s.row_metrics(0).unwrap(), row.metrics);
         let back: StoredEvaluation =

@@ -211,6 +211,14 @@ impl OptimizeStudy {
         let mut variables = Vec::new();
         for (i, v) in o.variables.iter().enumerate() {
             let name = format!("optimize.variables[{}] ({})", i + 1, v.get_ref().key);
+            if v.get_ref().key == crate::spec::study::ALPHA_COLUMN {
+                return Err(at_span(
+                    v.span(),
+                    name,
+                    "alpha is not a variable: each objective and constraint gives its alpha_deg"
+                        .into(),
+                ));
+            }
             let var =
                 resolve_variable(v.get_ref()).map_err(|m| at_span(v.span(), name.clone(), m))?;
             if variables.iter().any(|w: &OptVariable| w.key == var.key) {
@@ -555,5 +563,95 @@ fn resolve_variable(v: &VariableSpec) -> Result<OptVariable, String> {
         other => Err(format!(
             "unknown kind `{other}`, expected real, integer or choice"
         )),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn load(body: &str) -> Result<OptimizeStudy, Error> {
+        let design = concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../geometry/chocron2014.toml"
+        );
+        let text = format!("name = \"t\"\nbase_design = \"{design}\"\n{body}");
+        OptimizeStudy::from_source(Path::new("t.toml"), text, &LoadOptions::default())
+    }
+
+    const VARS: &str = r#"
+[optimize]
+population = 8
+generations = 2
+[[optimize.variables]]
+key = "magnetics.pole_count"
+kind = "integer"
+min = 4
+max = 8
+[[optimize.variables]]
+key = "magnetics.magnet_height_mm"
+choices = [10.0, 20.0]
+"#;
+
+    #[test]
+    fn three_objectives_default_to_nsga3_and_angles_are_collected_once() {
+        let os = load(&format!(
+            "{VARS}[[optimize.objectives]]\nmetric = \"slip_torque_nm\"\ngoal = \"max\"\nalpha_deg = 30\n\
+             [[optimize.objectives]]\nmetric = \"magnet_mass_kg\"\ngoal = \"min\"\n\
+             [[optimize.objectives]]\nmetric = \"stiffness_nm_per_rad\"\ngoal = \"max\"\nalpha_deg = 30\n"
+        ))
+        .unwrap();
+        assert_eq!(os.config.algorithm, Algorithm::Nsga3);
+        assert_eq!(os.alphas_deg, vec![30.0, 0.0]);
+        // a pole count steps by 2; the choice gene maps to its value
+        assert_eq!(
+            os.variables[0].variable,
+            Variable::Integer {
+                lo: 4,
+                hi: 8,
+                step: 2
+            }
+        );
+        assert_eq!(os.variables[1].value(1.0), toml::Value::Float(20.0));
+        assert_eq!(
+            os.study.metrics,
+            vec![
+                Metric::StiffnessNmPerRad,
+                Metric::SlipTorqueNm,
+                Metric::MagnetMassKg
+            ]
+        );
+        let two = load(&format!(
+            "{VARS}[[optimize.objectives]]\nmetric = \"slip_torque_nm\"\ngoal = \"max\"\n"
+        ))
+        .unwrap();
+        assert_eq!(two.config.algorithm, Algorithm::Nsga2);
+    }
+
+    #[test]
+    fn constraint_values_are_negative_when_satisfied() {
+        let c = Constraint {
+            metric: Metric::MagnetMinBT,
+            bound: 0.4,
+            upper: false,
+            alpha_deg: 0.0,
+        };
+        assert!(c.g(0.5) < 0.0 && (c.g(0.3) - 0.25).abs() < 1e-12);
+        let u = Constraint {
+            upper: true,
+            bound: 0.0,
+            ..c
+        };
+        assert_eq!(u.g(0.5), 0.5);
+    }
+
+    #[test]
+    fn alpha_is_not_a_variable() {
+        let e = load(
+            "[optimize]\npopulation = 8\ngenerations = 1\n[[optimize.variables]]\nkey = \"operating.alpha_deg\"\nmin = 0.0\nmax = 30.0\n\
+             [[optimize.objectives]]\nmetric = \"slip_torque_nm\"\ngoal = \"max\"\n",
+        )
+        .unwrap_err();
+        assert!(e.to_string().contains("alpha is not a variable"), "{e}");
     }
 }

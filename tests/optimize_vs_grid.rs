@@ -6,7 +6,7 @@
 //! 40 designs × (1 + 19) generations (800 evaluations, 1/10 of the grid's) must reach 98 % of
 //! the grid front's hypervolume.
 //!
-//! About 2 minutes on two cores: run with `RMCT_LONG=1 cargo test --release --test
+//! About 4 minutes on two shared cores (the grid is 90 % of it): run with `RMCT_LONG=1 cargo test --release --test
 //! optimize_vs_grid -- --nocapture` (it prints the numbers of README.md, "Optimisation").
 
 use rmct::optimize::{hypervolume, pareto_filter};

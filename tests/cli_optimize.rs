@@ -297,3 +297,18 @@ fn bad_input_is_one_line_and_exit_2() {
         "optimize.population",
     );
 }
+
+#[test]
+fn the_shipped_optimisation_files_check() {
+    for name in ["optimize_coupling", "optimize_gap_limb_magnet"] {
+        let o = studies().args(["check", name]).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(o.status.success(), "{name}: {err}");
+        assert!(err.contains("valid optimisation"), "{err}");
+        let out = String::from_utf8_lossy(&o.stdout);
+        assert!(
+            out.contains("objective: max slip_torque_nm at 30 deg"),
+            "{out}"
+        );
+    }
+}

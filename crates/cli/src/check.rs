@@ -37,6 +37,9 @@ fn find(name: &str) -> PathBuf {
 
 pub fn execute(a: &CheckArgs) -> anyhow::Result<ExitCode> {
     let path = find(&a.file);
+    if is_optimisation(&path) {
+        return check_optimisation(&path);
+    }
     if rmct_study::study_file::looks_like_study(&path) {
         return check_study(&path);
     }
@@ -81,6 +84,64 @@ fn check_study(path: &Path) -> anyhow::Result<ExitCode> {
         );
     }
     eprintln!("{}: valid study `{}`", path.display(), study.name);
+    Ok(ExitCode::SUCCESS)
+}
+
+/// A TOML file with a top-level `[optimize]` table.
+fn is_optimisation(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
+        .is_some_and(|t| t.contains_key("optimize"))
+}
+
+fn check_optimisation(path: &Path) -> anyhow::Result<ExitCode> {
+    use rmct_study::optimize::batch::evaluate_batch;
+    let os = rmct_study::optimize::OptimizeStudy::load(path, &LoadOptions::default())?;
+    let c = &os.config;
+    println!("optimisation `{}`: {}", os.study.name, os.study.description);
+    println!(
+        "algorithm {:?}, population {}, {} generations after the first, seed {}",
+        c.algorithm, c.population, os.generations, c.seed
+    );
+    for v in &os.variables {
+        println!("  variable {}: {:?}", v.key, v.variable);
+    }
+    for o in &os.objectives {
+        let goal = if o.maximize { "max" } else { "min" };
+        println!(
+            "  objective: {goal} {} at {} deg",
+            o.metric.name(),
+            o.alpha_deg
+        );
+    }
+    for k in &os.constraints {
+        let rel = if k.upper { "<=" } else { ">=" };
+        println!(
+            "  constraint: {} {rel} {} at {} deg",
+            k.metric.name(),
+            k.bound,
+            k.alpha_deg
+        );
+    }
+    let designs = c.population as u64 * (1 + os.generations);
+    let cpus = std::thread::available_parallelism()
+        .map(|c| c.get())
+        .unwrap_or(1);
+    // the estimate: the first design's time, times the designs, over the CPUs
+    let x0: Vec<Vec<f64>> = os.optimizer().initial().into_iter().take(1).collect();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build()?;
+    let t0 = Instant::now();
+    let rows = evaluate_batch(&os, &x0, 0, &pool);
+    let secs = t0.elapsed().as_secs_f64();
+    let failed = rows.iter().flatten().any(|r| r.error.is_some());
+    println!(
+        "size: {designs} evaluations of {} rows each; estimated run time {} on {cpus} CPUs (the first design took {secs:.3} s{})",
+        os.alphas_deg.len(),
+        human_secs(secs * designs as f64 / cpus as f64),
+        if failed { ", and failed" } else { "" }
+    );
+    eprintln!("{}: valid optimisation `{}`", path.display(), os.study.name);
     Ok(ExitCode::SUCCESS)
 }
 

@@ -312,3 +312,15 @@ fn the_shipped_optimisation_files_check() {
         );
     }
 }
+
+#[test]
+fn run_on_an_optimisation_file_says_to_optimize_it() {
+    let o = studies()
+        .args(["run", "optimize_gap_limb_magnet", "--out"])
+        .arg(tempfile::tempdir().unwrap().path())
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("run it with `studies optimize`"), "{err}");
+}

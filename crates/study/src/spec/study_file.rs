@@ -204,7 +204,14 @@ impl StudyFile {
                 path: path.to_path_buf(),
                 line,
                 key: line.and_then(|l| key_at_line(source, l)),
-                message: e.message().trim().to_string(),
+                message: if e.message().contains("unknown field `optimize`") {
+                    format!(
+                        "{}: this is an optimisation file, run it with `studies optimize`",
+                        e.message().trim()
+                    )
+                } else {
+                    e.message().trim().to_string()
+                },
             }
         })
     }

@@ -79,6 +79,8 @@ pub struct Study {
     pub operating: Operating,
     /// Static-metric sampling.
     pub static_options: StaticOptions,
+    /// Densities and price of the mass metrics.
+    pub mass_keys: crate::model::mass::MassKeys,
     /// Parameter columns: the swept keys in file order, then `operating.alpha_deg` if not swept.
     pub columns: Vec<String>,
     /// `run --set KEY=VALUE` overrides applied to the base design (before the sweep's).
@@ -126,6 +128,17 @@ impl Study {
         options: &LoadOptions,
     ) -> Result<Self, Error> {
         let file = StudyFile::from_toml_str(&source, path)?;
+        Self::from_study_file(path, source, file, options)
+    }
+
+    /// Resolves an already parsed study file (`source` is the text errors are located in: the
+    /// study file, or an optimisation file that holds the same sections).
+    pub fn from_study_file(
+        path: &Path,
+        source: String,
+        file: StudyFile,
+        options: &LoadOptions,
+    ) -> Result<Self, Error> {
         let limits = options.limits;
         let err = |key: &str, m: String| error_at(path, &source, key, m);
         if file.name.trim().is_empty()
@@ -238,6 +251,30 @@ impl Study {
                 .count("steps", n as u64, soft, Some(limits::HARD_MAX_STATIC_STEPS))
                 .map_err(|msg| err(key, msg))?;
         }
+        for (key, v, max) in [
+            (
+                "metrics.magnet_density_kg_per_m3",
+                m.magnet_density_kg_per_m3,
+                30_000.0,
+            ),
+            (
+                "metrics.steel_density_kg_per_m3",
+                m.steel_density_kg_per_m3,
+                30_000.0,
+            ),
+            (
+                "metrics.magnet_cost_usd_per_kg",
+                m.magnet_cost_usd_per_kg,
+                1e6,
+            ),
+        ] {
+            // densities: the densest element (osmium) is 22 600 kg/m³
+            let ok =
+                v.is_finite() && v <= max && (v > 0.0 || (v == 0.0 && key.ends_with("per_kg")));
+            if !ok {
+                return Err(err(key, format!("must be in (0, {max}], got {v}")));
+            }
+        }
         limits
             .amount("a simulated time [s]", m.duration_s, limits::MAX_DURATION_S)
             .map_err(|msg| err("metrics.duration_s", msg))?;
@@ -267,6 +304,7 @@ impl Study {
             None => Metric::ALL
                 .into_iter()
                 .filter(|x| !x.is_dynamic() || dynamic_possible)
+                .filter(|x| !x.is_mass())
                 .filter(|x| !x.is_hydro() || base_design.propeller.hydro.is_some())
                 .collect(),
         };
@@ -305,6 +343,11 @@ impl Study {
             static_options: StaticOptions {
                 theta_h_steps: m.theta_h_steps,
                 twist_steps: m.twist_steps,
+            },
+            mass_keys: crate::model::mass::MassKeys {
+                magnet_density_kg_per_m3: m.magnet_density_kg_per_m3,
+                steel_density_kg_per_m3: m.steel_density_kg_per_m3,
+                magnet_cost_usd_per_kg: m.magnet_cost_usd_per_kg,
             },
             columns,
             overrides,

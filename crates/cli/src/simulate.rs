@@ -52,6 +52,10 @@ pub struct SimulateArgs {
     /// Rigid model: switch the bushing radial-load friction off.
     #[arg(long)]
     no_bushing_load_friction: bool,
+    /// Reduced model: add the journal bushing's quasi-static friction (designs with
+    /// `[bushing] length_m`).
+    #[arg(long)]
+    reduced_bushing_friction: bool,
     /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     overrides: Vec<String>,
@@ -80,6 +84,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
         sample_interval_s: a.sample_interval,
         load_torque_nm: a.load_nm,
         bushing_load_friction: !a.no_bushing_load_friction,
+        reduced_bushing_friction: a.reduced_bushing_friction,
     };
     // the CSV is formatted and written block by block while the model integrates (on the
     // reduced model's sampling thread; same bytes as csv_out::write_timeseries); the output is

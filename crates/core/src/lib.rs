@@ -15,6 +15,7 @@
 //!   dynamic models take optionally; [`slip`]: loss-of-synchronism detection on a time series.
 //! - [`trig`]: sin and cos of one angle in one call (fdlibm's reduction and kernels, ≤ 1 ulp):
 //!   the coupling laws' hot path.
+//! - [`journal`]: the propeller bushing as a journal (edge loads, linear pressure, friction).
 //! - [`units`]: degree / r/min conversions used at the file and CLI edge.
 //! - [`names`]: the [`Named`] trait, one spelling per enum variant taken from its serde name.
 //!
@@ -27,6 +28,7 @@ pub mod drive;
 pub mod error;
 pub mod fem_fit;
 pub mod frames;
+pub mod journal;
 pub mod magnetic_angle;
 pub mod names;
 pub mod propeller_load;

@@ -5,7 +5,8 @@
 //! - θ̇m = ω_m, δ̇ = ω_m − ω_h;
 //! - L·İ_m = U − R·I_m − λ·ω_m (eq. 10);
 //! - I_z1·ω̇_m = λ·I_m + T_m − Γ_Fm(ω_m) (eq. 12);
-//! - I_z3·ω̇_h = T_h − Γ_Fh(ω_h) − Γ_load (eq. 13),
+//! - I_z3·ω̇_h = T_h − Γ_Fh(ω_h) − Γ_B − Γ_load − Q (eq. 13; Γ_B the journal bushing's friction, only
+//!   with [`ReducedModel::with_bushing`]),
 //!
 //! where (T_m, T_h) are the coupling law's torques on the motor and the propeller (for the FEM
 //! fit T_m = −Γ_C0 with the restoring sign and T_h = Γ_C0·cos α with the paper's projection —
@@ -23,6 +24,7 @@ use crate::ode::{SampleCursor, SolverStats};
 use crate::options::{Integrator, ReducedOptions};
 use crate::rk4;
 use rmct_core::drive::DriveParams;
+use rmct_core::journal::{quasi_static_moment_nm, JournalParams};
 use rmct_core::propeller_load::thrust_components_n;
 use rmct_core::scenario::VoltageProfile;
 use rmct_core::{
@@ -47,6 +49,7 @@ pub struct ReducedModel {
     params: ReducedParams,
     options: ReducedOptions,
     propeller_load: Option<SharedPropellerLoad>,
+    bushing: Option<JournalParams>,
 }
 
 /// A simulation's samples and the integrator's work.
@@ -74,6 +77,7 @@ impl ReducedModel {
             params,
             options,
             propeller_load: None,
+            bushing: None,
         })
     }
 
@@ -82,6 +86,40 @@ impl ReducedModel {
     pub fn with_propeller_load(mut self, load: Arc<dyn PropellerLoad>) -> Self {
         self.propeller_load = Some(SharedPropellerLoad(load));
         self
+    }
+
+    /// The same model with the journal bushing's friction, quasi-statically: at each instant the
+    /// joint reaction on the propeller across z3 is the one the imposed fork motion needs,
+    /// M = (I_z3·ω_h·α̇ − c, I_x3·α̈ − T_α) in the fork frame
+    /// ([`rmct_core::journal::quasi_static_moment_nm`]) and F = −(the field's side force); the
+    /// sleeve carries them as edge loads and Γ_B = μ·r_b·N·tanh(ω_h/ω_ε) joins eq. 13. Every
+    /// right-hand side then evaluates the law's full torques (the fork torque too).
+    pub fn with_bushing(mut self, journal: JournalParams) -> Self {
+        self.bushing = Some(journal);
+        self
+    }
+
+    /// The journal bushing's (contact load [N], friction torque [N·m]) at a state, if the model
+    /// has one ([`ReducedModel::with_bushing`]).
+    pub fn bushing_load(
+        &self,
+        torques: &rmct_core::CouplingTorques,
+        alpha: &rmct_core::scenario::AlphaState,
+        omega_h_rad_per_s: f64,
+    ) -> Option<(f64, f64)> {
+        let j = self.bushing.as_ref()?;
+        let p = &self.params.propeller;
+        let m = quasi_static_moment_nm(torques, alpha, omega_h_rad_per_s, p);
+        let (s, c) = alpha.alpha_rad.sin_cos();
+        // fork frame (x2, y2) to world: x2 = (cos α, 0, −sin α), y2 = y0
+        let moment = [m[0] * c, m[1], -m[0] * s];
+        let f = torques.rotor_force_n;
+        let load = j.loads([-f[0], -f[1], -f[2]], moment, [s, 0.0, c]);
+        let w_eps = p.friction.velocity_scale_rad_per_s;
+        Some((
+            load.contact_n,
+            j.friction_nm(load.contact_n, omega_h_rad_per_s, w_eps),
+        ))
     }
 
     /// The hydrodynamic load, if any.
@@ -110,13 +148,21 @@ impl ReducedModel {
     ) -> State {
         let (m, p) = (&self.params.motor, &self.params.propeller);
         let [theta_m, twist, current, w_m, w_h] = *y;
-        let alpha = scenario.alpha.at(t_s).alpha_rad;
-        // the drive torques only: the fork torque is sampled, not integrated
-        let [motor_nm, propeller_nm] = coupling.drive_torques_nm(&AngleState {
+        let alpha_state = scenario.alpha.at(t_s);
+        let angles = AngleState {
             theta_m_rad: theta_m,
             theta_h_rad: theta_m - twist,
-            alpha_rad: alpha,
-        });
+            alpha_rad: alpha_state.alpha_rad,
+        };
+        // without a bushing, the drive torques only: the fork torque is sampled, not integrated
+        let (motor_nm, propeller_nm, bushing_nm) = if self.bushing.is_some() {
+            let t = coupling.torques(&angles);
+            let b = self.bushing_load(&t, &alpha_state, w_h).map_or(0.0, |b| b.1);
+            (t.motor_nm, t.propeller_nm, b)
+        } else {
+            let [m, p] = coupling.drive_torques_nm(&angles);
+            (m, p, 0.0)
+        };
         let di = m.current_rate(voltage_v, current, w_m);
         let dw_m = if self.options.lock_motor {
             0.0
@@ -127,7 +173,11 @@ impl ReducedModel {
             .propeller_load
             .as_ref()
             .map_or(0.0, |l| l.load_at(w_h).torque_nm);
-        let dw_h = (propeller_nm - p.friction_nm(w_h) - scenario.load_torque_nm - hydro_nm)
+        let dw_h = (propeller_nm
+            - p.friction_nm(w_h)
+            - bushing_nm
+            - scenario.load_torque_nm
+            - hydro_nm)
             / p.inertia_z_kg_m2;
         [w_m, w_m - w_h, di, dw_m, dw_h]
     }
@@ -151,7 +201,8 @@ impl ReducedModel {
 
     /// The output sample at (t, y): angles, speeds, current, α, coupling torques, the servo
     /// torque τ_s = I_y23·α̈ + Γ_Ff(α̇) − T_α ([`DriveParams::servo_torque_nm`]) and eq. 11 as printed,
-    /// τf = α̈·I_y23 + α̇·ω_h·(I_x3 − I_z3) + Γ_Ff(α̇). Bushing fields `None`.
+    /// τf = α̈·I_y23 + α̇·ω_h·(I_x3 − I_z3) + Γ_Ff(α̇). Bushing fields: the journal's contact load
+    /// and friction with [`ReducedModel::with_bushing`], else `None`.
     pub fn sample(
         &self,
         coupling: &dyn CouplingLaw,
@@ -173,6 +224,7 @@ impl ReducedModel {
             .map(|l| l.load_at(w_h))
             .unwrap_or_default();
         let (axial, lateral) = thrust_components_n(hydro.thrust_n, a.alpha_rad);
+        let bushing = self.bushing_load(&tq, &a, w_h);
         Sample {
             t_s,
             theta_m_rad: theta_m,
@@ -193,8 +245,8 @@ impl ReducedModel {
                 a.rate_rad_per_s,
                 w_h,
             ),
-            bushing_radial_load_n: None,
-            bushing_friction_nm: None,
+            bushing_radial_load_n: bushing.map(|b| b.0),
+            bushing_friction_nm: bushing.map(|b| b.1),
             thrust_n: hydro.thrust_n,
             thrust_axial_n: axial,
             thrust_lateral_n: lateral,

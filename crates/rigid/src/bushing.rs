@@ -16,12 +16,20 @@
 //! along z3: F_radial = |M_⊥| / lever_arm. A force on the rotor (the law's side force) acts at
 //! its centre O and is reacted at O: it has no moment about O and does not load A.
 //!
+//! **Journal.** When the design gives the sleeve's length (`[bushing] length_m`), the bushing is
+//! the shaft's only transverse support (there is no bearing at O): the joint reaction's force
+//! F = −(field side force + thrust) (every centre of mass is at O, which does not move) and its
+//! moment M about O, both across z3, are carried by the sleeve as two edge loads
+//! F₁,₂ = F/2 ∓ M_A/L_b (or a linear pressure; `rmct_core::journal`), and the friction acts on
+//! the contact load |F₁| + |F₂| instead of the lever-arm load.
+//!
 //! **Friction.** Besides the propeller's own dry + viscous + fluid friction (eq. 9), the bushing
 //! adds a Coulomb term proportional to its radial load, regularised like eqs. 8–9 so that it
 //! does not chatter: Γ_B = μ·F_radial·r_bushing·tanh(ω_h/ω_ε). It is applied with the reaction
 //! of the previous step (a one-step lag of 1e-4 s, far below the 30 ms coupling period).
 
 use crate::bodies::{BodyState, DVec3};
+use rmct_core::journal::JournalParams;
 use rmct_core::Design;
 
 /// The plain bushing at A that guides the propeller shaft in the fork.
@@ -33,6 +41,9 @@ pub struct BushingParams {
     pub lever_arm_m: f64,
     /// Coulomb friction coefficient μ [-].
     pub friction_coefficient: f64,
+    /// The journal (sleeve length, position, pressure model), when the design has one: then
+    /// the contact load of its edge loads replaces the lever-arm load.
+    pub journal: Option<JournalParams>,
 }
 
 impl BushingParams {
@@ -43,6 +54,7 @@ impl BushingParams {
             radius_m: b.radius_m.value,
             lever_arm_m: b.lever_arm_m.value,
             friction_coefficient: b.friction_coefficient.value,
+            journal: b.journal(),
         }
     }
 
@@ -58,6 +70,19 @@ impl BushingParams {
                     key,
                     format!("must be finite and positive, got {v}"),
                 ));
+            }
+        }
+        if let Some(j) = &self.journal {
+            for (key, v) in [
+                ("bushing.length_m", j.length_m),
+                ("bushing.position_m", j.position_m),
+            ] {
+                if !(v.is_finite() && v > 0.0) {
+                    return Err(rmct_core::Error::invalid(
+                        key,
+                        format!("must be finite and positive, got {v}"),
+                    ));
+                }
             }
         }
         let mu = self.friction_coefficient;

@@ -80,6 +80,14 @@ pub struct Diagnostics {
     /// Joint moment on the propeller across z3 (Newton–Euler over the step following the
     /// sample; the last sample repeats the last step's), world axes [N·m].
     pub transverse_moment_nm: [f64; 3],
+    /// Joint force on the propeller over the same step, −(field side force + thrust), world
+    /// axes [N] (every centre of mass sits at O, which does not move).
+    pub joint_force_n: [f64; 3],
+    /// The propeller axis the step's reaction is split on (mean of z3 before and after) [-].
+    pub bushing_axis: [f64; 3],
+    /// The journal's edge loads on the shaft at its inner and outer end, world axes [N]
+    /// (zero without a journal).
+    pub edge_loads_n: [[f64; 3]; 2],
     /// The coupling's component across z3 (c in `coupling`) [N·m].
     pub coupling_transverse_nm: f64,
     /// The coupling's moment about the fork axis (b in `coupling`) [N·m].
@@ -259,6 +267,9 @@ impl RigidModel {
         let mut alpha_accel = 0.0;
         let mut servo_work_j = 0.0;
         let mut transverse_moment = DVec3::ZERO;
+        let journal = b.journal;
+        let (mut joint_force, mut bushing_axis) = (DVec3::ZERO, DVec3::Z);
+        let mut edge_loads = [[0.0; 3]; 2];
         let mut clock = o.profile.then(Instant::now);
         // the bodies' states at the start of the step (read back once per step, after it)
         let (mut s1, mut s2, mut s3) = (w.state(w.motor), w.state(w.fork), w.state(w.propeller));
@@ -281,6 +292,7 @@ impl RigidModel {
             let f_fork = d.fork.friction_nm(alpha_rate);
             let f_prop = d.propeller.friction_nm(omega_h);
             let f_bush = if o.bushing_load_friction {
+                // μ·r_b·N: N the lever-arm load or the journal's contact load
                 load_friction_nm(mu, r_b, radial_n, omega_h, w_eps)
             } else {
                 0.0
@@ -329,7 +341,20 @@ impl RigidModel {
                 let axis = (z3 + s3n.axis(DVec3::Z)).normalize();
                 transverse_moment =
                     transverse(joint_moment(&s3, &s3n, inertia_h, tau_prop, dt), axis);
-                radial_n = radial_load_n(transverse_moment, lever);
+                joint_force = -(cpl.propeller_force + z3 * hydro.thrust_n);
+                bushing_axis = axis;
+                radial_n = match &journal {
+                    Some(j) => {
+                        let l = j.loads(
+                            joint_force.to_array(),
+                            transverse_moment.to_array(),
+                            axis.to_array(),
+                        );
+                        edge_loads = [l.inner_n, l.outer_n];
+                        l.contact_n
+                    }
+                    None => radial_load_n(transverse_moment, lever),
+                };
                 let s1n = w.state(w.motor);
                 let s2n = w.state(w.fork);
                 rate_next = s2n.angvel.dot(s2n.axis(DVec3::Y));
@@ -369,6 +394,9 @@ impl RigidModel {
                     kinetic_energy_j: kinetic_j,
                     magnetic_energy_j: law.energy_j(&cpl.angles),
                     transverse_moment_nm: transverse_moment.to_array(),
+                    joint_force_n: joint_force.to_array(),
+                    bushing_axis: bushing_axis.to_array(),
+                    edge_loads_n: edge_loads,
                     coupling_transverse_nm: cpl.transverse_nm,
                     coupling_fork_moment_nm: cpl.fork_moment_nm,
                     servo_eq11_nm: d.servo_torque_eq11_nm(alpha_accel, alpha_rate, omega_h),

@@ -50,6 +50,7 @@ fn params() -> RigidParams {
             radius_m: 3.0e-3,
             lever_arm_m: 0.020,
             friction_coefficient: 0.3,
+            journal: None,
         },
     }
 }

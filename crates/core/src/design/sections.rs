@@ -283,12 +283,98 @@ pub struct BushingDesign {
     /// identified from a speed loss: it then lumps radial loads the models lack (magnetic pull,
     /// edge loading), and may exceed a dry-contact coefficient (0.1–0.4).
     pub friction_coefficient: Param,
+    /// Sleeve length L_b [m]. With it (and `position_m`, `shaft_length_m`) the bushing is a
+    /// journal carrying the shaft's transverse load as edge loads F/2 ∓ M_A/L_b
+    /// ([`crate::journal`]); without it, the lever-arm load |M|/`lever_arm_m`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub length_m: Option<Param>,
+    /// Distance s_A from O to the sleeve's centre along z3 [m] (journal only).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_m: Option<Param>,
+    /// Length of the propeller shaft from O to its end [m]: the sleeve must lie on it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub shaft_length_m: Option<Param>,
+    /// Contact pressure of the journal: `edge` (two edge loads, default) or `linear`.
+    #[serde(default)]
+    pub pressure: PressureChoice,
+}
+
+/// The `[bushing] pressure` key: how the journal's contact pressure is distributed.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PressureChoice {
+    /// Two edge loads at the sleeve's ends.
+    #[default]
+    Edge,
+    /// A linear pressure along the sleeve.
+    Linear,
 }
 
 impl BushingDesign {
+    /// The journal of the section, if it has a sleeve length (`length_m`, `position_m` and
+    /// `shaft_length_m`; the design's validation checks that they come together).
+    pub fn journal(&self) -> Option<crate::journal::JournalParams> {
+        let (l, s) = (self.length_m.as_ref()?, self.position_m.as_ref()?);
+        Some(crate::journal::JournalParams {
+            bore_radius_m: self.radius_m.value,
+            length_m: l.value,
+            position_m: s.value,
+            friction_coefficient: self.friction_coefficient.value,
+            pressure: match self.pressure {
+                PressureChoice::Edge => crate::journal::PressureModel::Edge,
+                PressureChoice::Linear => crate::journal::PressureModel::Linear,
+            },
+        })
+    }
+
+    fn validate_journal(&self) -> Result<(), Error> {
+        let given = [
+            ("bushing.length_m", &self.length_m),
+            ("bushing.position_m", &self.position_m),
+            ("bushing.shaft_length_m", &self.shaft_length_m),
+        ];
+        let Some((key, _)) = given.iter().find(|(_, p)| p.is_some()) else {
+            return Ok(());
+        };
+        if let Some((missing, _)) = given.iter().find(|(_, p)| p.is_none()) {
+            return Err(Error::invalid(
+                *missing,
+                format!("is required with {key}: a journal needs its length, position and the shaft's length"),
+            ));
+        }
+        let get = |p: &Option<Param>| p.as_ref().map_or(0.0, |p| p.value);
+        let (l, s, shaft) = (
+            get(&self.length_m),
+            get(&self.position_m),
+            get(&self.shaft_length_m),
+        );
+        for (key, p) in given {
+            if let Some(p) = p {
+                positive_up_to(key, p, 10.0, "m; a thruster's propeller shaft")?;
+            }
+        }
+        if l > shaft {
+            return Err(Error::invalid(
+                "bushing.length_m",
+                format!("{l} m is longer than the propeller shaft (bushing.shaft_length_m = {shaft} m)"),
+            ));
+        }
+        if s - 0.5 * l < 0.0 || s + 0.5 * l > shaft {
+            return Err(Error::invalid(
+                "bushing.position_m",
+                format!(
+                    "the sleeve (centre {s} m, length {l} m) must lie on the shaft, between O and \
+                     bushing.shaft_length_m = {shaft} m"
+                ),
+            ));
+        }
+        Ok(())
+    }
+
     /// Checks the section's physical ranges.
     pub fn validate(&self) -> Result<(), Error> {
         positive_up_to("bushing.radius_m", &self.radius_m, 1.0, "m; a shaft bore")?;
+        self.validate_journal()?;
         positive_up_to(
             "bushing.lever_arm_m",
             &self.lever_arm_m,

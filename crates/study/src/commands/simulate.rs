@@ -31,6 +31,8 @@ pub struct SimulateRequest {
     pub load_torque_nm: f64,
     /// Rigid model: bushing radial-load friction (default on).
     pub bushing_load_friction: bool,
+    /// Reduced model: the journal bushing's quasi-static friction (default off).
+    pub reduced_bushing_friction: bool,
 }
 
 impl Default for SimulateRequest {
@@ -47,6 +49,7 @@ impl Default for SimulateRequest {
             sample_interval_s: 1e-3,
             load_torque_nm: 0.0,
             bushing_load_friction: true,
+            reduced_bushing_friction: false,
         }
     }
 }
@@ -172,6 +175,7 @@ fn simulate_at(
     let options = DynamicOptions {
         dt_s: request.dt_s,
         bushing_load_friction: Some(request.bushing_load_friction),
+        reduced_bushing_friction: request.reduced_bushing_friction,
     };
     let load = crate::model::hydro::propeller_load(design, path)?;
     crate::model::models::run_dynamic_observed(

@@ -56,6 +56,9 @@ pub struct DynamicOptions {
     pub dt_s: Option<f64>,
     /// Rigid-body model: bushing radial-load friction on (default) or off.
     pub bushing_load_friction: Option<bool>,
+    /// Reduced model: the journal bushing's quasi-static friction (`ReducedModel::with_bushing`)
+    /// when the design has a journal (default off: the paper's model has no bushing load).
+    pub reduced_bushing_friction: bool,
 }
 
 /// The coupling law of `design` for `kind`.
@@ -371,6 +374,11 @@ fn run_model(
             let mut model = rmct_reduced::ReducedModel::new(design, opts)?;
             if let Some(l) = load {
                 model = model.with_propeller_load(l);
+            }
+            if options.reduced_bushing_friction {
+                if let Some(j) = design.bushing.journal() {
+                    model = model.with_bushing(j);
+                }
             }
             let block = crate::csv_out::PIPELINE_BLOCK;
             Ok(model

@@ -1,7 +1,9 @@
 //! The field's whole load in the rigid model (issue 10): the servo holds the fork torque T_α,
 //! the bushing carries the field's moment and the gyroscopic moment, and the rigid servo torque
 //! agrees with the reduced model's τ_s = I_y23·α̈ + Γ_Ff − T_α.
-use crate::common::{design, frictionless, from_steady, servo_move, ForkPull, NoField, RPM};
+use crate::common::{
+    design, frictionless, from_steady, lever_arm, servo_move, ForkPull, NoField, RPM,
+};
 use rmct_core::{AlphaProfile, CouplingLaw, FemFit, Scenario, Simulator};
 use rmct_reduced::{ReducedModel, ReducedOptions};
 use rmct_rigid::{RigidModel, RigidOptions, RigidRun};
@@ -16,9 +18,12 @@ fn fem_sized() -> ForkPull<FemFit> {
 /// Rigid run without the bushing's load friction (the reduced model has none: the two then
 /// run the same physics; with μ·F friction the propeller would slow and the twist change T_α).
 fn rigid_run(law: &dyn CouplingLaw, sc: &Scenario) -> RigidRun {
-    let d = design();
+    rigid_run_of(&design(), law, sc)
+}
+
+fn rigid_run_of(d: &rmct_core::Design, law: &dyn CouplingLaw, sc: &Scenario) -> RigidRun {
     RigidModel::new(
-        &d,
+        d,
         RigidOptions {
             bushing_load_friction: false,
             ..RigidOptions::default()
@@ -137,7 +142,7 @@ fn alpha_move_servo_torque_agrees_with_the_reduced_model() {
 /// load is I_z3·ω_h·α̇ / lever arm.
 #[test]
 fn gyroscopic_moment_is_in_the_bushing_load() {
-    let d = frictionless(design());
+    let d = lever_arm(frictionless(design()));
     let mut sc = Scenario::step(0.0, 0.0, 0.4);
     sc.initial.omega_m_rad_per_s = 0.0;
     sc.initial.omega_h_rad_per_s = 885.0 / RPM;
@@ -212,14 +217,16 @@ impl CouplingLaw for SidePull {
 
 /// The side force is applied at the rotor's centre O (reaction on the motor, also at O): the
 /// joints hold it, it has no moment about O, so the rotation, the servo torque and the bushing
-/// load (a moment over the lever arm) are those without it. (That the force reaches the bodies
+/// load of the lever-arm bushing (a moment over the lever arm) are those without it. (The
+/// journal, the shaft's only transverse support, carries the force as F/2 at each edge:
+/// `bushing::journal_edge_loads_balance_the_joint_reaction`.) (That the force reaches the bodies
 /// is the unit test `coupling::tests::the_rotor_force_is_applied_in_world_axes`.)
 #[test]
 fn side_force_at_the_rotor_centre_is_held_by_the_joints_without_moment() {
-    let d = design();
+    let d = lever_arm(design());
     let sc = from_steady(30.0, 0.5);
-    let plain = rigid_run(&d.fem_fit_law(), &sc);
-    let pulled = rigid_run(&SidePull(d.fem_fit_law(), [3.0, -2.0, 4.0]), &sc);
+    let plain = rigid_run_of(&d, &d.fem_fit_law(), &sc);
+    let pulled = rigid_run_of(&d, &SidePull(d.fem_fit_law(), [3.0, -2.0, 4.0]), &sc);
     let w = |r: &RigidRun| r.series.mean(0.25, 0.5, |s| s.omega_h_rad_per_s);
     let f = |r: &RigidRun| {
         r.series
@@ -227,6 +234,6 @@ fn side_force_at_the_rotor_centre_is_held_by_the_joints_without_moment() {
     };
     let servo = |r: &RigidRun| r.series.mean(0.25, 0.5, |s| s.servo_torque_nm);
     assert!(((w(&pulled) - w(&plain)) / w(&plain)).abs() < 1e-6);
-    assert!(((f(&pulled) - f(&plain)) / f(&plain)).abs() < 0.01);
+    assert!(((f(&pulled) - f(&plain)) / f(&plain)).abs() < 0.01, "{} vs {}", f(&pulled), f(&plain));
     assert!(((servo(&pulled) - servo(&plain)) / servo(&plain)).abs() < 0.01);
 }

@@ -13,6 +13,15 @@ pub fn design() -> Design {
     Design::from_toml_str(include_str!("../../../../geometry/chocron2014.toml")).unwrap()
 }
 
+/// The design with the lever-arm bushing: the journal's keys removed, so the radial load is
+/// |M|/lever_arm_m.
+pub fn lever_arm(mut d: Design) -> Design {
+    d.bushing.length_m = None;
+    d.bushing.position_m = None;
+    d.bushing.shaft_length_m = None;
+    d
+}
+
 /// The design with every friction term set to zero.
 pub fn frictionless(mut d: Design) -> Design {
     for p in [

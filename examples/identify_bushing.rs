@@ -5,10 +5,13 @@
 //! and, when μ is outside the plausible dry/boundary-lubricated range 0.05–0.5, the radial load
 //! (and moment over the lever arm) the bushing would need at μ = 0.5 and 0.2.
 //!
+//! Then prints, at the identified μ, the steady speed lost at α = 0, 10, 20 and 30°.
+//!
 //! `cargo run --release --example identify_bushing -- --coupling reluctance`
 use rmct_core::units::{deg_to_rad, rad_per_s_to_rpm, rpm_to_rad_per_s};
 use rmct_core::Design;
-use rmct_rigid::{identify_bushing_friction, RigidOptions};
+use rmct_rigid::identify::steady_state;
+use rmct_rigid::{identify_bushing_friction, RigidModel, RigidOptions};
 use rmct_study::models::{build_coupling, CouplingKind};
 use std::process::exit;
 
@@ -97,11 +100,36 @@ fn main() {
         for mu in [0.5, 0.2] {
             let f = id.radial_load_needed_n(mu);
             println!(
-                "mu implausible: at mu = {mu} the bushing would need {f:.2} N radial, i.e. \
+                "mu implausible: at mu = {mu} the bushing would need {f:.2} N of load, i.e. \
                  {:.2} N ({:.4} N.m over the lever arm) more than the model's loads",
                 f - s.radial_load_n,
                 (f - s.radial_load_n) * lever
             );
         }
+    }
+    let mut at_mu = design.clone();
+    at_mu.bushing.friction_coefficient.value = id.friction_coefficient;
+    let model = RigidModel::new(&at_mu, RigidOptions::default())
+        .unwrap_or_else(|e| bad("--design", &e.to_string()));
+    for a in [0.0, 10.0, 20.0, 30.0] {
+        let s = steady_state(
+            &model,
+            law.as_ref(),
+            deg_to_rad(a),
+            voltage,
+            id.reference_speed_rad_per_s,
+        )
+        .unwrap_or_else(|e| {
+            eprintln!("identify_bushing: {e}");
+            exit(1)
+        });
+        println!(
+            "alpha {a:>4.1} deg: speed {:.1} r/min, lost {:.1} r/min, contact load {:.2} N, \
+             bushing friction {:.4} N.m",
+            rad_per_s_to_rpm(s.motor_speed_rad_per_s),
+            rad_per_s_to_rpm(id.reference_speed_rad_per_s - s.motor_speed_rad_per_s),
+            s.radial_load_n,
+            s.bushing_friction_nm
+        );
     }
 }

@@ -35,7 +35,11 @@ fn the_file_mu_explains_the_100_rpm_loss_with_a_physical_coefficient() {
     )
     .unwrap();
     let mu = d.bushing.friction_coefficient.value;
-    assert!((id.friction_coefficient - mu).abs() < 0.02, "{} vs {mu}", id.friction_coefficient);
+    assert!(
+        (id.friction_coefficient - mu).abs() < 0.02,
+        "{} vs {mu}",
+        id.friction_coefficient
+    );
     assert!((0.05..=0.5).contains(&mu));
     assert!((id.loss_rad_per_s * RPM - 100.0).abs() < 2.0);
     let rigid = RigidModel::new(&d, RigidOptions::default()).unwrap();

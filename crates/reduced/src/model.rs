@@ -157,7 +157,9 @@ impl ReducedModel {
         // without a bushing, the drive torques only: the fork torque is sampled, not integrated
         let (motor_nm, propeller_nm, bushing_nm) = if self.bushing.is_some() {
             let t = coupling.torques(&angles);
-            let b = self.bushing_load(&t, &alpha_state, w_h).map_or(0.0, |b| b.1);
+            let b = self
+                .bushing_load(&t, &alpha_state, w_h)
+                .map_or(0.0, |b| b.1);
             (t.motor_nm, t.propeller_nm, b)
         } else {
             let [m, p] = coupling.drive_torques_nm(&angles);
@@ -173,12 +175,9 @@ impl ReducedModel {
             .propeller_load
             .as_ref()
             .map_or(0.0, |l| l.load_at(w_h).torque_nm);
-        let dw_h = (propeller_nm
-            - p.friction_nm(w_h)
-            - bushing_nm
-            - scenario.load_torque_nm
-            - hydro_nm)
-            / p.inertia_z_kg_m2;
+        let dw_h =
+            (propeller_nm - p.friction_nm(w_h) - bushing_nm - scenario.load_torque_nm - hydro_nm)
+                / p.inertia_z_kg_m2;
         [w_m, w_m - w_h, di, dw_m, dw_h]
     }
 

@@ -89,7 +89,11 @@ fn newton_euler_load_matches_coupling_and_gyroscopic_moments() {
     };
     let f = radial(g);
     // the sample's load is the previous step's reaction (a one-step lag under the ripple)
-    assert!((s.bushing_radial_load_n.unwrap() - f).abs() < 0.02 * f, "{} vs {f}", s.bushing_radial_load_n.unwrap());
+    assert!(
+        (s.bushing_radial_load_n.unwrap() - f).abs() < 0.02 * f,
+        "{} vs {f}",
+        s.bushing_radial_load_n.unwrap()
+    );
     // a FEM-sized fork torque (0.108 N.m at 30 deg) is carried by the joint and loads the
     // bushing: the same balance, now dominated by T_alpha (> 5 N over the 20 mm lever arm)
     let pulled = run_with(
@@ -163,7 +167,10 @@ fn load_friction_switch_and_alpha_zero() {
 #[test]
 fn journal_edge_loads_balance_the_joint_reaction() {
     let d = prototype();
-    let j = d.bushing.journal().expect("the prototype's design has a journal");
+    let j = d
+        .bushing
+        .journal()
+        .expect("the prototype's design has a journal");
     let (s1, s2) = j.ends_m();
     let pulled = run_design(
         &d,

@@ -91,7 +91,10 @@ fn load_friction_at_30_deg_loses_more_than_the_reduced_model() {
     let loss_rpm = (w0 - w30) * RPM;
     // the journal's friction with the FEM fit's small fork torque: a loss, below the paper's
     // 100 r/min (which the network's whole field load reproduces, tests/bushing.rs)
-    assert!((10.0..100.0).contains(&loss_rpm), "rigid loss {loss_rpm} r/min");
+    assert!(
+        (10.0..100.0).contains(&loss_rpm),
+        "rigid loss {loss_rpm} r/min"
+    );
     let reduced = ReducedModel::new(&d, ReducedOptions::default()).unwrap();
     let m0 = reduced.simulate(&law, &from_steady(0.0, 3.0)).unwrap();
     let m30 = reduced.simulate(&law, &from_steady(30.0, 3.0)).unwrap();

@@ -234,6 +234,11 @@ fn side_force_at_the_rotor_centre_is_held_by_the_joints_without_moment() {
     };
     let servo = |r: &RigidRun| r.series.mean(0.25, 0.5, |s| s.servo_torque_nm);
     assert!(((w(&pulled) - w(&plain)) / w(&plain)).abs() < 1e-6);
-    assert!(((f(&pulled) - f(&plain)) / f(&plain)).abs() < 0.01, "{} vs {}", f(&pulled), f(&plain));
+    assert!(
+        ((f(&pulled) - f(&plain)) / f(&plain)).abs() < 0.01,
+        "{} vs {}",
+        f(&pulled),
+        f(&plain)
+    );
     assert!(((servo(&pulled) - servo(&plain)) / servo(&plain)).abs() < 0.01);
 }

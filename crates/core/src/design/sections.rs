@@ -356,7 +356,9 @@ impl BushingDesign {
         if l > shaft {
             return Err(Error::invalid(
                 "bushing.length_m",
-                format!("{l} m is longer than the propeller shaft (bushing.shaft_length_m = {shaft} m)"),
+                format!(
+                    "{l} m is longer than the propeller shaft (bushing.shaft_length_m = {shaft} m)"
+                ),
             ));
         }
         if s - 0.5 * l < 0.0 || s + 0.5 * l > shaft {

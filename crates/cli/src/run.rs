@@ -57,6 +57,39 @@ pub struct RunArgs {
     pub quiet: bool,
 }
 
+/// A manoeuvre study (`[manoeuvre]`): a handful of runs, written at once into `--out`
+/// (default out/<name>/). Sweep options (shards, resume, --set) do not apply.
+fn manoeuvre(args: &RunArgs, path: &std::path::Path) -> anyhow::Result<ExitCode> {
+    for (given, flag) in [
+        (
+            args.shard.is_some() || args.shard_count.is_some(),
+            "--shard",
+        ),
+        (args.resume, "--resume"),
+        (!args.overrides.is_empty(), "--set"),
+    ] {
+        if given {
+            return Err(rmct_study::Error::argument(
+                flag,
+                "does not apply to a manoeuvre study (set design values in its [manoeuvre] set list)",
+            )
+            .into());
+        }
+    }
+    let study = rmct_study::commands::manoeuvre_study::ManoeuvreStudy::load(path)?;
+    let out = args
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("out").join(&study.name));
+    let rows = study
+        .run(&out)
+        .with_context(|| format!("running {}", path.display()))?;
+    if !args.quiet {
+        eprintln!("{}: {} manoeuvres written", out.display(), rows.len());
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
 /// Most threads accepted even with --oversubscribe.
 pub const MAX_JOBS: usize = 1024;
 
@@ -86,6 +119,11 @@ fn jobs(args: &RunArgs) -> anyhow::Result<usize> {
 /// Runs `studies run`.
 pub fn execute(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let path = find_study(&args.study)?;
+    if let Ok(text) = std::fs::read_to_string(&path) {
+        if rmct_study::commands::manoeuvre_study::is_manoeuvre_study(&text) {
+            return manoeuvre(args, &path);
+        }
+    }
     let jobs = jobs(args)?;
     let study = Study::load_with(
         &path,

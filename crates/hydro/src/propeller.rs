@@ -2,7 +2,8 @@
 //! [`PropellerLoad`] the dynamic models take.
 //!
 //! With n = ω_h/2π [r/s] and D the diameter:
-//! - Q = K_Q(J)·ρ·n·|n|·D⁵ (opposing ω_h), T = K_T(J)·ρ·n·|n|·D⁵ (along +z3);
+//! - Q = K_Q(J)·ρ·n·|n|·D⁵ (opposing ω_h), T = K_T(J)·ρ·n·|n|·D⁴ (along +z3), the open-water
+//!   definitions K_T = T/(ρn²D⁴), K_Q = Q/(ρn²D⁵);
 //! - J = V_a/(ñ·D) with the regularised speed ñ = √(n² + n_ε²), clamped to [0, J_max].
 //!
 //! **Regularisation (n → 0).** n·|n| makes Q and T continuous and once differentiable in n
@@ -12,10 +13,13 @@
 //! while n·|n| → 0, so the load vanishes smoothly instead of diverging like V_a²·K(J)/J².
 //! At V_a = 0, J ≡ 0 and Q = K_Q(0)·ρ·n·|n|·D⁵ exactly.
 //!
-//! **Reversed rotation** (n < 0) is the first-quadrant curve mirrored: the same |K| at the same
-//! J with both load signs reversed. A real B-series propeller backing gives about 60–80 % of
-//! its forward K_T at J = 0 (four-quadrant data, not in the regression); this model does not
-//! claim the backing quadrants' accuracy (docs/models.md).
+//! **Reversed rotation** (n < 0) is the first-quadrant curve mirrored and scaled: at the same J
+//! both load signs reverse and K_T, K_Q are multiplied by the backing ratios r_T = K_T,rev/K_T
+//! and r_Q = K_Q,rev/K_Q (`[propeller.hydro] reverse_thrust_ratio`, `reverse_torque_ratio`;
+//! default 1, the plain mirror). A B-series propeller backing at J = 0 gives about 60–80 % of its
+//! forward K_T (docs/models.md, "Thrust reversal"). With the thruster held still (V_a = 0) a
+//! reversal stays at J = 0, so these two ratios are the whole four-quadrant law it needs; at
+//! V_a > 0 the backing quadrant's J-dependence is not modelled.
 
 use crate::bseries::BSeries;
 use crate::table::OpenWaterTable;
@@ -52,6 +56,10 @@ pub struct OpenWaterPropeller {
     pub water_density_kg_m3: f64,
     /// Advance speed of the operating point V_a = V·(1 − w) [m/s].
     pub advance_speed_m_per_s: f64,
+    /// Backing ratio r_T = K_T,rev/K_T for n < 0 [-] (1: the mirror).
+    pub reverse_thrust_ratio: f64,
+    /// Backing ratio r_Q = K_Q,rev/K_Q for n < 0 [-] (1: the mirror).
+    pub reverse_torque_ratio: f64,
     j_max: f64,
 }
 
@@ -73,6 +81,8 @@ impl OpenWaterPropeller {
             diameter_m,
             water_density_kg_m3,
             advance_speed_m_per_s,
+            reverse_thrust_ratio: 1.0,
+            reverse_torque_ratio: 1.0,
             j_max,
         }
     }
@@ -95,12 +105,17 @@ impl OpenWaterPropeller {
                     .then_some(h.kinematic_viscosity_m2_per_s.value),
             },
         };
-        Ok(Self::new(
-            curves,
-            h.diameter_m(),
-            h.water_density_kg_m3.value,
-            h.advance_speed_at_propeller_m_per_s(),
-        ))
+        let (reverse_thrust_ratio, reverse_torque_ratio) = h.reverse_ratios();
+        Ok(Self {
+            reverse_thrust_ratio,
+            reverse_torque_ratio,
+            ..Self::new(
+                curves,
+                h.diameter_m(),
+                h.water_density_kg_m3.value,
+                h.advance_speed_at_propeller_m_per_s(),
+            )
+        })
     }
 
     /// The clamp J_max of the regularisation.
@@ -146,15 +161,20 @@ impl PropellerLoad for OpenWaterPropeller {
         }
     }
 
-    /// Q = K_Q(J)·ρ·n·|n|·D⁵, T = K_T(J)·ρ·n·|n|·D⁵ (module doc).
+    /// Q = K_Q(J)·ρ·n·|n|·D⁵, T = K_T(J)·ρ·n·|n|·D⁴, K scaled by the backing ratios for n < 0
+    /// (module doc).
     fn load(&self, omega_h_rad_per_s: f64, advance_speed_m_per_s: f64) -> HydroLoad {
         let n = omega_h_rad_per_s / (2.0 * PI);
         let j = self.advance_ratio(n, advance_speed_m_per_s);
-        let (kt, kq) = self.coefficients(j, n, advance_speed_m_per_s);
-        let scale = self.water_density_kg_m3 * n * n.abs() * self.diameter_m.powi(5);
+        let (mut kt, mut kq) = self.coefficients(j, n, advance_speed_m_per_s);
+        if n < 0.0 {
+            kt *= self.reverse_thrust_ratio;
+            kq *= self.reverse_torque_ratio;
+        }
+        let rho_n2_d4 = self.water_density_kg_m3 * n * n.abs() * self.diameter_m.powi(4);
         HydroLoad {
-            torque_nm: kq * scale,
-            thrust_n: kt * scale,
+            torque_nm: kq * rho_n2_d4 * self.diameter_m,
+            thrust_n: kt * rho_n2_d4,
         }
     }
 
@@ -166,6 +186,26 @@ impl PropellerLoad for OpenWaterPropeller {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Backing at V_a = 0: the loads reverse sign and scale by r_T, r_Q; forward is unchanged;
+    /// with r = 1 the load is odd in ω.
+    #[test]
+    fn backing_ratios_scale_the_reversed_loads_only() {
+        let mirror = b4_70(0.06, 0.0);
+        let backing = OpenWaterPropeller {
+            reverse_thrust_ratio: 0.7,
+            reverse_torque_ratio: 0.8,
+            ..b4_70(0.06, 0.0)
+        };
+        let w = 90.0;
+        let (f, r) = (mirror.load(w, 0.0), mirror.load(-w, 0.0));
+        assert_eq!((r.thrust_n, r.torque_nm), (-f.thrust_n, -f.torque_nm));
+        assert_eq!(backing.load(w, 0.0), f);
+        let b = backing.load(-w, 0.0);
+        assert!((b.thrust_n + 0.7 * f.thrust_n).abs() < 1e-12 * f.thrust_n);
+        assert!((b.torque_nm + 0.8 * f.torque_nm).abs() < 1e-12 * f.torque_nm);
+        assert!(f.thrust_n > 0.0 && f.torque_nm > 0.0);
+    }
 
     fn b4_70(d: f64, va: f64) -> OpenWaterPropeller {
         OpenWaterPropeller::new(
@@ -180,13 +220,21 @@ mod tests {
     }
 
     #[test]
-    fn bollard_load_is_k_rho_n2_d5() {
+    fn bollard_load_is_k_rho_n2_d5_and_d4() {
         let p = b4_70(0.08, 0.0);
         let w = 2.0 * PI * 15.0;
         let l = p.load_at(w);
+        // K_Q = Q/(ρn²D⁵), K_T = T/(ρn²D⁴): thrust is a force, one power of D fewer
         let s = 1025.0 * 225.0 * 0.08f64.powi(5);
         assert!((l.torque_nm - p.coefficients(0.0, 15.0, 0.0).1 * s).abs() < 1e-15);
-        assert!((l.thrust_n / s - 0.4547).abs() < 1e-3);
+        assert!((l.thrust_n / (s / 0.08) - 0.4547).abs() < 1e-3);
+        // dimensions: T·D/Q = K_T/K_Q (a pure number), 0.4547/0.0627 for B4-70 at J = 0
+        let ratio = l.thrust_n * 0.08 / l.torque_nm;
+        let (kt, kq) = p.coefficients(0.0, 15.0, 0.0);
+        assert!((ratio - kt / kq).abs() < 1e-12 && ratio > 5.0, "{ratio}");
+        // T ∝ D⁴ at fixed speed
+        let t2 = b4_70(0.16, 0.0).load_at(w).thrust_n / l.thrust_n;
+        assert!((t2 - 16.0).abs() < 1e-12, "{t2}");
         // Q ∝ D⁵ at fixed speed
         let r = b4_70(0.16, 0.0).load_at(w).torque_nm / l.torque_nm;
         assert!((r - 32.0).abs() < 1e-12, "{r}");

@@ -49,12 +49,25 @@ pub struct HydroDesign {
     /// CSV table of J, K_T, K_Q replacing the B-series (path relative to the design file).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub table: Option<String>,
+    /// Backing thrust coefficient over the forward one, K_T,rev/K_T at the same J, for reversed
+    /// rotation (n < 0) [-] (default 1: the forward curve mirrored).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reverse_thrust_ratio: Option<Param>,
+    /// Backing torque coefficient over the forward one, K_Q,rev/K_Q, for n < 0 [-] (default 1).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub reverse_torque_ratio: Option<Param>,
 }
 
 impl HydroDesign {
     /// Diameter D [m].
     pub fn diameter_m(&self) -> f64 {
         self.diameter_mm.value * 1e-3
+    }
+
+    /// (K_T,rev/K_T, K_Q,rev/K_Q) for reversed rotation: the design's, or (1, 1), the mirror.
+    pub fn reverse_ratios(&self) -> (f64, f64) {
+        let v = |p: &Option<Param>| p.as_ref().map_or(1.0, |p| p.value);
+        (v(&self.reverse_thrust_ratio), v(&self.reverse_torque_ratio))
     }
 
     /// Advance speed of the water into the propeller V_a = V·(1 − w) [m/s].
@@ -100,6 +113,20 @@ impl HydroDesign {
             1e-3,
             "water 1.0e-6 at 20 °C",
         )?;
+        for (key, p) in [
+            ("reverse_thrust_ratio", &self.reverse_thrust_ratio),
+            ("reverse_torque_ratio", &self.reverse_torque_ratio),
+        ] {
+            if let Some(p) = p {
+                check(
+                    &format!("{P}.{key}"),
+                    p,
+                    |r| r > 0.0 && r <= 1.5,
+                    "in (0, 1.5]: a backing propeller pushes and loads with the forward signs \
+                     reversed, at 60-80 % of the forward coefficients for a B-series",
+                )?;
+            }
+        }
         if let Some(t) = &self.table {
             if t.trim().is_empty() {
                 return Err(Error::invalid(

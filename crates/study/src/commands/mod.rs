@@ -1,7 +1,10 @@
-//! The single-design commands' computations: [`simulate`], [`torque`], [`compare`], and the CSV
-//! writers of their output ([`csv_out`]).
+//! The single-design commands' computations: [`simulate`], [`torque`], [`compare`], the thrust
+//! reversal [`manoeuvre`] and its study file ([`manoeuvre_study`]), and the CSV writers of their
+//! output ([`csv_out`]).
 
 pub mod compare;
 pub mod csv_out;
+pub mod manoeuvre;
+pub mod manoeuvre_study;
 pub mod simulate;
 pub mod torque;

@@ -24,6 +24,26 @@
 //!
 //! **Friction.** Γ_B = μ·r_b·N·tanh(ω_h/ω_ε), N the contact load, regularised like eqs. 8–9.
 
+use crate::design::{BushingDesign, PressureChoice};
+
+impl BushingDesign {
+    /// The journal of the section, if it has a sleeve length (`length_m`, `position_m` and
+    /// `shaft_length_m`; the design's validation checks that they come together).
+    pub fn journal(&self) -> Option<JournalParams> {
+        let (l, s) = (self.length_m.as_ref()?, self.position_m.as_ref()?);
+        Some(JournalParams {
+            bore_radius_m: self.radius_m.value,
+            length_m: l.value,
+            position_m: s.value,
+            friction_coefficient: self.friction_coefficient.value,
+            pressure: match self.pressure {
+                PressureChoice::Edge => PressureModel::Edge,
+                PressureChoice::Linear => PressureModel::Linear,
+            },
+        })
+    }
+}
+
 /// How the sleeve's contact pressure is distributed along its length.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum PressureModel {

@@ -284,8 +284,8 @@ pub struct BushingDesign {
     /// edge loading), and may exceed a dry-contact coefficient (0.1–0.4).
     pub friction_coefficient: Param,
     /// Sleeve length L_b [m]. With it (and `position_m`, `shaft_length_m`) the bushing is a
-    /// journal carrying the shaft's transverse load as edge loads F/2 ∓ M_A/L_b
-    /// ([`crate::journal`]); without it, the lever-arm load |M|/`lever_arm_m`.
+    /// journal carrying the shaft's transverse load as edge loads F/2 ∓ M_A/L_b (the `journal`
+    /// module); without it, the lever-arm load |M|/`lever_arm_m`.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub length_m: Option<Param>,
     /// Distance s_A from O to the sleeve's centre along z3 [m] (journal only).
@@ -311,22 +311,6 @@ pub enum PressureChoice {
 }
 
 impl BushingDesign {
-    /// The journal of the section, if it has a sleeve length (`length_m`, `position_m` and
-    /// `shaft_length_m`; the design's validation checks that they come together).
-    pub fn journal(&self) -> Option<crate::journal::JournalParams> {
-        let (l, s) = (self.length_m.as_ref()?, self.position_m.as_ref()?);
-        Some(crate::journal::JournalParams {
-            bore_radius_m: self.radius_m.value,
-            length_m: l.value,
-            position_m: s.value,
-            friction_coefficient: self.friction_coefficient.value,
-            pressure: match self.pressure {
-                PressureChoice::Edge => crate::journal::PressureModel::Edge,
-                PressureChoice::Linear => crate::journal::PressureModel::Linear,
-            },
-        })
-    }
-
     fn validate_journal(&self) -> Result<(), Error> {
         let given = [
             ("bushing.length_m", &self.length_m),

@@ -264,7 +264,8 @@ mod tests {
         let j = p.advance_ratio(10.0, 0.6);
         assert!((j - 0.6).abs() < 1e-6, "{j}");
         let l = p.load_at(2.0 * PI * 10.0);
-        let s = 1025.0 * 100.0 * 1e-5;
+        // K_T = T/(ρn²D⁴)
+        let s = 1025.0 * 100.0 * 1e-4;
         assert!((l.thrust_n / s - 0.2256).abs() < 2e-4, "{}", l.thrust_n / s);
     }
 }

@@ -145,7 +145,7 @@ pub fn run_manoeuvre(
             .filter(|s| s.t_s >= m.settle_s - 0.1 - 1e-9)
             .map(|s| Sample {
                 t_s: s.t_s - m.settle_s,
-                ..s.clone()
+                ..*s
             })
             .collect(),
     };

@@ -146,28 +146,51 @@ impl<W: Write> CsvStream<W> {
     }
 }
 
+/// The values of one sample in the units and order of [`TIMESERIES_COLUMNS`] (`None`: an
+/// empty cell, a bushing column of a model without a bushing). The one conversion from a
+/// sample to its output columns: the CSV writers and [`timeseries_columns`] use it.
+#[inline]
+pub fn sample_values(s: &rmct_core::Sample) -> [Option<f64>; 16] {
+    [
+        Some(s.t_s),
+        Some(rad_per_s_to_rpm(s.omega_m_rad_per_s)),
+        Some(rad_per_s_to_rpm(s.omega_h_rad_per_s)),
+        Some(s.current_a),
+        Some(rad_to_deg(s.alpha_rad)),
+        Some(rad_to_deg(s.twist_rad())),
+        Some(-s.motor_coupling_torque_nm),
+        Some(s.propeller_coupling_torque_nm),
+        Some(s.servo_torque_nm),
+        Some(s.servo_torque_eq11_nm),
+        s.bushing_radial_load_n,
+        s.bushing_friction_nm,
+        Some(s.thrust_n),
+        Some(s.thrust_axial_n),
+        Some(s.thrust_lateral_n),
+        Some(s.hydro_torque_nm),
+    ]
+}
+
+/// A time series as whole columns, named and ordered as [`TIMESERIES_COLUMNS`], with the
+/// values of the CSV ([`sample_values`]); an empty cell is NaN.
+pub fn timeseries_columns(samples: &[rmct_core::Sample]) -> Vec<(&'static str, Vec<f64>)> {
+    let mut cols: Vec<(&'static str, Vec<f64>)> = TIMESERIES_COLUMNS
+        .iter()
+        .map(|&n| (n, Vec::with_capacity(samples.len())))
+        .collect();
+    for s in samples {
+        for (c, v) in cols.iter_mut().zip(sample_values(s)) {
+            c.1.push(v.unwrap_or(f64::NAN));
+        }
+    }
+    cols
+}
+
 /// Appends the CSV lines of `samples` to `out` (no allocation beyond `out`'s growth).
 fn format_block(out: &mut String, samples: &[rmct_core::Sample]) {
     out.reserve(samples.len() * 180);
     for s in samples {
-        let values = [
-            Some(s.t_s),
-            Some(rad_per_s_to_rpm(s.omega_m_rad_per_s)),
-            Some(rad_per_s_to_rpm(s.omega_h_rad_per_s)),
-            Some(s.current_a),
-            Some(rad_to_deg(s.alpha_rad)),
-            Some(rad_to_deg(s.twist_rad())),
-            Some(-s.motor_coupling_torque_nm),
-            Some(s.propeller_coupling_torque_nm),
-            Some(s.servo_torque_nm),
-            Some(s.servo_torque_eq11_nm),
-            s.bushing_radial_load_n,
-            s.bushing_friction_nm,
-            Some(s.thrust_n),
-            Some(s.thrust_axial_n),
-            Some(s.thrust_lateral_n),
-            Some(s.hydro_torque_nm),
-        ];
+        let values = sample_values(s);
         debug_assert_eq!(values.len(), TIMESERIES_COLUMNS.len());
         for (i, v) in values.iter().enumerate() {
             if i > 0 {
@@ -195,18 +218,25 @@ pub const TORQUE_COLUMNS: &[&str] = &[
 pub fn write_torque<W: Write>(mut w: W, rows: &[TorqueRow]) -> io::Result<()> {
     writeln!(w, "{}", TORQUE_COLUMNS.join(","))?;
     for r in rows {
-        writeln!(
-            w,
-            "{},{},{},{},{},{}",
-            fmt_f64(r.alpha_deg),
-            fmt_f64(r.theta_h_deg),
-            fmt_f64(r.twist_deg),
-            fmt_f64(r.motor_torque_nm),
-            fmt_f64(r.propeller_torque_nm),
-            fmt_f64(r.fork_torque_nm)
-        )?;
+        let v = r.values().map(fmt_f64);
+        writeln!(w, "{}", v.join(","))?;
     }
     w.flush()
+}
+
+/// Torque–twist rows as whole columns, named and ordered as [`TORQUE_COLUMNS`] (the values of
+/// [`write_torque`]'s CSV).
+pub fn torque_columns(rows: &[TorqueRow]) -> Vec<(&'static str, Vec<f64>)> {
+    let mut cols: Vec<(&'static str, Vec<f64>)> = TORQUE_COLUMNS
+        .iter()
+        .map(|&n| (n, Vec::with_capacity(rows.len())))
+        .collect();
+    for r in rows {
+        for (c, v) in cols.iter_mut().zip(r.values()) {
+            c.1.push(v);
+        }
+    }
+    cols
 }
 
 #[cfg(test)]

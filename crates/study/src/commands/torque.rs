@@ -22,6 +22,20 @@ pub struct TorqueRow {
     pub fork_torque_nm: f64,
 }
 
+impl TorqueRow {
+    /// The row in the order of [`crate::csv_out::TORQUE_COLUMNS`].
+    pub fn values(&self) -> [f64; 6] {
+        [
+            self.alpha_deg,
+            self.theta_h_deg,
+            self.twist_deg,
+            self.motor_torque_nm,
+            self.propeller_torque_nm,
+            self.fork_torque_nm,
+        ]
+    }
+}
+
 /// Summary of one (α, θh) curve.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CurveSummary {

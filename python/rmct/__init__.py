@@ -23,6 +23,7 @@ from __future__ import annotations
 import json
 import math
 import os
+from pathlib import Path
 from typing import Any, Dict, Iterable, Mapping, Optional, Sequence, Tuple, Union
 
 import pandas as pd
@@ -44,6 +45,7 @@ __all__ = [
     "compare",
     "metric_names",
     "set_values",
+    "find_study",
 ]
 
 Design = _rmct.Design
@@ -51,7 +53,7 @@ PathLike = Union[str, "os.PathLike[str]"]
 DesignLike = Union[PathLike, "_rmct.Design"]
 
 
-def _toml(value: Any) -> str:
+def _toml(key: str, value: Any) -> str:
     """A Python value as the TOML text of a ``--set KEY=VALUE`` value."""
     if isinstance(value, bool):
         return "true" if value else "false"
@@ -66,8 +68,8 @@ def _toml(value: Any) -> str:
     if isinstance(value, str):
         return json.dumps(value)
     raise DesignError(
-        f"--set: a value must be a bool, int, float or str, got {type(value).__name__}",
-        key=None,
+        f"--set {key}: a value must be a bool, int, float or str, got {type(value).__name__}",
+        key=key,
     )
 
 
@@ -76,7 +78,7 @@ def set_values(values: Optional[Mapping[str, Any]]) -> list:
     (``["motor.resistance_ohm=1.6"]``)."""
     if not values:
         return []
-    return [f"{k}={_toml(v)}" for k, v in values.items()]
+    return [f"{k}={_toml(k, v)}" for k, v in values.items()]
 
 
 def load_design(path: PathLike, set: Optional[Mapping[str, Any]] = None) -> Design:
@@ -365,6 +367,17 @@ def compare(
         float(step_deg),
     )
     return frame(cols), md, summary
+
+
+def find_study(name: PathLike) -> Path:
+    """The study file ``run_study(name)`` runs: ``name`` if it is a file, else
+    ``studies/NAME`` or ``studies/NAME.toml`` (relative to the working directory), as the
+    command line resolves it.
+
+    Raises:
+        DesignError: no such study file (``file``: ``name``).
+    """
+    return _rmct.resolve_study(os.fspath(name))
 
 
 def metric_names() -> list:

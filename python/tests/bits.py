@@ -24,7 +24,25 @@ def assert_same_bits(got: pd.DataFrame, expected: pd.DataFrame) -> None:
             assert list(a[~na]) == list(b[~nb]), name
 
 
+def _parsed(cells: list):
+    """One CSV column as the command line's values: int64 when every cell is an integer,
+    float64 when every cell is a number or empty (NaN, and some cell not; parsed by Python's correctly rounded
+    ``float``, so a shortest round-trip number gives back its bits), else text (``None`` for an
+    empty cell; a column of empty cells is text)."""
+    if not any(cells):
+        return np.array([None] * len(cells), dtype=object)
+    try:
+        return np.array([int(c) for c in cells], dtype=np.int64)
+    except ValueError:
+        pass
+    try:
+        return np.array([float(c) if c else np.nan for c in cells], dtype=np.float64)
+    except ValueError:
+        return np.array([c if c else None for c in cells], dtype=object)
+
+
 def read_csv(path) -> pd.DataFrame:
-    """A CSV of the command line, numbers parsed exactly (the files hold shortest round-trip
-    numbers) and `error` kept as text."""
-    return pd.read_csv(path, float_precision="round_trip", dtype={"error": object})
+    """A CSV of the command line, every number parsed exactly (the files hold shortest
+    round-trip numbers), whatever pandas' own float parser does."""
+    raw = pd.read_csv(path, dtype=str, keep_default_na=False)
+    return pd.DataFrame({c: _parsed(list(raw[c])) for c in raw.columns}, columns=list(raw.columns))

@@ -86,7 +86,8 @@ def test_bad_arguments_name_the_keyword(studies):
     assert e.value.key == "coupling"
     with pytest.raises(rmct.DesignError) as e:
         rmct.simulate(DESIGN, duration_s=-1.0)
-    assert e.value.key == "duration"
+    assert e.value.key == "duration_s"
+    assert str(e.value) == cli_message(studies, "simulate", str(DESIGN), "--duration", "-1", "--out", "/dev/null")
     with pytest.raises(rmct.DesignError) as e:
         rmct.evaluate(DESIGN, ["no_such_metric"])
     assert e.value.key == "metrics"

@@ -4,8 +4,11 @@ from __future__ import annotations
 
 import math
 
+from pathlib import Path
+
 import numpy as np
 import pandas as pd
+import pytest
 
 import rmct
 from bits import assert_same_bits, read_csv
@@ -124,22 +127,65 @@ def test_compare_fem_table_against_fit(studies, tmp_path):
     assert abs(summary["reference_peak_nm"] - 0.2395) < 5e-5
 
 
-def test_design_load_set_and_check():
-    d = rmct.load_design(DESIGN, set={"motor.resistance_ohm": 1.6, "magnetics.pole_count": 6})
-    assert d.name and d.path.endswith("chocron2014.toml")
-    assert d.overrides == ["motor.resistance_ohm=1.6", "magnetics.pole_count=6"]
+N6 = {"magnetics.pole_count": 6, "magnetics.limb_span_deg": 36.666667,
+      "magnetics.magnet_thickness_mm": 5.333333}  # magnet_count's N = 6 row
+
+
+def test_design_load_set_and_check(studies):
+    d = rmct.load_design(DESIGN, set={"motor.resistance_ohm": 1.6, **N6})
+    assert d.name == "chocron2014" and d.path.name == "chocron2014.toml"
+    assert d.overrides == ["motor.resistance_ohm=1.6", "magnetics.pole_count=6",
+                           "magnetics.limb_span_deg=36.666667", "magnetics.magnet_thickness_mm=5.333333"]
     values = d.to_dict()
-    assert values["motor"]["resistance_ohm"]["value"] == 1.6 or values["motor"]["resistance_ohm"] == 1.6
-    text = rmct.check(d)
-    assert "resistance_ohm" in text
+    assert values["motor"]["resistance_ohm"]["value"] == 1.6
+    assert values["magnetics"]["pole_count"] == 6
+    assert values["magnetics"]["magnet_thickness_mm"]["value"] == 5.333333
+    # check() is `studies check`'s printout of the resolved design, with the overrides
+    assert rmct.check(DESIGN).strip() == cli(studies, "check", DESIGN).stdout.strip()
+    assert "[motor.resistance_ohm]\nvalue = 1.6\n" in rmct.check(d)
     d2 = d.with_set({"motor.resistance_ohm": 2.0})
     assert d2.overrides[-1] == "motor.resistance_ohm=2.0"
-    # a study-run override gives the command line's rows
+    assert d2.to_dict()["motor"]["resistance_ohm"]["value"] == 2.0
+    assert d.to_dict()["motor"]["resistance_ohm"]["value"] == 1.6  # the first one is unchanged
+    # a Design object and a path give the same rows; so do `set` and the CLI's --set
     base = rmct.torque(DESIGN, coupling="fem-fit")
     assert_same_bits(rmct.torque(rmct.load_design(DESIGN), coupling="fem-fit"), base)
+    # the overrides reach the model: N = 6 magnets give a twist period of 360/6 = 60 deg
+    six = rmct.torque(d, alpha_deg=[0], step_deg=2.0)
+    assert six.twist_deg.min() == -30.0 and six.twist_deg.max() == 30.0
 
 
 def test_metric_names():
     names = rmct.metric_names()
     assert "stiffness_nm_per_rad" in names and "speed_rpm" in names
     assert len(names) == len(set(names))
+
+
+def test_set_values_are_the_cli_set_arguments():
+    assert rmct.set_values({"magnetics.pole_count": 6, "motor.resistance_ohm": 0.1,
+                            "models.coupling": "fem-fit", "bushing.enabled": True}) == [
+        "magnetics.pole_count=6", "motor.resistance_ohm=0.1", 'models.coupling="fem-fit"',
+        "bushing.enabled=true"]
+    # a float is written in shortest round-trip form: the Rust side reads the same f64
+    x = 0.1 + 0.2
+    assert rmct.set_values({"motor.resistance_ohm": x}) == ["motor.resistance_ohm=0.30000000000000004"]
+    d = rmct.load_design(DESIGN, set={"motor.resistance_ohm": x})
+    assert d.to_dict()["motor"]["resistance_ohm"]["value"] == x
+    assert rmct.set_values(None) == [] and rmct.set_values({}) == []
+    with pytest.raises(rmct.DesignError) as e:
+        rmct.set_values({"motor.resistance_ohm": [1.0]})
+    assert e.value.key == "motor.resistance_ohm"
+
+
+def test_find_study_and_design_text(tmp_path):
+    assert rmct.find_study("magnet_count") == Path("studies/magnet_count.toml")
+    assert rmct.find_study("magnet_count.toml") == Path("studies/magnet_count.toml")
+    assert rmct.find_study("studies/magnet_count.toml") == Path("studies/magnet_count.toml")
+    with pytest.raises(rmct.DesignError) as e:
+        rmct.find_study("no_such_study")
+    assert e.value.file == "no_such_study"
+    d = rmct.load_design(DESIGN)
+    assert d.source == Path(DESIGN).read_text()
+    assert d.describe() == rmct.check(DESIGN)
+    assert "chocron2014" in repr(d)
+    d.validate()  # no [coupling_table]: nothing more to check

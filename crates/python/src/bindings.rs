@@ -86,7 +86,10 @@ fn coupling_kind(py: Python<'_>, key: &str, s: &str) -> PyResult<CouplingKind> {
         argument(
             py,
             key,
-            format!("unknown coupling `{s}` (expected {})", CouplingKind::expected()),
+            format!(
+                "unknown coupling `{s}` (expected {})",
+                CouplingKind::expected()
+            ),
         )
     })
 }
@@ -161,7 +164,10 @@ fn simulate<'py>(
         argument(
             py,
             "--model",
-            format!("unknown model `{model}` (expected {})", DynamicKind::expected()),
+            format!(
+                "unknown model `{model}` (expected {})",
+                DynamicKind::expected()
+            ),
         )
     })?;
     let request = SimulateRequest {
@@ -183,7 +189,10 @@ fn simulate<'py>(
     let info = PyDict::new(py);
     info.set_item("slip_margin", run.slip_margin)?;
     info.set_item("slip", run.slip.as_ref().map(|s| s.line()))?;
-    Ok((to_python(py, columns::timeseries(&run.series.samples))?, info))
+    Ok((
+        to_python(py, columns::timeseries(&run.series.samples))?,
+        info,
+    ))
 }
 
 /// Collects the rows the runner writes, in order.
@@ -215,7 +224,11 @@ fn run_study<'py>(
         None => cpus,
         Some(0) => return Err(argument(py, "--jobs", "must be at least 1")),
         Some(j) if j > 1024 => {
-            return Err(argument(py, "--jobs", format!("{j} is above the limit of 1024 threads")))
+            return Err(argument(
+                py,
+                "--jobs",
+                format!("{j} is above the limit of 1024 threads"),
+            ))
         }
         Some(j) => j,
     };
@@ -252,9 +265,7 @@ fn run_study<'py>(
     // Ctrl-C: the run has stopped cleanly and its files keep every finished row
     let (summary, rows) = result?.map_err(|e| to_py(py, &e))?;
     let mut all = if summary.resumed > 0 {
-        let csv = summary
-            .out_dir
-            .join(rmct_study::export::files::RESULTS_CSV);
+        let csv = summary.out_dir.join(rmct_study::export::files::RESULTS_CSV);
         let table = rmct_study::export::ResultsTable::read(&csv).map_err(|e| to_py(py, &e))?;
         columns::kept_rows(&study, &table, summary.resumed, 0, 1).map_err(|e| to_py(py, &e))?
     } else {
@@ -303,7 +314,10 @@ fn evaluate<'py>(
             return Err(argument(
                 py,
                 "metrics",
-                format!("unknown metric `{m}` (expected one of {})", metric_names().join(", ")),
+                format!(
+                    "unknown metric `{m}` (expected one of {})",
+                    metric_names().join(", ")
+                ),
             ));
         }
     }
@@ -343,8 +357,7 @@ fn evaluate<'py>(
         overrides: design.overrides.clone(),
         limits: Limits::default(),
     };
-    let study =
-        Study::from_source_with(&study_path, text, &options).map_err(|e| to_py(py, &e))?;
+    let study = Study::from_source_with(&study_path, text, &options).map_err(|e| to_py(py, &e))?;
     let study_ref = &study;
     let row = interrupt::run(py, None, || {
         rmct_study::evaluate(study_ref, &study_ref.point(0))
@@ -375,10 +388,8 @@ fn compare<'py>(
     let ka = coupling_kind(py, "--coupling-a", coupling_a)?;
     let kb = coupling_kind(py, "--coupling-b", coupling_b)?;
     let work = || -> Result<_, rmct_study::Error> {
-        let is_table = |p: &std::path::Path| {
-            p.extension()
-                .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-        };
+        let is_table =
+            |p: &std::path::Path| p.extension().is_some_and(|e| e.eq_ignore_ascii_case("csv"));
         // the sides and poses as `studies compare` picks them (crates/cli/src/compare.rs)
         let side = |p: &std::path::Path, kind: CouplingKind| -> Result<Side, rmct_study::Error> {
             if is_table(p) {
@@ -467,7 +478,6 @@ fn resolve_study(py: Python<'_>, name: &str) -> PyResult<PathBuf> {
 pub mod rmct_ext {
     #[pymodule_export]
     use super::{
-        compare, evaluate, load, metric_names, resolve_study, run_study, simulate, torque,
-        PyDesign,
+        compare, evaluate, load, metric_names, resolve_study, run_study, simulate, torque, PyDesign,
     };
 }

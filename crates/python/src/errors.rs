@@ -18,10 +18,28 @@ struct Location {
 }
 
 /// A command-line flag or `--set KEY=VALUE` as the Python keyword or design key it stands for:
-/// `--alpha-deg` → `alpha_deg`, `--set motor.resistance_ohm=x` → `motor.resistance_ohm`.
+/// `--alpha-deg` → `alpha_deg`, `--duration` → `duration_s`, `--set motor.resistance_ohm=x` →
+/// `motor.resistance_ohm`.
 fn python_key(flag: &str) -> String {
     if let Some(set) = flag.strip_prefix("--set ") {
-        return set.split_once('=').map_or(set, |(k, _)| k).trim().to_string();
+        return set
+            .split_once('=')
+            .map_or(set, |(k, _)| k)
+            .trim()
+            .to_string();
+    }
+    // the flags whose Python keyword adds the unit the flag's help gives
+    let named = match flag {
+        "--duration" => Some("duration_s"),
+        "--sample-interval" => Some("sample_interval_s"),
+        "--dt" => Some("dt_s"),
+        "--voltage" => Some("voltage_v"),
+        "--alpha-move-at" => Some("alpha_move_at_s"),
+        "--load-torque" => Some("load_torque_nm"),
+        _ => None,
+    };
+    if let Some(n) = named {
+        return n.to_string();
     }
     match flag.strip_prefix("--") {
         Some(f) => f.replace('-', "_"),
@@ -98,9 +116,12 @@ pub fn to_py(py: Python<'_>, e: &Error) -> PyErr {
     let made = (|| -> PyResult<PyErr> {
         let module = py.import("rmct._errors")?;
         let obj = if at.input {
-            module
-                .getattr("DesignError")?
-                .call1((message.clone(), file.clone(), at.line, at.key.clone()))?
+            module.getattr("DesignError")?.call1((
+                message.clone(),
+                file.clone(),
+                at.line,
+                at.key.clone(),
+            ))?
         } else {
             module
                 .getattr("RunError")?

@@ -42,7 +42,7 @@ pub use error::Error;
 pub use geometry::Geometry;
 pub use material::Steel;
 pub use mesh::grid::MeshResolution;
-pub use mesh::{MeshCoupling, MeshModel, MeshSolution};
+pub use mesh::{MeshCoupling, MeshModel, MeshSolution, MeshSolver};
 pub use solve::SolveOptions;
 pub use torque::{BranchFlux, NetworkSolution, ReluctanceNetwork};
 pub use torque_map::{reluctance_coupling, TorqueMap, TorqueMapOptions};

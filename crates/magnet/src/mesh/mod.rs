@@ -33,6 +33,7 @@
 
 pub mod bodies;
 pub mod grid;
+pub mod multigrid;
 pub mod pcg;
 
 use crate::error::Error;
@@ -50,6 +51,17 @@ pub const PCG_TOLERANCE: f64 = 1e-9;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
 
+/// Preconditioner of the conjugate gradients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MeshSolver {
+    /// The geometric multigrid V-cycle of [`multigrid`] (the default).
+    #[default]
+    Multigrid,
+    /// The modified incomplete Cholesky factorisation MIC(0) of [`pcg`] (the solver before the
+    /// multigrid; kept for the bench and the tests that compare the two).
+    Mic,
+}
+
 /// The mesh level of one geometry.
 #[derive(Debug, Clone)]
 pub struct MeshModel {
@@ -57,6 +69,7 @@ pub struct MeshModel {
     grid: Grid,
     resolution: MeshResolution,
     mu_s: f64,
+    solver: MeshSolver,
 }
 
 /// The solved mesh at one pose.
@@ -116,7 +129,19 @@ impl MeshModel {
             grid,
             resolution,
             mu_s,
+            solver: MeshSolver::default(),
         })
+    }
+
+    /// The same model with the preconditioner `solver`.
+    pub fn with_solver(mut self, solver: MeshSolver) -> Self {
+        self.solver = solver;
+        self
+    }
+
+    /// The preconditioner.
+    pub fn solver(&self) -> MeshSolver {
+        self.solver
     }
 
     /// The grid.
@@ -145,7 +170,13 @@ impl MeshModel {
         }
         let fr = self.fractions(s);
         let sys = self.assemble(&fr);
-        let sol = pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS);
+        let sol = match self.solver {
+            MeshSolver::Mic => pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS),
+            MeshSolver::Multigrid => {
+                let mg = multigrid::Multigrid::new(&sys.k);
+                pcg::solve_multigrid(&sys.k, &mg, &sys.b, None, PCG_TOLERANCE, PCG_MAX_ITERATIONS)
+            }
+        };
         if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * PCG_TOLERANCE {
             return Err(Error::NotConverged {
                 iters: sol.iterations,

@@ -26,7 +26,8 @@ pub struct Stencil {
 }
 
 impl Stencil {
-    fn matvec(&self, x: &[f64], y: &mut [f64]) {
+    /// y = K·x.
+    pub fn matvec(&self, x: &[f64], y: &mut [f64]) {
         let [nr, nt, np] = self.dims;
         let st = np;
         let sr = nt * np;
@@ -86,7 +87,12 @@ impl Stencil {
     /// neighbour j would create between i and j's other upper neighbours k is dropped and,
     /// weighted by [`MIC_OMEGA`], lumped into the diagonal,
     /// d_i = k_ii − Σ_j (G_ij/d_j)·(G_ij + ω·Σ_k G_jk).
-    fn pivots(&self) -> Vec<f64> {
+    pub fn pivots(&self) -> Vec<f64> {
+        self.pivots_with(MIC_OMEGA)
+    }
+
+    /// The pivots of [`Self::pivots`] at lumping weight `omega` (0: plain D-ILU).
+    pub fn pivots_with(&self, omega: f64) -> Vec<f64> {
         let n = self.diag.len();
         let mut d = self.diag.clone();
         let mut up = Vec::with_capacity(4);
@@ -98,14 +104,14 @@ impl Stencil {
             self.upper(j, &mut up);
             let total: f64 = up.iter().map(|x| x.1).sum();
             for &(k, g) in &up {
-                sub[k] += g / dj * (g + MIC_OMEGA * (total - g));
+                sub[k] += g / dj * (g + omega * (total - g));
             }
         }
         d
     }
 
-    /// z = M⁻¹·r.
-    fn precondition(&self, d: &[f64], r: &[f64], z: &mut [f64]) {
+    /// z = M⁻¹·r, M = (D + L)·D⁻¹·(D + Lᵀ) with the pivots `d`.
+    pub fn precondition(&self, d: &[f64], r: &[f64], z: &mut [f64]) {
         let [nr, nt, np] = self.dims;
         let (st, sr) = (np, nt * np);
         // (D + L) y = r
@@ -168,12 +174,55 @@ pub struct PcgResult {
     pub relative_residual: f64,
 }
 
-/// Solves K·x = b from x = 0 to ‖r‖ ≤ `tol`·‖b‖, at most `max_iter` iterations.
+/// Solves K·x = b from x = 0 to ‖r‖ ≤ `tol`·‖b‖, at most `max_iter` iterations, MIC(0)
+/// preconditioned (the solver of [`super::MeshSolver::Mic`]).
 pub fn solve(k: &Stencil, b: &[f64], tol: f64, max_iter: usize) -> PcgResult {
+    let d = k.pivots();
+    solve_mic(k, &d, b, None, tol, max_iter)
+}
+
+/// [`solve`] with the MIC(0) pivots `d` given and an optional start `x0`.
+pub fn solve_mic(
+    k: &Stencil,
+    d: &[f64],
+    b: &[f64],
+    x0: Option<&[f64]>,
+    tol: f64,
+    max_iter: usize,
+) -> PcgResult {
+    cg(k, b, x0, tol, max_iter, |r, z| k.precondition(d, r, z))
+}
+
+/// Solves K·x = b from `x0` (or 0), preconditioned by one multigrid V-cycle per iteration
+/// ([`super::multigrid`]).
+pub fn solve_multigrid(
+    k: &Stencil,
+    mg: &super::multigrid::Multigrid,
+    b: &[f64],
+    x0: Option<&[f64]>,
+    tol: f64,
+    max_iter: usize,
+) -> PcgResult {
+    cg(k, b, x0, tol, max_iter, |r, z| mg.apply(r, z))
+}
+
+/// Preconditioned conjugate gradients from `x0` (or 0) to ‖b − K·x‖ ≤ `tol`·‖b‖, the
+/// preconditioner z = M⁻¹·r given as `precond(r, z)` (symmetric positive definite).
+fn cg(
+    k: &Stencil,
+    b: &[f64],
+    x0: Option<&[f64]>,
+    tol: f64,
+    max_iter: usize,
+    mut precond: impl FnMut(&[f64], &mut [f64]),
+) -> PcgResult {
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
     let bn = dot(b, b).sqrt();
-    let mut x = vec![0.0; n];
+    let mut x = match x0 {
+        Some(v) if v.len() == n && bn > 0.0 => v.to_vec(),
+        _ => vec![0.0; n],
+    };
     if bn == 0.0 {
         return PcgResult {
             x,
@@ -181,15 +230,27 @@ pub fn solve(k: &Stencil, b: &[f64], tol: f64, max_iter: usize) -> PcgResult {
             relative_residual: 0.0,
         };
     }
-    let d = k.pivots();
     let mut r = b.to_vec();
-    let mut z = vec![0.0; n];
-    k.precondition(&d, &r, &mut z);
-    let mut p = z.clone();
     let mut q = vec![0.0; n];
+    if x0.is_some() {
+        k.matvec(&x, &mut q);
+        for (ri, qi) in r.iter_mut().zip(&q) {
+            *ri -= qi;
+        }
+    }
+    let mut rn = dot(&r, &r).sqrt();
+    if rn <= tol * bn {
+        return PcgResult {
+            x,
+            iterations: 0,
+            relative_residual: rn / bn,
+        };
+    }
+    let mut z = vec![0.0; n];
+    precond(&r, &mut z);
+    let mut p = z.clone();
     let mut rz = dot(&r, &z);
     let mut it = 0;
-    let mut rn = bn;
     while it < max_iter {
         k.matvec(&p, &mut q);
         let alpha = rz / dot(&p, &q);
@@ -199,10 +260,10 @@ pub fn solve(k: &Stencil, b: &[f64], tol: f64, max_iter: usize) -> PcgResult {
         }
         it += 1;
         rn = dot(&r, &r).sqrt();
-        if rn <= tol * bn {
+        if rn <= tol * bn || !rn.is_finite() {
             break;
         }
-        k.precondition(&d, &r, &mut z);
+        precond(&r, &mut z);
         let rz_new = dot(&r, &z);
         let beta = rz_new / rz;
         rz = rz_new;

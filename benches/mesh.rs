@@ -1,9 +1,10 @@
 //! Criterion benches of the mesh level (`rmct_magnet::mesh`): one pose (α = 30°, θh = 22.5°,
-//! twist 10°) of the FEM geometry on the coarse and the default (medium) mesh: fractions,
-//! assembly, conjugate gradients and Maxwell stress.
+//! twist 10°) of the FEM geometry on the coarse and the default (medium) mesh, all of
+//! fractions, assembly, conjugate gradients and Maxwell stress, with the multigrid
+//! preconditioner (the default) and with MIC(0) (the slower solver), in one run.
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{AngleState, Design};
-use rmct_magnet::{Geometry, MeshModel, MeshResolution};
+use rmct_magnet::{Geometry, MeshModel, MeshResolution, MeshSolver};
 
 const FEM_DESIGN: &str = include_str!("../geometry/fem_n4.toml");
 
@@ -14,11 +15,15 @@ fn mesh_pose(c: &mut Criterion) {
     let mut group = c.benchmark_group("mesh");
     group.sample_size(10);
     for (name, res) in [
-        ("mesh_pose_coarse", MeshResolution::coarse()),
-        ("mesh_pose_medium", MeshResolution::medium()),
+        ("coarse", MeshResolution::coarse()),
+        ("medium", MeshResolution::medium()),
     ] {
-        let m = MeshModel::new(g.clone(), res).unwrap();
-        group.bench_function(name, |b| b.iter(|| m.evaluate(&s).unwrap()));
+        for (solver, tag) in [(MeshSolver::Multigrid, "multigrid"), (MeshSolver::Mic, "mic")] {
+            let m = MeshModel::new(g.clone(), res).unwrap().with_solver(solver);
+            group.bench_function(format!("mesh_pose_{name}_{tag}"), |b| {
+                b.iter(|| m.evaluate(&s).unwrap())
+            });
+        }
     }
     group.finish();
 }

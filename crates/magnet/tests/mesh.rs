@@ -3,7 +3,7 @@
 //! each, on two threads).
 use rmct_core::design::Design;
 use rmct_core::AngleState;
-use rmct_magnet::{Geometry, MeshModel, MeshResolution};
+use rmct_magnet::{Geometry, MeshModel, MeshResolution, MeshSolver};
 
 const FEM_DESIGN: &str = include_str!("../../../geometry/fem_n4.toml");
 const FEM_CSV: &str = include_str!("../../../tests/data/fem/coupling3d_n4_linear.csv");
@@ -338,5 +338,44 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
         );
         // issue 8: within 20 % at every α = 10, 20 and 30° pose
         assert!(err.abs() <= 0.2, "fork {r:?}: {:+.1} %", 100.0 * err);
+    }
+}
+
+#[test]
+fn multigrid_mic_and_warm_starts_give_the_same_torques() {
+    // the two preconditioners solve one system to the CG tolerance, and a warm start from the
+    // previous pose changes the answer only to that tolerance: torques within 1e-4 of the peak
+    // (about 0.25 N·m on this geometry), co-energy to 1e-8
+    let mg = model(MeshResolution::coarse());
+    assert_eq!(mg.solver(), MeshSolver::Multigrid);
+    let mic = model(MeshResolution::coarse()).with_solver(MeshSolver::Mic);
+    let poses = [
+        pose(0.0, 0.0, 20.0),
+        pose(30.0, 22.5, 10.0),
+        pose(30.0, 22.5, 12.5),
+    ];
+    let warm = mg.evaluate_poses(&poses);
+    let bound = 1e-4 * 0.25;
+    for (s, w) in poses.iter().zip(warm) {
+        let a = mg.evaluate(s).unwrap();
+        let b = mic.evaluate(s).unwrap();
+        let w = w.unwrap();
+        assert!(
+            a.iterations < b.iterations,
+            "{} vs {}",
+            a.iterations,
+            b.iterations
+        );
+        for (x, y) in [(&a, &b), (&a, &w)] {
+            let (t, u) = (x.torques, y.torques);
+            for (p, q) in [
+                (t.propeller_nm, u.propeller_nm),
+                (t.motor_nm, u.motor_nm),
+                (t.fork_nm, u.fork_nm),
+            ] {
+                assert!((p - q).abs() < bound, "{s:?}: {t:?} vs {u:?}");
+            }
+            assert!((x.coenergy_j - y.coenergy_j).abs() < 1e-8 * x.coenergy_j.abs());
+        }
     }
 }

@@ -133,6 +133,20 @@ impl Bodies {
         }
     }
 
+    /// Whether the whole line of latitude (ρ, z) is air: outside the core, beyond the limbs'
+    /// height from the rotor's equator at every azimuth (|z3·p| ≥ |z3_z·z| − ρ·|z3_xy|), or
+    /// beyond the carrier's height (conservative bounds: `false` when unsure).
+    fn line_is_air(&self, rho: f64, z: f64) -> bool {
+        let r2 = rho * rho + z * z;
+        if r2 <= self.rc * self.rc {
+            false
+        } else if r2 <= self.rs * self.rs {
+            (self.z3.z * z).abs() - rho * self.z3.x.hypot(self.z3.y) > self.half_hl * (1.0 + 1e-9)
+        } else {
+            z.abs() > self.half_hp.max(self.half_hm) * (1.0 + 1e-9)
+        }
+    }
+
     /// Azimuths in [0, 2π) where the line of latitude (ρ, z) crosses a plane bounding a body.
     fn breakpoints(&self, rho: f64, z: f64, out: &mut Vec<f64>) {
         // w·p + c = 0 with p = (ρ cos φ, ρ sin φ, z)
@@ -162,6 +176,10 @@ impl Bodies {
                 plane(et, self.half_t);
                 plane(er, -self.ri);
                 plane(er, -(self.ri + self.lm));
+                if rho <= self.half_t {
+                    // the slot's half-plane er·p > 0 (matters only this close to the axis)
+                    plane(er, 0.0);
+                }
             }
         }
     }
@@ -234,35 +252,48 @@ pub fn fractions(grid: &Grid, g: &Geometry, b: &Bodies, samples: usize) -> Fract
             for (r, th, w) in lines {
                 let w = w / wsum;
                 let (rho, z) = (r * th.sin(), r * th.cos());
+                if b.line_is_air(rho, z) {
+                    continue;
+                }
                 bp.clear();
                 b.breakpoints(rho, z, &mut bp);
-                for ip in 0..=np {
-                    bp.push(ip as f64 * dphi);
-                }
+                bp.push(0.0);
+                bp.push(2.0 * PI);
                 bp.sort_by(|x, y| x.total_cmp(y));
+                // the material is constant between two breakpoints: one test per interval,
+                // its length shared out over the cells it spans (the cells' faces are not
+                // material boundaries)
                 for s in bp.windows(2) {
                     let (pa, pb) = (s[0], s[1]);
                     if pb - pa <= 1e-15 {
                         continue;
                     }
                     let mid = 0.5 * (pa + pb);
-                    let ip = ((mid / dphi) as usize).min(np - 1);
                     let p = Vector3::new(rho * mid.cos(), rho * mid.sin(), z);
                     let m = b.material(&p);
                     if m == Material::Air {
                         continue;
                     }
-                    let idx = grid.index(ir, it, ip);
-                    let f = w * (pb - pa) / dphi;
-                    match m {
-                        Material::Steel => {
-                            fr.steel[idx] += f;
+                    let first = ((pa / dphi) as usize).min(np - 1);
+                    let last = ((pb / dphi) as usize).min(np - 1);
+                    for ip in first..=last {
+                        let lo = pa.max(ip as f64 * dphi);
+                        let hi = pb.min((ip + 1) as f64 * dphi);
+                        if hi - lo <= 1e-15 {
+                            continue;
                         }
-                        Material::Magnet(km) => {
-                            fr.magnet[idx] += f;
-                            fr.magnetisation[idx] += b.slots[km].1 * (b.sign[km] * f);
+                        let idx = grid.index(ir, it, ip);
+                        let f = w * (hi - lo) / dphi;
+                        match m {
+                            Material::Steel => {
+                                fr.steel[idx] += f;
+                            }
+                            Material::Magnet(km) => {
+                                fr.magnet[idx] += f;
+                                fr.magnetisation[idx] += b.slots[km].1 * (b.sign[km] * f);
+                            }
+                            Material::Air => {}
                         }
-                        Material::Air => {}
                     }
                 }
             }

@@ -35,6 +35,7 @@ pub mod bodies;
 pub mod grid;
 pub mod multigrid;
 pub mod pcg;
+pub mod richardson;
 
 use crate::error::Error;
 use crate::geometry::Geometry;
@@ -51,14 +52,17 @@ pub const PCG_TOLERANCE: f64 = 1e-9;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
 
+/// Poses per warm-started run of [`MeshModel::evaluate_poses`].
+pub const SEQUENCE_CHUNK: usize = 4;
+
 /// Preconditioner of the conjugate gradients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum MeshSolver {
     /// The geometric multigrid V-cycle of [`multigrid`] (the default).
     #[default]
     Multigrid,
-    /// The modified incomplete Cholesky factorisation MIC(0) of [`pcg`] (the solver before the
-    /// multigrid; kept for the bench and the tests that compare the two).
+    /// The modified incomplete Cholesky factorisation MIC(0) of [`pcg`] (slower; kept for the
+    /// bench and the tests that compare the two).
     Mic,
 }
 
@@ -70,6 +74,7 @@ pub struct MeshModel {
     resolution: MeshResolution,
     mu_s: f64,
     solver: MeshSolver,
+    tolerance: f64,
 }
 
 /// The solved mesh at one pose.
@@ -130,12 +135,20 @@ impl MeshModel {
             resolution,
             mu_s,
             solver: MeshSolver::default(),
+            tolerance: PCG_TOLERANCE,
         })
     }
 
     /// The same model with the preconditioner `solver`.
     pub fn with_solver(mut self, solver: MeshSolver) -> Self {
         self.solver = solver;
+        self
+    }
+
+    /// The same model with the conjugate gradients stopping at the relative residual
+    /// `tolerance` instead of [`PCG_TOLERANCE`].
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = tolerance;
         self
     }
 
@@ -161,8 +174,17 @@ impl MeshModel {
         fractions(&self.grid, &self.geometry, &b, self.resolution.samples)
     }
 
-    /// Solves the mesh at pose `s`.
+    /// Solves the mesh at pose `s` from ψ = 0.
     pub fn evaluate(&self, s: &AngleState) -> Result<MeshSolution, Error> {
+        let mut psi = Vec::new();
+        self.evaluate_warm(s, &mut psi)
+    }
+
+    /// Solves the mesh at pose `s`, the conjugate gradients started from `psi` when it holds a
+    /// potential of this grid (the previous pose of a sequence: a warm start), else from ψ = 0;
+    /// `psi` is left holding this pose's potential. The answer is the same to the solver's
+    /// tolerance, not to the bit, as from ψ = 0.
+    pub fn evaluate_warm(&self, s: &AngleState, psi: &mut Vec<f64>) -> Result<MeshSolution, Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
                 what: "angle state".into(),
@@ -170,20 +192,25 @@ impl MeshModel {
         }
         let fr = self.fractions(s);
         let sys = self.assemble(&fr);
+        let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
         let sol = match self.solver {
-            MeshSolver::Mic => pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS),
+            MeshSolver::Mic => {
+                let d = sys.k.pivots();
+                pcg::solve_mic(&sys.k, &d, &sys.b, x0, self.tolerance, PCG_MAX_ITERATIONS)
+            }
             MeshSolver::Multigrid => {
                 let mg = multigrid::Multigrid::new(&sys.k);
-                pcg::solve_multigrid(&sys.k, &mg, &sys.b, None, PCG_TOLERANCE, PCG_MAX_ITERATIONS)
+                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, self.tolerance, PCG_MAX_ITERATIONS)
             }
         };
-        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * PCG_TOLERANCE {
+        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * self.tolerance {
             return Err(Error::NotConverged {
                 iters: sol.iterations,
                 residual: sol.relative_residual,
             });
         }
-        let psi = &sol.x;
+        *psi = sol.x;
+        let psi = psi.as_slice();
         let coenergy = sys.coenergy(psi);
         let spheres = self.maxwell_torques(psi, &sys);
         let t = spheres.iter().sum::<Vector3<f64>>() / spheres.len() as f64;
@@ -208,6 +235,23 @@ impl MeshModel {
             iterations: sol.iterations,
             unknowns: self.grid.cells(),
         })
+    }
+
+    /// Solves the mesh at every pose of `poses`, in order: runs of [`SEQUENCE_CHUNK`]
+    /// consecutive poses in parallel (rayon), each pose of a run warm-started from the one
+    /// before ([`Self::evaluate_warm`]). The runs do not depend on the thread count, so neither
+    /// do the bytes.
+    pub fn evaluate_poses(&self, poses: &[AngleState]) -> Vec<Result<MeshSolution, Error>> {
+        use rayon::prelude::*;
+        poses
+            .par_chunks(SEQUENCE_CHUNK)
+            .flat_map_iter(|run| {
+                let mut psi = Vec::new();
+                run.iter()
+                    .map(|s| self.evaluate_warm(s, &mut psi))
+                    .collect::<Vec<_>>()
+            })
+            .collect()
     }
 
     fn assemble(&self, fr: &Fractions) -> System {

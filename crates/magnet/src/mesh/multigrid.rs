@@ -1,29 +1,36 @@
 //! Geometric multigrid preconditioner of the grid's 7-point matrix (docs/models.md, "Solver").
 //!
-//! Levels: the fine grid's cells are aggregated 2 × 2 × 2 along (r, θ, φ) (an odd count leaves
-//! one aggregate of three; a direction of fewer than four cells is not coarsened, φ stays
-//! periodic) until at most [`COARSEST_CELLS`] cells remain. Prolongation P is piecewise constant
-//! on the aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for piecewise-constant
-//! P is again a 7-point stencil: the permeance between two aggregates is the sum of the fine
-//! permeances across their interface, and the diagonal the sum of the fine diagonals less twice
-//! the permeances inside the aggregate. So the coarse levels see the steel–air contrast exactly
-//! as the fine one does (the interpolation is not geometric across a material jump, the usual
-//! failure of geometric multigrid with jumping coefficients).
+//! Levels: the cells of a level are aggregated in pairs along the two directions of (r, θ, φ)
+//! of the largest total permeance ([`COARSENED_DIRECTIONS`]; an odd count leaves one aggregate of
+//! three; a direction of fewer than four cells is not coarsened; φ stays periodic) until at
+//! most [`COARSEST_CELLS`] cells remain. On these grids the radial permeances of the thin gap
+//! and edge layers and the azimuthal ones near the axis dominate; the weakest direction is left
+//! fine, because the smoother does not smooth the error along a weak coupling (coarsening all
+//! three directions took 66 iterations on the coarse mesh, two 43). Prolongation P is piecewise
+//! constant on the aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for
+//! piecewise-constant P is again a 7-point stencil: the permeance between two aggregates is the
+//! sum of the fine permeances across their interface, and the diagonal the sum of the fine
+//! diagonals less twice the permeances inside the aggregate. So the coarse levels see the
+//! steel–air contrast as the fine one does (no geometric interpolation across a material jump,
+//! the usual failure of geometric multigrid with jumping coefficients).
 //!
-//! One application z = B·r is a symmetric V-cycle: pre-smoothing z = M⁻¹·r with the MIC(0)
-//! factorisation M of [`super::pcg`] at weight [`SMOOTHER_OMEGA`] (an incomplete factorisation
-//! smooths the anisotropic, graded cells that point smoothers leave rough), restriction of the
-//! residual r_c = Pᵀ·(r − K·z), the coarse correction z += P·B_c·r_c, and the same smoothing
-//! again (z += M⁻¹·(r − K·z)). Pre- and post-smoother are the one symmetric M, so B is symmetric;
-//! the coarsest level is solved to [`COARSEST_TOLERANCE`] by MIC-preconditioned CG. Everything
-//! is sequential: the bytes do not depend on the thread count.
+//! One application z = B·r is a symmetric V-cycle: pre-smoothing z = M⁻¹·r with the incomplete
+//! factorisation M of [`super::pcg`] at lumping weight [`SMOOTHER_OMEGA`] (plain D-ILU: with
+//! the lumped fill of MIC the smoother over-corrects some modes and the cycle loses positive
+//! definiteness), restriction of the residual r_c = Pᵀ·(r − K·z), the coarse correction
+//! z += P·B_c·r_c, and the same smoothing again (z += M⁻¹·(r − K·z)). Pre- and post-smoother
+//! are the one symmetric M, so B is symmetric; the coarsest level is solved exactly by a dense
+//! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
+//! count.
 
 use super::pcg::Stencil;
 
-/// Levels stop when a level has at most this many cells.
-pub const COARSEST_CELLS: usize = 1500;
-/// Relative residual of the coarsest level's solve.
-pub const COARSEST_TOLERANCE: f64 = 1e-12;
+/// Levels stop when a level has at most this many cells (solved by a dense Cholesky
+/// factorisation).
+pub const COARSEST_CELLS: usize = 200;
+/// Directions coarsened per level: the two of the largest total permeance (the third, the
+/// weakest coupled, is left: the smoother does not smooth the error along a weak coupling).
+pub const COARSENED_DIRECTIONS: usize = 2;
 /// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
 pub const SMOOTHER_OMEGA: f64 = 0.0;
 
@@ -36,11 +43,122 @@ fn aggregate(n: usize) -> (Vec<usize>, usize) {
     ((0..n).map(|i| (i / 2).min(nc - 1)).collect(), nc)
 }
 
-/// One level: its matrix, its smoother's pivots, and the map of its cells to the next level's.
+/// y = K·x, row by row along φ (the same product as [`Stencil::matvec`], in a loop order the
+/// compiler vectorises).
+pub fn matvec(k: &Stencil, x: &[f64], y: &mut [f64]) {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            let yl = &mut y[b..e];
+            let xl = &x[b..e];
+            let dl = &k.diag[b..e];
+            let gp = &k.g_p[b..e];
+            for ip in 0..np {
+                yl[ip] = dl[ip] * xl[ip];
+            }
+            for ip in 0..np - 1 {
+                yl[ip] -= gp[ip] * xl[ip + 1];
+                yl[ip + 1] -= gp[ip] * xl[ip];
+            }
+            yl[np - 1] -= gp[np - 1] * xl[0];
+            yl[0] -= gp[np - 1] * xl[np - 1];
+            let mut add = |g: &[f64], xn: &[f64]| {
+                for ip in 0..np {
+                    yl[ip] -= g[ip] * xn[ip];
+                }
+            };
+            if it + 1 < nt {
+                add(&k.g_t[b..e], &x[b + st..e + st]);
+            }
+            if it > 0 {
+                add(&k.g_t[b - st..e - st], &x[b - st..e - st]);
+            }
+            if ir + 1 < nr {
+                add(&k.g_r[b..e], &x[b + sr..e + sr]);
+            }
+            if ir > 0 {
+                add(&k.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
+            }
+        }
+    }
+}
+
+/// z = M⁻¹·r for the incomplete factorisation M = (D + L)·D⁻¹·(D + Lᵀ) with the inverse
+/// pivots `inv_d` (the same operator as [`Stencil::precondition`]; the terms from the θ and r
+/// neighbours, already known, are gathered per φ row before the recurrence along it).
+pub fn precondition(k: &Stencil, inv_d: &[f64], r: &[f64], z: &mut [f64]) {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    let mut s = vec![0.0; np];
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            s.copy_from_slice(&r[b..e]);
+            if it > 0 {
+                let (g, zn) = (&k.g_t[b - st..e - st], &z[b - st..e - st]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            if ir > 0 {
+                let (g, zn) = (&k.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            let gp = &k.g_p[b..e];
+            let id = &inv_d[b..e];
+            let zl = &mut z[b..e];
+            let mut prev = s[0] * id[0];
+            zl[0] = prev;
+            for ip in 1..np - 1 {
+                prev = (s[ip] + gp[ip - 1] * prev) * id[ip];
+                zl[ip] = prev;
+            }
+            zl[np - 1] = (s[np - 1] + gp[np - 2] * prev + gp[np - 1] * zl[0]) * id[np - 1];
+        }
+    }
+    for ir in (0..nr).rev() {
+        for it in (0..nt).rev() {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            s.fill(0.0);
+            if it + 1 < nt {
+                let (g, zn) = (&k.g_t[b..e], &z[b + st..e + st]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            if ir + 1 < nr {
+                let (g, zn) = (&k.g_r[b..e], &z[b + sr..e + sr]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            let gp = &k.g_p[b..e];
+            let id = &inv_d[b..e];
+            let zl = &mut z[b..e];
+            let mut next = zl[np - 1] + s[np - 1] * id[np - 1];
+            zl[np - 1] = next;
+            for ip in (1..np - 1).rev() {
+                next = zl[ip] + (s[ip] + gp[ip] * next) * id[ip];
+                zl[ip] = next;
+            }
+            zl[0] += (s[0] + gp[0] * next + gp[np - 1] * zl[np - 1]) * id[0];
+        }
+    }
+}
+
+/// One level: its matrix, its smoother's inverse pivots, and the map of its cells to the next
+/// level's.
 #[derive(Debug, Clone)]
 struct Level {
     k: Stencil,
-    pivots: Vec<f64>,
+    inv_pivots: Vec<f64>,
     /// Coarse cell of every cell (empty on the coarsest level).
     to_coarse: Vec<usize>,
 }
@@ -49,16 +167,26 @@ struct Level {
 #[derive(Debug, Clone)]
 pub struct Multigrid {
     levels: Vec<Level>,
-    /// Pivots of the coarsest solve's MIC(0) preconditioner.
-    coarsest_pivots: Vec<f64>,
+    /// Cholesky factor of the coarsest matrix (dense, lower, row-major).
+    coarsest: Vec<f64>,
 }
 
 /// Galerkin coarse stencil of `k` under the tensor aggregation (module doc), and the map.
 fn coarsen(k: &Stencil) -> (Stencil, Vec<usize>) {
     let [nr, nt, np] = k.dims;
-    let (mr, cr) = aggregate(nr);
-    let (mt, ct) = aggregate(nt);
-    let (mp, cp) = aggregate(np);
+    // coarsen along the directions of the strongest total coupling (module doc)
+    let sums = [
+        k.g_r.iter().sum::<f64>(),
+        k.g_t.iter().sum::<f64>(),
+        k.g_p.iter().sum::<f64>(),
+    ];
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| sums[b].total_cmp(&sums[a]));
+    let on = |d: usize| order[..COARSENED_DIRECTIONS].contains(&d) && k.dims[d] >= 4;
+    let keep = |n: usize| -> (Vec<usize>, usize) { ((0..n).collect(), n) };
+    let (mr, cr) = if on(0) { aggregate(nr) } else { keep(nr) };
+    let (mt, ct) = if on(1) { aggregate(nt) } else { keep(nt) };
+    let (mp, cp) = if on(2) { aggregate(np) } else { keep(np) };
     let nc = cr * ct * cp;
     let idx = |ir: usize, it: usize, ip: usize| (ir * ct + it) * cp + ip;
     let mut c = Stencil {
@@ -105,6 +233,38 @@ fn coarsen(k: &Stencil) -> (Stencil, Vec<usize>) {
     (c, map)
 }
 
+/// Dense Cholesky factor L (K = L·Lᵀ, row-major lower) of a small stencil.
+fn dense_cholesky(k: &Stencil) -> Vec<f64> {
+    let n = k.diag.len();
+    let mut a = vec![0.0; n * n];
+    let mut col = vec![0.0; n];
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = 1.0;
+        k.matvec(&e, &mut col);
+        e[j] = 0.0;
+        for i in 0..n {
+            a[i * n + j] = col[i];
+        }
+    }
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for p in 0..j {
+            d -= a[j * n + p] * a[j * n + p];
+        }
+        let d = d.max(1e-300).sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut v = a[i * n + j];
+            for p in 0..j {
+                v -= a[i * n + p] * a[j * n + p];
+            }
+            a[i * n + j] = v / d;
+        }
+    }
+    a
+}
+
 impl Multigrid {
     /// The hierarchy of `k` (module doc).
     pub fn new(k: &Stencil) -> Self {
@@ -112,25 +272,25 @@ impl Multigrid {
         let mut cur = k.clone();
         loop {
             let n = cur.diag.len();
-            let om: f64 = std::env::var("MG_OM").ok().and_then(|x| x.parse().ok()).unwrap_or(SMOOTHER_OMEGA);
-            let pivots = cur.pivots_with(om);
             let dims = cur.dims;
             if n <= COARSEST_CELLS || dims.iter().all(|&d| d < 4) {
-                let coarsest_pivots = cur.pivots_with(super::pcg::MIC_OMEGA);
+                let coarsest = dense_cholesky(&cur);
                 levels.push(Level {
                     k: cur,
-                    pivots,
+                    inv_pivots: Vec::new(),
                     to_coarse: Vec::new(),
                 });
-                return Self {
-                    levels,
-                    coarsest_pivots,
-                };
+                return Self { levels, coarsest };
             }
+            let inv_pivots = cur
+                .pivots_with(SMOOTHER_OMEGA)
+                .into_iter()
+                .map(|d| 1.0 / d)
+                .collect();
             let (next, map) = coarsen(&cur);
             levels.push(Level {
                 k: cur,
-                pivots,
+                inv_pivots,
                 to_coarse: map,
             });
             cur = next;
@@ -151,20 +311,26 @@ impl Multigrid {
         let lv = &self.levels[l];
         let n = r.len();
         if lv.to_coarse.is_empty() {
-            let sol = super::pcg::solve_mic(
-                &lv.k,
-                &self.coarsest_pivots,
-                r,
-                None,
-                COARSEST_TOLERANCE,
-                10 * n + 100,
-            );
-            z.copy_from_slice(&sol.x);
+            let a = &self.coarsest;
+            for i in 0..n {
+                let mut v = r[i];
+                for p in 0..i {
+                    v -= a[i * n + p] * z[p];
+                }
+                z[i] = v / a[i * n + i];
+            }
+            for i in (0..n).rev() {
+                let mut v = z[i];
+                for p in i + 1..n {
+                    v -= a[p * n + i] * z[p];
+                }
+                z[i] = v / a[i * n + i];
+            }
             return;
         }
-        lv.k.precondition(&lv.pivots, r, z);
+        precondition(&lv.k, &lv.inv_pivots, r, z);
         let mut res = vec![0.0; n];
-        lv.k.matvec(z, &mut res);
+        matvec(&lv.k, z, &mut res);
         for (x, b) in res.iter_mut().zip(r) {
             *x = b - *x;
         }
@@ -175,16 +341,15 @@ impl Multigrid {
         }
         let mut zc = vec![0.0; nc];
         self.cycle(l + 1, &rc, &mut zc);
-        let sc: f64 = std::env::var("MG_S").ok().and_then(|x| x.parse().ok()).unwrap_or(1.0);
         for (i, &c) in lv.to_coarse.iter().enumerate() {
-            z[i] += sc * zc[c];
+            z[i] += zc[c];
         }
-        lv.k.matvec(z, &mut res);
+        matvec(&lv.k, z, &mut res);
         for (x, b) in res.iter_mut().zip(r) {
             *x = b - *x;
         }
         let mut dz = vec![0.0; n];
-        lv.k.precondition(&lv.pivots, &res, &mut dz);
+        precondition(&lv.k, &lv.inv_pivots, &res, &mut dz);
         for (a, d) in z.iter_mut().zip(&dz) {
             *a += d;
         }
@@ -263,7 +428,10 @@ mod tests {
             let mut yc = vec![0.0; nc];
             c.matvec(&ec, &mut yc);
             for (a, b) in col.iter().zip(&yc) {
-                assert!((a - b).abs() <= 1e-12 * k.diag[0].max(1.0) * 1e3, "{a} vs {b}");
+                assert!(
+                    (a - b).abs() <= 1e-12 * k.diag[0].max(1.0) * 1e3,
+                    "{a} vs {b}"
+                );
             }
         }
     }

@@ -193,8 +193,12 @@ pub fn solve_mic(
     cg(k, b, x0, tol, max_iter, |r, z| k.precondition(d, r, z))
 }
 
-/// Solves K·x = b from `x0` (or 0), preconditioned by one multigrid V-cycle per iteration
-/// ([`super::multigrid`]).
+/// Solves K·x = b from `x0` (or 0) to ‖b − K·x‖ ≤ `tol`·‖b‖, at most `max_iter` iterations, by
+/// conjugate gradients preconditioned by one multigrid V-cycle per iteration
+/// ([`super::multigrid`]; the solver of [`super::MeshSolver::Multigrid`]). Each new direction
+/// is made K-orthogonal to the last explicitly (the flexible form FCG(1), the same iterates as
+/// the classical recurrence for a fixed symmetric preconditioner, in exact arithmetic), and the
+/// products use the vectorised kernels of [`super::multigrid`].
 pub fn solve_multigrid(
     k: &Stencil,
     mg: &super::multigrid::Multigrid,
@@ -203,7 +207,60 @@ pub fn solve_multigrid(
     tol: f64,
     max_iter: usize,
 ) -> PcgResult {
-    cg(k, b, x0, tol, max_iter, |r, z| mg.apply(r, z))
+    use super::multigrid::matvec;
+    let n = b.len();
+    let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
+    let bn = dot(b, b).sqrt();
+    let mut x = match x0 {
+        Some(v) if v.len() == n && bn > 0.0 => v.to_vec(),
+        _ => vec![0.0; n],
+    };
+    if bn == 0.0 {
+        return PcgResult {
+            x,
+            iterations: 0,
+            relative_residual: 0.0,
+        };
+    }
+    let mut r = b.to_vec();
+    let mut q = vec![0.0; n];
+    if x0.is_some_and(|v| v.len() == n) {
+        matvec(k, &x, &mut q);
+        for (ri, qi) in r.iter_mut().zip(&q) {
+            *ri -= qi;
+        }
+    }
+    let mut rn = dot(&r, &r).sqrt();
+    let mut z = vec![0.0; n];
+    let mut p = vec![0.0; n];
+    let mut pq = 0.0;
+    let mut it = 0;
+    while rn > tol * bn && rn.is_finite() && it < max_iter {
+        mg.apply(&r, &mut z);
+        if it == 0 {
+            p.copy_from_slice(&z);
+        } else {
+            // p = z − (z·q/p·q)·p, q = K·p of the last direction
+            let beta = dot(&z, &q) / pq;
+            for i in 0..n {
+                p[i] = z[i] - beta * p[i];
+            }
+        }
+        matvec(k, &p, &mut q);
+        pq = dot(&p, &q);
+        let alpha = dot(&p, &r) / pq;
+        for i in 0..n {
+            x[i] += alpha * p[i];
+            r[i] -= alpha * q[i];
+        }
+        it += 1;
+        rn = dot(&r, &r).sqrt();
+    }
+    PcgResult {
+        x,
+        iterations: it,
+        relative_residual: rn / bn,
+    }
 }
 
 /// Preconditioned conjugate gradients from `x0` (or 0) to ‖b − K·x‖ ≤ `tol`·‖b‖, the

@@ -3,7 +3,7 @@
 //! sweep 0…45° at α = 30°, θh = 22.5° of the FEM geometry, single-threaded: MIC(0)-preconditioned
 //! CG from ψ = 0 at every pose (the old solver), the multigrid-preconditioned CG from ψ = 0, and
 //! the multigrid warm-started from the previous pose (the multigrid at the relative residual
-//! `tolerance`, default the level's). Prints the time of the material fractions
+//! `tolerance`, default `MULTIGRID_TOLERANCE`; MIC(0) at `PCG_TOLERANCE`). Prints the time of the material fractions
 //! alone, the CPU seconds per pose, the CG iterations and the largest torque difference to the old
 //! solver over the peak.
 use rmct_core::{AngleState, Design};
@@ -31,7 +31,7 @@ fn main() {
     let tol: f64 = args
         .next()
         .and_then(|x| x.parse().ok())
-        .unwrap_or(rmct_magnet::mesh::PCG_TOLERANCE);
+        .unwrap_or(rmct_magnet::mesh::MULTIGRID_TOLERANCE);
     let poses: Vec<AngleState> = (0..n)
         .map(|k| {
             let tw = 45.0 * k as f64 / (n.max(2) - 1) as f64;

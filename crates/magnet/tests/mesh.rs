@@ -345,7 +345,7 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
 fn multigrid_mic_and_warm_starts_give_the_same_torques() {
     // the two preconditioners solve one system to the CG tolerance, and a warm start from the
     // previous pose changes the answer only to that tolerance: torques within 1e-4 of the peak
-    // (about 0.25 N·m on this geometry), co-energy to 1e-8
+    // (about 0.25 N·m on this geometry), co-energy to 1e-7
     let mg = model(MeshResolution::coarse());
     assert_eq!(mg.solver(), MeshSolver::Multigrid);
     let mic = model(MeshResolution::coarse()).with_solver(MeshSolver::Mic);
@@ -354,12 +354,15 @@ fn multigrid_mic_and_warm_starts_give_the_same_torques() {
         pose(30.0, 22.5, 10.0),
         pose(30.0, 22.5, 12.5),
     ];
-    let warm = mg.evaluate_poses(&poses);
+    let all = mg.evaluate_poses(&poses);
     let bound = 1e-4 * 0.25;
-    for (s, w) in poses.iter().zip(warm) {
-        let a = mg.evaluate(s).unwrap();
+    let mut psi = Vec::new();
+    for (s, p) in poses.iter().zip(all) {
+        let a = p.unwrap();
+        assert_eq!(a, mg.evaluate(s).unwrap(), "in parallel, the same bytes");
         let b = mic.evaluate(s).unwrap();
-        let w = w.unwrap();
+        // warm: from the previous pose's potential
+        let w = mg.evaluate_warm(s, &mut psi).unwrap();
         assert!(
             a.iterations < b.iterations,
             "{} vs {}",
@@ -375,7 +378,7 @@ fn multigrid_mic_and_warm_starts_give_the_same_torques() {
             ] {
                 assert!((p - q).abs() < bound, "{s:?}: {t:?} vs {u:?}");
             }
-            assert!((x.coenergy_j - y.coenergy_j).abs() < 1e-8 * x.coenergy_j.abs());
+            assert!((x.coenergy_j - y.coenergy_j).abs() < 1e-7 * x.coenergy_j.abs());
         }
     }
 }

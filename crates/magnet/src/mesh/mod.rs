@@ -47,13 +47,14 @@ use pcg::Stencil;
 use rmct_core::frames::propeller_rotation;
 use rmct_core::{AngleState, CouplingTorques};
 
-/// Relative residual the conjugate gradients stop at.
+/// Relative residual the MIC(0)-preconditioned conjugate gradients stop at.
 pub const PCG_TOLERANCE: f64 = 1e-9;
+/// Relative residual the multigrid-preconditioned conjugate gradients stop at: on the medium
+/// mesh the torques are then within 2·10⁻⁸ of the peak of the MIC(0) solution at
+/// [`PCG_TOLERANCE`] (docs/models.md, "Solver").
+pub const MULTIGRID_TOLERANCE: f64 = 1e-6;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
-
-/// Poses per warm-started run of [`MeshModel::evaluate_poses`].
-pub const SEQUENCE_CHUNK: usize = 4;
 
 /// Preconditioner of the conjugate gradients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -74,7 +75,7 @@ pub struct MeshModel {
     resolution: MeshResolution,
     mu_s: f64,
     solver: MeshSolver,
-    tolerance: f64,
+    tolerance: Option<f64>,
 }
 
 /// The solved mesh at one pose.
@@ -135,7 +136,7 @@ impl MeshModel {
             resolution,
             mu_s,
             solver: MeshSolver::default(),
-            tolerance: PCG_TOLERANCE,
+            tolerance: None,
         })
     }
 
@@ -146,10 +147,18 @@ impl MeshModel {
     }
 
     /// The same model with the conjugate gradients stopping at the relative residual
-    /// `tolerance` instead of [`PCG_TOLERANCE`].
+    /// `tolerance` instead of the solver's own ([`PCG_TOLERANCE`], [`MULTIGRID_TOLERANCE`]).
     pub fn with_tolerance(mut self, tolerance: f64) -> Self {
-        self.tolerance = tolerance;
+        self.tolerance = Some(tolerance);
         self
+    }
+
+    /// The relative residual the conjugate gradients stop at.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance.unwrap_or(match self.solver {
+            MeshSolver::Mic => PCG_TOLERANCE,
+            MeshSolver::Multigrid => MULTIGRID_TOLERANCE,
+        })
     }
 
     /// The preconditioner.
@@ -193,17 +202,18 @@ impl MeshModel {
         let fr = self.fractions(s);
         let sys = self.assemble(&fr);
         let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
+        let tol = self.tolerance();
         let sol = match self.solver {
             MeshSolver::Mic => {
                 let d = sys.k.pivots();
-                pcg::solve_mic(&sys.k, &d, &sys.b, x0, self.tolerance, PCG_MAX_ITERATIONS)
+                pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
             MeshSolver::Multigrid => {
                 let mg = multigrid::Multigrid::new(&sys.k);
-                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, self.tolerance, PCG_MAX_ITERATIONS)
+                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
         };
-        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * self.tolerance {
+        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {
             return Err(Error::NotConverged {
                 iters: sol.iterations,
                 residual: sol.relative_residual,
@@ -237,21 +247,13 @@ impl MeshModel {
         })
     }
 
-    /// Solves the mesh at every pose of `poses`, in order: runs of [`SEQUENCE_CHUNK`]
-    /// consecutive poses in parallel (rayon), each pose of a run warm-started from the one
-    /// before ([`Self::evaluate_warm`]). The runs do not depend on the thread count, so neither
-    /// do the bytes.
+    /// Solves the mesh at every pose of `poses`, in order, the poses in parallel (rayon), each
+    /// from ψ = 0 (a warm start from the previous pose of a sweep was measured to cost more
+    /// iterations, not fewer: docs/models.md, "Solver"), so the bytes do not depend on the
+    /// thread count.
     pub fn evaluate_poses(&self, poses: &[AngleState]) -> Vec<Result<MeshSolution, Error>> {
         use rayon::prelude::*;
-        poses
-            .par_chunks(SEQUENCE_CHUNK)
-            .flat_map_iter(|run| {
-                let mut psi = Vec::new();
-                run.iter()
-                    .map(|s| self.evaluate_warm(s, &mut psi))
-                    .collect::<Vec<_>>()
-            })
-            .collect()
+        poses.par_iter().map(|s| self.evaluate(s)).collect()
     }
 
     fn assemble(&self, fr: &Fractions) -> System {

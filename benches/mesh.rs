@@ -18,7 +18,10 @@ fn mesh_pose(c: &mut Criterion) {
         ("coarse", MeshResolution::coarse()),
         ("medium", MeshResolution::medium()),
     ] {
-        for (solver, tag) in [(MeshSolver::Multigrid, "multigrid"), (MeshSolver::Mic, "mic")] {
+        for (solver, tag) in [
+            (MeshSolver::Multigrid, "multigrid"),
+            (MeshSolver::Mic, "mic"),
+        ] {
             let m = MeshModel::new(g.clone(), res).unwrap().with_solver(solver);
             group.bench_function(format!("mesh_pose_{name}_{tag}"), |b| {
                 b.iter(|| m.evaluate(&s).unwrap())

@@ -70,7 +70,7 @@ fn main() {
     };
     let (rcm, rmf) = (rich(0, 1), rich(1, 2));
     let fem: Vec<[f64; 2]> = rows.iter().map(|v| [v[c[3]], v[c[4]]]).collect();
-    println!("alpha,theta_h,twist,coarse,medium,fine,R(c,m),R(m,f),fem,fork_medium,fork_fine,fork_R(c,m),fork_R(m,f),fork_fem");
+    println!("alpha,theta_h,twist,coarse,medium,fine,r_coarse_medium,r_medium_fine,fem,fork_medium,fork_fine,fork_r_coarse_medium,fork_r_medium_fine,fork_fem");
     for k in 0..poses.len() {
         let v = &rows[k];
         println!(

@@ -410,6 +410,54 @@ mod tests {
     }
 
     #[test]
+    fn vectorised_kernels_equal_the_stencil_s_own() {
+        // the row-wise product and factorisation against the cell-by-cell ones of pcg.rs, on
+        // a periodic direction of 2 cells as well as a long one
+        for dims in [[5, 4, 9], [3, 5, 2]] {
+            let k = stencil(dims);
+            let n = k.diag.len();
+            let x: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+            let (mut y0, mut y1) = (vec![0.0; n], vec![0.0; n]);
+            k.matvec(&x, &mut y0);
+            matvec(&k, &x, &mut y1);
+            let d = k.pivots_with(0.3);
+            let inv: Vec<f64> = d.iter().map(|v| 1.0 / v).collect();
+            let (mut z0, mut z1) = (vec![0.0; n], vec![0.0; n]);
+            k.precondition(&d, &x, &mut z0);
+            precondition(&k, &inv, &x, &mut z1);
+            for (a, b) in y0.iter().zip(&y1).chain(z0.iter().zip(&z1)) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
+                    "{dims:?}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn coarsest_level_is_solved_exactly() {
+        // a matrix small enough to be the coarsest level: one cycle is K⁻¹
+        let k = stencil([4, 5, 6]);
+        let n = k.diag.len();
+        assert!(n <= COARSEST_CELLS);
+        let mg = Multigrid::new(&k);
+        assert_eq!(mg.levels(), 1);
+        let b: Vec<f64> = (0..n).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
+        let mut x = vec![0.0; n];
+        mg.apply(&b, &mut x);
+        let mut kx = vec![0.0; n];
+        k.matvec(&x, &mut kx);
+        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let rn = kx
+            .iter()
+            .zip(&b)
+            .map(|(a, c)| (a - c).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(rn < 1e-10 * bn, "{rn} vs {bn}");
+    }
+
+    #[test]
     fn coarse_matrix_is_galerkin() {
         let k = stencil([9, 7, 10]);
         let (c, map) = coarsen(&k);

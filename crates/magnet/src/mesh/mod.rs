@@ -33,7 +33,9 @@
 
 pub mod bodies;
 pub mod grid;
+pub mod multigrid;
 pub mod pcg;
+pub mod richardson;
 
 use crate::error::Error;
 use crate::geometry::Geometry;
@@ -45,10 +47,25 @@ use pcg::Stencil;
 use rmct_core::frames::propeller_rotation;
 use rmct_core::{AngleState, CouplingTorques};
 
-/// Relative residual the conjugate gradients stop at.
+/// Relative residual the MIC(0)-preconditioned conjugate gradients stop at.
 pub const PCG_TOLERANCE: f64 = 1e-9;
+/// Relative residual the multigrid-preconditioned conjugate gradients stop at: on the medium
+/// mesh the torques are then within 2·10⁻⁸ of the peak of the MIC(0) solution at
+/// [`PCG_TOLERANCE`] (docs/models.md, "Solver").
+pub const MULTIGRID_TOLERANCE: f64 = 1e-6;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
+
+/// Preconditioner of the conjugate gradients.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum MeshSolver {
+    /// The geometric multigrid V-cycle of [`multigrid`] (the default).
+    #[default]
+    Multigrid,
+    /// The modified incomplete Cholesky factorisation MIC(0) of [`pcg`] (slower; kept for the
+    /// bench and the tests that compare the two).
+    Mic,
+}
 
 /// The mesh level of one geometry.
 #[derive(Debug, Clone)]
@@ -57,6 +74,8 @@ pub struct MeshModel {
     grid: Grid,
     resolution: MeshResolution,
     mu_s: f64,
+    solver: MeshSolver,
+    tolerance: Option<f64>,
 }
 
 /// The solved mesh at one pose.
@@ -116,7 +135,35 @@ impl MeshModel {
             grid,
             resolution,
             mu_s,
+            solver: MeshSolver::default(),
+            tolerance: None,
         })
+    }
+
+    /// The same model with the preconditioner `solver`.
+    pub fn with_solver(mut self, solver: MeshSolver) -> Self {
+        self.solver = solver;
+        self
+    }
+
+    /// The same model with the conjugate gradients stopping at the relative residual
+    /// `tolerance` instead of the solver's own ([`PCG_TOLERANCE`], [`MULTIGRID_TOLERANCE`]).
+    pub fn with_tolerance(mut self, tolerance: f64) -> Self {
+        self.tolerance = Some(tolerance);
+        self
+    }
+
+    /// The relative residual the conjugate gradients stop at.
+    pub fn tolerance(&self) -> f64 {
+        self.tolerance.unwrap_or(match self.solver {
+            MeshSolver::Mic => PCG_TOLERANCE,
+            MeshSolver::Multigrid => MULTIGRID_TOLERANCE,
+        })
+    }
+
+    /// The preconditioner.
+    pub fn solver(&self) -> MeshSolver {
+        self.solver
     }
 
     /// The grid.
@@ -136,8 +183,17 @@ impl MeshModel {
         fractions(&self.grid, &self.geometry, &b, self.resolution.samples)
     }
 
-    /// Solves the mesh at pose `s`.
+    /// Solves the mesh at pose `s` from ψ = 0.
     pub fn evaluate(&self, s: &AngleState) -> Result<MeshSolution, Error> {
+        let mut psi = Vec::new();
+        self.evaluate_warm(s, &mut psi)
+    }
+
+    /// Solves the mesh at pose `s`, the conjugate gradients started from `psi` when it holds a
+    /// potential of this grid (the previous pose of a sequence: a warm start), else from ψ = 0;
+    /// `psi` is left holding this pose's potential. The answer is the same to the solver's
+    /// tolerance, not to the bit, as from ψ = 0.
+    pub fn evaluate_warm(&self, s: &AngleState, psi: &mut Vec<f64>) -> Result<MeshSolution, Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
                 what: "angle state".into(),
@@ -145,14 +201,26 @@ impl MeshModel {
         }
         let fr = self.fractions(s);
         let sys = self.assemble(&fr);
-        let sol = pcg::solve(&sys.k, &sys.b, PCG_TOLERANCE, PCG_MAX_ITERATIONS);
-        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * PCG_TOLERANCE {
+        let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
+        let tol = self.tolerance();
+        let sol = match self.solver {
+            MeshSolver::Mic => {
+                let d = sys.k.pivots();
+                pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+            }
+            MeshSolver::Multigrid => {
+                let mg = multigrid::Multigrid::new(&sys.k);
+                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+            }
+        };
+        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {
             return Err(Error::NotConverged {
                 iters: sol.iterations,
                 residual: sol.relative_residual,
             });
         }
-        let psi = &sol.x;
+        *psi = sol.x;
+        let psi = psi.as_slice();
         let coenergy = sys.coenergy(psi);
         let spheres = self.maxwell_torques(psi, &sys);
         let t = spheres.iter().sum::<Vector3<f64>>() / spheres.len() as f64;
@@ -177,6 +245,15 @@ impl MeshModel {
             iterations: sol.iterations,
             unknowns: self.grid.cells(),
         })
+    }
+
+    /// Solves the mesh at every pose of `poses`, in order, the poses in parallel (rayon), each
+    /// from ψ = 0 (a warm start from the previous pose of a sweep was measured to cost more
+    /// iterations, not fewer: docs/models.md, "Solver"), so the bytes do not depend on the
+    /// thread count.
+    pub fn evaluate_poses(&self, poses: &[AngleState]) -> Vec<Result<MeshSolution, Error>> {
+        use rayon::prelude::*;
+        poses.par_iter().map(|s| self.evaluate(s)).collect()
     }
 
     fn assemble(&self, fr: &Fractions) -> System {

@@ -1,0 +1,509 @@
+//! Geometric multigrid preconditioner of the grid's 7-point matrix (docs/models.md, "Solver").
+//!
+//! Levels: the cells of a level are aggregated in pairs along the two directions of (r, θ, φ)
+//! of the largest total permeance ([`COARSENED_DIRECTIONS`]; an odd count leaves one aggregate of
+//! three; a direction of fewer than four cells is not coarsened; φ stays periodic) until at
+//! most [`COARSEST_CELLS`] cells remain. On these grids the radial permeances of the thin gap
+//! and edge layers and the azimuthal ones near the axis dominate; the weakest direction is left
+//! fine, because the smoother does not smooth the error along a weak coupling (coarsening all
+//! three directions took 66 iterations on the coarse mesh, two 43). Prolongation P is piecewise
+//! constant on the aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for
+//! piecewise-constant P is again a 7-point stencil: the permeance between two aggregates is the
+//! sum of the fine permeances across their interface, and the diagonal the sum of the fine
+//! diagonals less twice the permeances inside the aggregate. So the coarse levels see the
+//! steel–air contrast as the fine one does (no geometric interpolation across a material jump,
+//! the usual failure of geometric multigrid with jumping coefficients).
+//!
+//! One application z = B·r is a symmetric V-cycle: pre-smoothing z = M⁻¹·r with the incomplete
+//! factorisation M of [`super::pcg`] at lumping weight [`SMOOTHER_OMEGA`] (plain D-ILU: with
+//! the lumped fill of MIC the smoother over-corrects some modes and the cycle loses positive
+//! definiteness), restriction of the residual r_c = Pᵀ·(r − K·z), the coarse correction
+//! z += P·B_c·r_c, and the same smoothing again (z += M⁻¹·(r − K·z)). Pre- and post-smoother
+//! are the one symmetric M, so B is symmetric; the coarsest level is solved exactly by a dense
+//! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
+//! count.
+
+use super::pcg::Stencil;
+
+/// Levels stop when a level has at most this many cells (solved by a dense Cholesky
+/// factorisation).
+pub const COARSEST_CELLS: usize = 200;
+/// Directions coarsened per level: the two of the largest total permeance (the third, the
+/// weakest coupled, is left: the smoother does not smooth the error along a weak coupling).
+pub const COARSENED_DIRECTIONS: usize = 2;
+/// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
+pub const SMOOTHER_OMEGA: f64 = 0.0;
+
+/// Aggregation of one direction: fine index → coarse index.
+fn aggregate(n: usize) -> (Vec<usize>, usize) {
+    if n < 4 {
+        return ((0..n).collect(), n);
+    }
+    let nc = n / 2;
+    ((0..n).map(|i| (i / 2).min(nc - 1)).collect(), nc)
+}
+
+/// y = K·x, row by row along φ (the same product as [`Stencil::matvec`], in a loop order the
+/// compiler vectorises).
+pub fn matvec(k: &Stencil, x: &[f64], y: &mut [f64]) {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            let yl = &mut y[b..e];
+            let xl = &x[b..e];
+            let dl = &k.diag[b..e];
+            let gp = &k.g_p[b..e];
+            for ip in 0..np {
+                yl[ip] = dl[ip] * xl[ip];
+            }
+            for ip in 0..np - 1 {
+                yl[ip] -= gp[ip] * xl[ip + 1];
+                yl[ip + 1] -= gp[ip] * xl[ip];
+            }
+            yl[np - 1] -= gp[np - 1] * xl[0];
+            yl[0] -= gp[np - 1] * xl[np - 1];
+            let mut add = |g: &[f64], xn: &[f64]| {
+                for ip in 0..np {
+                    yl[ip] -= g[ip] * xn[ip];
+                }
+            };
+            if it + 1 < nt {
+                add(&k.g_t[b..e], &x[b + st..e + st]);
+            }
+            if it > 0 {
+                add(&k.g_t[b - st..e - st], &x[b - st..e - st]);
+            }
+            if ir + 1 < nr {
+                add(&k.g_r[b..e], &x[b + sr..e + sr]);
+            }
+            if ir > 0 {
+                add(&k.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
+            }
+        }
+    }
+}
+
+/// z = M⁻¹·r for the incomplete factorisation M = (D + L)·D⁻¹·(D + Lᵀ) with the inverse
+/// pivots `inv_d` (the same operator as [`Stencil::precondition`]; the terms from the θ and r
+/// neighbours, already known, are gathered per φ row before the recurrence along it).
+pub fn precondition(k: &Stencil, inv_d: &[f64], r: &[f64], z: &mut [f64]) {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    let mut s = vec![0.0; np];
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            s.copy_from_slice(&r[b..e]);
+            if it > 0 {
+                let (g, zn) = (&k.g_t[b - st..e - st], &z[b - st..e - st]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            if ir > 0 {
+                let (g, zn) = (&k.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            let gp = &k.g_p[b..e];
+            let id = &inv_d[b..e];
+            let zl = &mut z[b..e];
+            let mut prev = s[0] * id[0];
+            zl[0] = prev;
+            for ip in 1..np - 1 {
+                prev = (s[ip] + gp[ip - 1] * prev) * id[ip];
+                zl[ip] = prev;
+            }
+            zl[np - 1] = (s[np - 1] + gp[np - 2] * prev + gp[np - 1] * zl[0]) * id[np - 1];
+        }
+    }
+    for ir in (0..nr).rev() {
+        for it in (0..nt).rev() {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            s.fill(0.0);
+            if it + 1 < nt {
+                let (g, zn) = (&k.g_t[b..e], &z[b + st..e + st]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            if ir + 1 < nr {
+                let (g, zn) = (&k.g_r[b..e], &z[b + sr..e + sr]);
+                for ip in 0..np {
+                    s[ip] += g[ip] * zn[ip];
+                }
+            }
+            let gp = &k.g_p[b..e];
+            let id = &inv_d[b..e];
+            let zl = &mut z[b..e];
+            let mut next = zl[np - 1] + s[np - 1] * id[np - 1];
+            zl[np - 1] = next;
+            for ip in (1..np - 1).rev() {
+                next = zl[ip] + (s[ip] + gp[ip] * next) * id[ip];
+                zl[ip] = next;
+            }
+            zl[0] += (s[0] + gp[0] * next + gp[np - 1] * zl[np - 1]) * id[0];
+        }
+    }
+}
+
+/// One level: its matrix, its smoother's inverse pivots, and the map of its cells to the next
+/// level's.
+#[derive(Debug, Clone)]
+struct Level {
+    k: Stencil,
+    inv_pivots: Vec<f64>,
+    /// Coarse cell of every cell (empty on the coarsest level).
+    to_coarse: Vec<usize>,
+}
+
+/// The multigrid hierarchy of one matrix.
+#[derive(Debug, Clone)]
+pub struct Multigrid {
+    levels: Vec<Level>,
+    /// Cholesky factor of the coarsest matrix (dense, lower, row-major).
+    coarsest: Vec<f64>,
+}
+
+/// Galerkin coarse stencil of `k` under the tensor aggregation (module doc), and the map.
+fn coarsen(k: &Stencil) -> (Stencil, Vec<usize>) {
+    let [nr, nt, np] = k.dims;
+    // coarsen along the directions of the strongest total coupling (module doc)
+    let sums = [
+        k.g_r.iter().sum::<f64>(),
+        k.g_t.iter().sum::<f64>(),
+        k.g_p.iter().sum::<f64>(),
+    ];
+    let mut order = [0usize, 1, 2];
+    order.sort_by(|&a, &b| sums[b].total_cmp(&sums[a]));
+    let on = |d: usize| order[..COARSENED_DIRECTIONS].contains(&d) && k.dims[d] >= 4;
+    let keep = |n: usize| -> (Vec<usize>, usize) { ((0..n).collect(), n) };
+    let (mr, cr) = if on(0) { aggregate(nr) } else { keep(nr) };
+    let (mt, ct) = if on(1) { aggregate(nt) } else { keep(nt) };
+    let (mp, cp) = if on(2) { aggregate(np) } else { keep(np) };
+    let nc = cr * ct * cp;
+    let idx = |ir: usize, it: usize, ip: usize| (ir * ct + it) * cp + ip;
+    let mut c = Stencil {
+        dims: [cr, ct, cp],
+        diag: vec![0.0; nc],
+        g_r: vec![0.0; nc],
+        g_t: vec![0.0; nc],
+        g_p: vec![0.0; nc],
+    };
+    let mut map = vec![0; nr * nt * np];
+    for ir in 0..nr {
+        for it in 0..nt {
+            for ip in 0..np {
+                let i = (ir * nt + it) * np + ip;
+                let ci = idx(mr[ir], mt[it], mp[ip]);
+                map[i] = ci;
+                c.diag[ci] += k.diag[i];
+                // φ face to (ip + 1) mod np
+                let jp = (ip + 1) % np;
+                if np > 1 {
+                    if mp[jp] == mp[ip] {
+                        c.diag[ci] -= 2.0 * k.g_p[i];
+                    } else {
+                        c.g_p[ci] += k.g_p[i];
+                    }
+                }
+                if it + 1 < nt {
+                    if mt[it + 1] == mt[it] {
+                        c.diag[ci] -= 2.0 * k.g_t[i];
+                    } else {
+                        c.g_t[ci] += k.g_t[i];
+                    }
+                }
+                if ir + 1 < nr {
+                    if mr[ir + 1] == mr[ir] {
+                        c.diag[ci] -= 2.0 * k.g_r[i];
+                    } else {
+                        c.g_r[ci] += k.g_r[i];
+                    }
+                }
+            }
+        }
+    }
+    (c, map)
+}
+
+/// Dense Cholesky factor L (K = L·Lᵀ, row-major lower) of a small stencil.
+fn dense_cholesky(k: &Stencil) -> Vec<f64> {
+    let n = k.diag.len();
+    let mut a = vec![0.0; n * n];
+    let mut col = vec![0.0; n];
+    let mut e = vec![0.0; n];
+    for j in 0..n {
+        e[j] = 1.0;
+        k.matvec(&e, &mut col);
+        e[j] = 0.0;
+        for i in 0..n {
+            a[i * n + j] = col[i];
+        }
+    }
+    for j in 0..n {
+        let mut d = a[j * n + j];
+        for p in 0..j {
+            d -= a[j * n + p] * a[j * n + p];
+        }
+        let d = d.max(1e-300).sqrt();
+        a[j * n + j] = d;
+        for i in j + 1..n {
+            let mut v = a[i * n + j];
+            for p in 0..j {
+                v -= a[i * n + p] * a[j * n + p];
+            }
+            a[i * n + j] = v / d;
+        }
+    }
+    a
+}
+
+impl Multigrid {
+    /// The hierarchy of `k` (module doc).
+    pub fn new(k: &Stencil) -> Self {
+        let mut levels = Vec::new();
+        let mut cur = k.clone();
+        loop {
+            let n = cur.diag.len();
+            let dims = cur.dims;
+            if n <= COARSEST_CELLS || dims.iter().all(|&d| d < 4) {
+                let coarsest = dense_cholesky(&cur);
+                levels.push(Level {
+                    k: cur,
+                    inv_pivots: Vec::new(),
+                    to_coarse: Vec::new(),
+                });
+                return Self { levels, coarsest };
+            }
+            let inv_pivots = cur
+                .pivots_with(SMOOTHER_OMEGA)
+                .into_iter()
+                .map(|d| 1.0 / d)
+                .collect();
+            let (next, map) = coarsen(&cur);
+            levels.push(Level {
+                k: cur,
+                inv_pivots,
+                to_coarse: map,
+            });
+            cur = next;
+        }
+    }
+
+    /// Number of levels (the fine one included).
+    pub fn levels(&self) -> usize {
+        self.levels.len()
+    }
+
+    /// z = B·r, one V-cycle (module doc).
+    pub fn apply(&self, r: &[f64], z: &mut [f64]) {
+        self.cycle(0, r, z);
+    }
+
+    fn cycle(&self, l: usize, r: &[f64], z: &mut [f64]) {
+        let lv = &self.levels[l];
+        let n = r.len();
+        if lv.to_coarse.is_empty() {
+            let a = &self.coarsest;
+            for i in 0..n {
+                let mut v = r[i];
+                for p in 0..i {
+                    v -= a[i * n + p] * z[p];
+                }
+                z[i] = v / a[i * n + i];
+            }
+            for i in (0..n).rev() {
+                let mut v = z[i];
+                for p in i + 1..n {
+                    v -= a[p * n + i] * z[p];
+                }
+                z[i] = v / a[i * n + i];
+            }
+            return;
+        }
+        precondition(&lv.k, &lv.inv_pivots, r, z);
+        let mut res = vec![0.0; n];
+        matvec(&lv.k, z, &mut res);
+        for (x, b) in res.iter_mut().zip(r) {
+            *x = b - *x;
+        }
+        let nc = self.levels[l + 1].k.diag.len();
+        let mut rc = vec![0.0; nc];
+        for (i, &c) in lv.to_coarse.iter().enumerate() {
+            rc[c] += res[i];
+        }
+        let mut zc = vec![0.0; nc];
+        self.cycle(l + 1, &rc, &mut zc);
+        for (i, &c) in lv.to_coarse.iter().enumerate() {
+            z[i] += zc[c];
+        }
+        matvec(&lv.k, z, &mut res);
+        for (x, b) in res.iter_mut().zip(r) {
+            *x = b - *x;
+        }
+        let mut dz = vec![0.0; n];
+        precondition(&lv.k, &lv.inv_pivots, &res, &mut dz);
+        for (a, d) in z.iter_mut().zip(&dz) {
+            *a += d;
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    //! The Galerkin coarse matrix is Pᵀ·K·P; the multigrid-preconditioned CG solves what the
+    //! MIC(0)-preconditioned one solves.
+    use super::*;
+
+    /// A random-ish SPD 7-point stencil with a high-contrast block and a far boundary.
+    fn stencil(dims: [usize; 3]) -> Stencil {
+        let n = dims.iter().product();
+        let [nr, nt, np] = dims;
+        let mut k = Stencil {
+            dims,
+            diag: vec![0.0; n],
+            g_r: vec![0.0; n],
+            g_t: vec![0.0; n],
+            g_p: vec![0.0; n],
+        };
+        for ir in 0..nr {
+            for it in 0..nt {
+                for ip in 0..np {
+                    let i = (ir * nt + it) * np + ip;
+                    let steel = (3..6).contains(&ir) && (2..7).contains(&it) && ip % 5 < 2;
+                    let mu = if steel { 1000.0 } else { 1.0 };
+                    let w = 1.0 + 0.3 * ((i * 7919) % 13) as f64 / 13.0;
+                    k.g_p[i] = mu * w;
+                    k.g_t[i] = if it + 1 < nt { 0.5 * mu * w } else { 0.0 };
+                    k.g_r[i] = if ir + 1 < nr { 3.0 * mu } else { 0.0 };
+                }
+            }
+        }
+        for ir in 0..nr {
+            for it in 0..nt {
+                for ip in 0..np {
+                    let i = (ir * nt + it) * np + ip;
+                    let j = (ir * nt + it) * np + (ip + 1) % np;
+                    k.diag[i] += k.g_p[i];
+                    k.diag[j] += k.g_p[i];
+                    if it + 1 < nt {
+                        k.diag[i] += k.g_t[i];
+                        k.diag[i + np] += k.g_t[i];
+                    }
+                    if ir + 1 < nr {
+                        k.diag[i] += k.g_r[i];
+                        k.diag[i + nt * np] += k.g_r[i];
+                    } else {
+                        k.diag[i] += 0.7;
+                    }
+                }
+            }
+        }
+        k
+    }
+
+    #[test]
+    fn vectorised_kernels_equal_the_stencil_s_own() {
+        // the row-wise product and factorisation against the cell-by-cell ones of pcg.rs, on
+        // a periodic direction of 2 cells as well as a long one
+        for dims in [[5, 4, 9], [3, 5, 2]] {
+            let k = stencil(dims);
+            let n = k.diag.len();
+            let x: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+            let (mut y0, mut y1) = (vec![0.0; n], vec![0.0; n]);
+            k.matvec(&x, &mut y0);
+            matvec(&k, &x, &mut y1);
+            let d = k.pivots_with(0.3);
+            let inv: Vec<f64> = d.iter().map(|v| 1.0 / v).collect();
+            let (mut z0, mut z1) = (vec![0.0; n], vec![0.0; n]);
+            k.precondition(&d, &x, &mut z0);
+            precondition(&k, &inv, &x, &mut z1);
+            for (a, b) in y0.iter().zip(&y1).chain(z0.iter().zip(&z1)) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
+                    "{dims:?}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn coarsest_level_is_solved_exactly() {
+        // a matrix small enough to be the coarsest level: one cycle is K⁻¹
+        let k = stencil([4, 5, 6]);
+        let n = k.diag.len();
+        assert!(n <= COARSEST_CELLS);
+        let mg = Multigrid::new(&k);
+        assert_eq!(mg.levels(), 1);
+        let b: Vec<f64> = (0..n).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
+        let mut x = vec![0.0; n];
+        mg.apply(&b, &mut x);
+        let mut kx = vec![0.0; n];
+        k.matvec(&x, &mut kx);
+        let bn = b.iter().map(|v| v * v).sum::<f64>().sqrt();
+        let rn = kx
+            .iter()
+            .zip(&b)
+            .map(|(a, c)| (a - c).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        assert!(rn < 1e-10 * bn, "{rn} vs {bn}");
+    }
+
+    #[test]
+    fn coarse_matrix_is_galerkin() {
+        let k = stencil([9, 7, 10]);
+        let (c, map) = coarsen(&k);
+        let (n, nc) = (k.diag.len(), c.diag.len());
+        // (Pᵀ K P) e_J, column by column, against the coarse stencil's product
+        for j in 0..nc {
+            let ej: Vec<f64> = (0..n).map(|i| f64::from(u8::from(map[i] == j))).collect();
+            let mut y = vec![0.0; n];
+            k.matvec(&ej, &mut y);
+            let mut col = vec![0.0; nc];
+            for i in 0..n {
+                col[map[i]] += y[i];
+            }
+            let mut ec = vec![0.0; nc];
+            ec[j] = 1.0;
+            let mut yc = vec![0.0; nc];
+            c.matvec(&ec, &mut yc);
+            for (a, b) in col.iter().zip(&yc) {
+                assert!(
+                    (a - b).abs() <= 1e-12 * k.diag[0].max(1.0) * 1e3,
+                    "{a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn multigrid_cg_solves_the_same_system_in_fewer_iterations() {
+        let k = stencil([24, 20, 40]);
+        let n = k.diag.len();
+        let b: Vec<f64> = (0..n).map(|i| ((i * 31) % 17) as f64 - 8.0).collect();
+        let mic = super::super::pcg::solve(&k, &b, 1e-10, 5000);
+        let mg = Multigrid::new(&k);
+        assert!(mg.levels() >= 3, "{}", mg.levels());
+        let sol = super::super::pcg::solve_multigrid(&k, &mg, &b, None, 1e-10, 5000);
+        assert!(sol.relative_residual <= 1e-10, "{}", sol.relative_residual);
+        let scale = mic.x.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+        for (a, c) in mic.x.iter().zip(&sol.x) {
+            assert!((a - c).abs() < 1e-7 * scale, "{a} vs {c}");
+        }
+        eprintln!("MG {} MIC {}", sol.iterations, mic.iterations);
+        assert!(
+            2 * sol.iterations < mic.iterations,
+            "{} vs {}",
+            sol.iterations,
+            mic.iterations
+        );
+    }
+}

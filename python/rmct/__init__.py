@@ -43,6 +43,7 @@ __all__ = [
     "run_study",
     "evaluate",
     "compare",
+    "optimize",
     "metric_names",
     "set_values",
     "find_study",
@@ -285,6 +286,54 @@ def run_study(
     )
     df = frame(cols)
     return (df, extra) if info else df
+
+
+def optimize(
+    path: PathLike,
+    out: Optional[PathLike] = None,
+    jobs: Optional[int] = None,
+    resume: bool = False,
+    export_designs: bool = False,
+    set: Optional[Mapping[str, Any]] = None,
+    force: bool = False,
+) -> Tuple[pd.DataFrame, pd.DataFrame, Dict[str, Any]]:
+    """Runs an optimisation file (``studies optimize``), generation by generation, each one a
+    parallel batch, and returns its front and every evaluation.
+
+    Args:
+        path: an optimisation file, or a name looked up in ``studies/``
+            (``"optimize_coupling"``).
+        out: the output directory (``history.csv``, ``front.csv``, ``convergence.csv``, plots,
+            ``summary.md``, ``checkpoint.json``), as ``--out``; ``None``: ``out/<name>/``.
+        jobs: worker threads (default: every CPU); the files do not depend on it.
+        resume: continue from ``out``'s checkpoint (``--resume``): the same files as one run.
+        export_designs: also write one design file per front member (``--export-designs``).
+        set: overrides of the base design for every design (``--set``).
+        force: lift the size limits (``--force``).
+
+    Returns:
+        ``(front, history, info)``: the rows of ``front.csv`` and ``history.csv`` (the variables
+        with their units in their keys, each metric at each α as ``<metric>@<α>deg``, in the
+        metrics' SI units; ``generation``, ``rank``, ``crowding``, ``feasible``, ``violation``
+        in the history), and the run's summary (``evaluations``, ``feasible``, ``front_size``,
+        ``resumed_generations``, ``interrupted``, ``out_dir``, ``path``).
+
+    Raises:
+        DesignError: the file or its base design is invalid.
+        RunError: the output directory cannot be written, or holds another run's checkpoint.
+        KeyboardInterrupt: Ctrl-C; the generation in progress finishes and its checkpoint is
+            written (``resume=True`` continues).
+    """
+    front, history, info = _rmct.optimize(
+        os.fspath(path),
+        None if out is None else os.fspath(out),
+        None if jobs is None else int(jobs),
+        bool(resume),
+        bool(export_designs),
+        set_values(set),
+        bool(force),
+    )
+    return frame(front), frame(history), info
 
 
 def evaluate(

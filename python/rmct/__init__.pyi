@@ -99,6 +99,15 @@ def run_study(
     *,
     info: Literal[True],
 ) -> Tuple[pd.DataFrame, Dict[str, Any]]: ...
+def optimize(
+    path: PathLike,
+    out: Optional[PathLike] = ...,
+    jobs: Optional[int] = ...,
+    resume: bool = ...,
+    export_designs: bool = ...,
+    set: Optional[Mapping[str, Any]] = ...,
+    force: bool = ...,
+) -> Tuple[pd.DataFrame, pd.DataFrame, Dict[str, Any]]: ...
 def evaluate(
     design: DesignLike,
     metrics: Sequence[str],

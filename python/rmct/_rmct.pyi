@@ -28,6 +28,10 @@ def simulate(
 def run_study(
     study: str, out: Optional[str], jobs: Optional[int], resume: bool, overrides: List[str], force: bool
 ) -> Tuple[Columns, Dict[str, Any]]: ...
+def optimize(
+    file: str, out: Optional[str], jobs: Optional[int], resume: bool, export_designs: bool,
+    overrides: List[str], force: bool,
+) -> Tuple[Columns, Columns, Dict[str, Any]]: ...
 def evaluate(
     design: Design, metrics: List[str], alpha_deg: float, coupling: str, dynamic: str,
     voltage_v: float, load_torque_nm: float, duration_s: float, window_s: float,

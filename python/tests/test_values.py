@@ -12,7 +12,7 @@ import pytest
 
 import rmct
 from bits import assert_same_bits, read_csv
-from conftest import cli
+from conftest import ROOT, cli
 
 DESIGN = "geometry/chocron2014.toml"
 TORQUE_COLUMNS = [
@@ -189,3 +189,39 @@ def test_find_study_and_design_text(tmp_path):
     assert d.describe() == rmct.check(DESIGN)
     assert "chocron2014" in repr(d)
     d.validate()  # no [coupling_table]: nothing more to check
+
+
+def small_optimisation(tmp_path):
+    """optimize_gap_limb_magnet with 8 designs x (1 + 2) generations."""
+    text = (ROOT / "studies" / "optimize_gap_limb_magnet.toml").read_text()
+    text = text.replace("population = 40", "population = 8").replace("generations = 19", "generations = 2")
+    text = text.replace('base_design = "chocron2014.toml"',
+                        f'base_design = "{(ROOT / "geometry" / "chocron2014.toml").as_posix()}"')
+    path = tmp_path / "small_opt.toml"
+    path.write_text(text)
+    return path
+
+
+def test_optimize_equals_cli_bitwise(studies, tmp_path):
+    path = small_optimisation(tmp_path)
+    cli_dir, py_dir = tmp_path / "cli", tmp_path / "py"
+    cli(studies, "optimize", str(path), "--out", str(cli_dir), "--quiet", "--jobs", "1")
+    front, history, info = rmct.optimize(path, out=py_dir, jobs=2)
+    for name in ["front.csv", "history.csv", "convergence.csv", "summary.md"]:
+        assert (py_dir / name).read_bytes() == (cli_dir / name).read_bytes(), name
+    assert_same_bits(front, read_csv(cli_dir / "front.csv"))
+    assert_same_bits(history, read_csv(cli_dir / "history.csv"))
+    assert info["evaluations"] == 24 == len(history) and info["front_size"] == len(front) > 0
+    assert history.generation.dtype == np.int64 and set(history.generation) == {0, 1, 2}
+    assert front["slip_torque_nm@30deg"].dtype == np.float64
+    # a resume of a finished run changes nothing
+    again, _, info2 = rmct.optimize(path, out=py_dir, jobs=1, resume=True)
+    assert_same_bits(again, front) and info2["resumed_generations"] >= 2
+
+
+def test_optimize_bad_file_raises_design_error(tmp_path):
+    path = small_optimisation(tmp_path)
+    path.write_text(path.read_text().replace("population = 8", "population = 0"))
+    with pytest.raises(rmct.DesignError) as e:
+        rmct.optimize(path, out=tmp_path / "o")
+    assert e.value.file is not None and "population" in str(e.value)

@@ -101,10 +101,14 @@ fn check_study(path: &Path) -> anyhow::Result<ExitCode> {
 
 /// A TOML file with a top-level `[optimize]` table.
 fn is_optimisation(path: &Path) -> bool {
-    std::fs::read_to_string(path)
-        .ok()
-        .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
-        .is_some_and(|t| t.contains_key("optimize"))
+    rmct_study::model::input_file::read_capped(
+        path,
+        rmct_study::model::input_file::MAX_TOML_BYTES,
+        "an optimisation file",
+    )
+    .ok()
+    .and_then(|t| toml::from_str::<toml::Table>(&t).ok())
+    .is_some_and(|t| t.contains_key("optimize"))
 }
 
 fn check_optimisation(path: &Path) -> anyhow::Result<ExitCode> {

@@ -128,7 +128,11 @@ pub(crate) fn worker_count(jobs: Option<usize>, oversubscribe: bool) -> anyhow::
 /// Runs `studies run`.
 pub fn execute(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let path = find_study(&args.study)?;
-    if let Ok(text) = std::fs::read_to_string(&path) {
+    if let Ok(text) = rmct_study::model::input_file::read_capped(
+        &path,
+        rmct_study::model::input_file::MAX_TOML_BYTES,
+        "a study file",
+    ) {
         if rmct_study::commands::manoeuvre_study::is_manoeuvre_study(&text) {
             return manoeuvre(args, &path);
         }

@@ -467,6 +467,121 @@ fn csv_columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyList>>
     )
 }
 
+/// A CSV file the engine wrote, as whole columns: a column of empty cells is `str` (`None`), a
+/// column whose every cell parses as an integer `i8`, as a number (an empty cell NaN) `f8`, else
+/// `str` (`None` for an empty cell). The engine writes each number in its shortest round-trip
+/// form, so the parse gives back its bits.
+fn csv_columns(py: Python<'_>, path: &std::path::Path) -> PyResult<Columns> {
+    let table = rmct_study::export::ResultsTable::read(path).map_err(|e| to_py(py, &e))?;
+    let mut out: Columns = Vec::with_capacity(table.headers.len());
+    for (i, name) in table.headers.iter().enumerate() {
+        let cells: Vec<&str> = table
+            .rows
+            .iter()
+            .map(|r| r.get(i).map_or("", String::as_str))
+            .collect();
+        let text = || {
+            Column::Str(
+                cells
+                    .iter()
+                    .map(|c| (!c.is_empty()).then(|| c.to_string()))
+                    .collect(),
+            )
+        };
+        let col = if cells.iter().all(|c| c.is_empty()) {
+            text()
+        } else if let Some(v) = cells
+            .iter()
+            .map(|c| c.parse::<i64>().ok())
+            .collect::<Option<Vec<_>>>()
+        {
+            Column::I64(v)
+        } else if let Some(v) = cells
+            .iter()
+            .map(|c| {
+                if c.is_empty() {
+                    Some(f64::NAN)
+                } else {
+                    c.parse::<f64>().ok()
+                }
+            })
+            .collect::<Option<Vec<_>>>()
+        {
+            Column::F64(v)
+        } else {
+            text()
+        };
+        out.push((name.clone(), col));
+    }
+    Ok(out)
+}
+
+/// `studies optimize`: runs an optimisation file into `out` (its default `out/<name>/` when
+/// `None`); `front.csv` and `history.csv` as columns, and the run's summary.
+#[pyfunction]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)]
+fn optimize<'py>(
+    py: Python<'py>,
+    file: &str,
+    out: Option<PathBuf>,
+    jobs: Option<usize>,
+    resume: bool,
+    export_designs: bool,
+    overrides: Vec<String>,
+    force: bool,
+) -> PyResult<(Bound<'py, PyList>, Bound<'py, PyList>, Bound<'py, PyDict>)> {
+    use rmct_study::optimize::{optimize as run_optimize, OptimizeOptions, OptimizeStudy};
+    struct Quiet;
+    impl rmct_study::optimize::OptimizeObserver for Quiet {}
+    let path = find_study(file).map_err(|e| to_py(py, &e))?;
+    let jobs = match jobs {
+        None => std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1),
+        Some(0) => return Err(argument(py, "--jobs", "must be at least 1")),
+        Some(j) if j > 1024 => {
+            return Err(argument(
+                py,
+                "--jobs",
+                format!("{j} is above the limit of 1024 threads"),
+            ))
+        }
+        Some(j) => j,
+    };
+    let os = OptimizeStudy::load(
+        &path,
+        &LoadOptions {
+            overrides,
+            limits: Limits { force },
+        },
+    )
+    .map_err(|e| to_py(py, &e))?;
+    let dir = out.unwrap_or_else(|| os.default_out_dir());
+    let stop = Arc::new(AtomicBool::new(false));
+    let options = OptimizeOptions {
+        jobs,
+        resume,
+        export_designs,
+        stop: stop.clone(),
+    };
+    let (os_ref, dir_ref) = (&os, &dir);
+    let summary = interrupt::run(py, Some(&stop), move || {
+        run_optimize(os_ref, dir_ref, &options, &mut Quiet)
+    })?
+    .map_err(|e| to_py(py, &e))?;
+    let front = to_python(py, csv_columns(py, &summary.out_dir.join("front.csv"))?)?;
+    let history = to_python(py, csv_columns(py, &summary.out_dir.join("history.csv"))?)?;
+    let info = PyDict::new(py);
+    info.set_item("path", &path)?;
+    info.set_item("out_dir", &summary.out_dir)?;
+    info.set_item("evaluations", summary.evaluations)?;
+    info.set_item("resumed_generations", summary.resumed_generations)?;
+    info.set_item("feasible", summary.feasible)?;
+    info.set_item("front_size", summary.front_size)?;
+    info.set_item("interrupted", summary.interrupted)?;
+    Ok((front, history, info))
+}
+
 /// `find_study`: the study file `studies run NAME` runs.
 #[pyfunction]
 fn resolve_study(py: Python<'_>, name: &str) -> PyResult<PathBuf> {
@@ -478,6 +593,7 @@ fn resolve_study(py: Python<'_>, name: &str) -> PyResult<PathBuf> {
 pub mod rmct_ext {
     #[pymodule_export]
     use super::{
-        compare, evaluate, load, metric_names, resolve_study, run_study, simulate, torque, PyDesign,
+        compare, evaluate, load, metric_names, optimize, resolve_study, run_study, simulate,
+        torque, PyDesign,
     };
 }

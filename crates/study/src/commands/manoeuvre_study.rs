@@ -81,7 +81,11 @@ pub fn is_manoeuvre_study(text: &str) -> bool {
 impl ManoeuvreStudy {
     /// Reads and checks a manoeuvre study; errors name the file, line and key.
     pub fn load(path: &Path) -> Result<Self, Error> {
-        let text = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let text = crate::model::input_file::read_capped(
+            path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "a manoeuvre study file",
+        )?;
         let file: ManoeuvreFile = toml::from_str(&text).map_err(|e| {
             let line = e.span().map(|s| text[..s.start].lines().count().max(1));
             Error::StudyFile {

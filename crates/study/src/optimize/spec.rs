@@ -160,7 +160,11 @@ pub struct OptimizeStudy {
 impl OptimizeStudy {
     /// Reads and resolves an optimisation file.
     pub fn load(path: &Path, options: &LoadOptions) -> Result<Self, Error> {
-        let source = std::fs::read_to_string(path).map_err(|e| Error::io(path, e))?;
+        let source = crate::model::input_file::read_capped(
+            path,
+            crate::model::input_file::MAX_TOML_BYTES,
+            "an optimisation file",
+        )?;
         Self::from_source(path, source, options)
     }
 

@@ -182,6 +182,8 @@ fn simulate<'py>(
         sample_interval_s,
         load_torque_nm,
         bushing_load_friction,
+        // the reduced model's journal friction is a `studies simulate` option off by default
+        reduced_bushing_friction: false,
     };
     let loaded = &design.loaded;
     let run = interrupt::run(py, None, || simulate_loaded(loaded, &request))?
@@ -471,7 +473,7 @@ fn csv_columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyList>>
 /// column whose every cell parses as an integer `i8`, as a number (an empty cell NaN) `f8`, else
 /// `str` (`None` for an empty cell). The engine writes each number in its shortest round-trip
 /// form, so the parse gives back its bits.
-fn csv_columns(py: Python<'_>, path: &std::path::Path) -> PyResult<Columns> {
+fn file_columns(py: Python<'_>, path: &std::path::Path) -> PyResult<Columns> {
     let table = rmct_study::export::ResultsTable::read(path).map_err(|e| to_py(py, &e))?;
     let mut out: Columns = Vec::with_capacity(table.headers.len());
     for (i, name) in table.headers.iter().enumerate() {
@@ -569,8 +571,8 @@ fn optimize<'py>(
         run_optimize(os_ref, dir_ref, &options, &mut Quiet)
     })?
     .map_err(|e| to_py(py, &e))?;
-    let front = to_python(py, csv_columns(py, &summary.out_dir.join("front.csv"))?)?;
-    let history = to_python(py, csv_columns(py, &summary.out_dir.join("history.csv"))?)?;
+    let front = to_python(py, file_columns(py, &summary.out_dir.join("front.csv"))?)?;
+    let history = to_python(py, file_columns(py, &summary.out_dir.join("history.csv"))?)?;
     let info = PyDict::new(py);
     info.set_item("path", &path)?;
     info.set_item("out_dir", &summary.out_dir)?;

@@ -53,11 +53,13 @@ def test_long_calls_release_the_gil():
     t.start()
     t0 = time.perf_counter()
     try:
-        rmct.run_study("magnet_count", jobs=1)
+        # long enough to count on, however fast the machine: repeat the call for 0.5 s
+        while time.perf_counter() - t0 < 0.5:
+            rmct.run_study("magnet_count", jobs=1)
     finally:
         elapsed = time.perf_counter() - t0
         done.set()
         t.join()
-    assert elapsed > 0.2
+    assert elapsed >= 0.5
     # at 1 ms a tick the thread gets at least a tenth of its ticks on a loaded machine
     assert ticks > 0.1 * elapsed / 0.001, (ticks, elapsed)

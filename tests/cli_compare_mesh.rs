@@ -123,3 +123,37 @@ fn fidelity_mesh_needs_a_reluctance_side() {
         "{err}"
     );
 }
+
+/// The mesh level's poses are evaluated in parallel: the files are the same bytes with one
+/// worker thread as with two.
+#[test]
+fn mesh_comparison_is_the_same_at_any_thread_count() {
+    let run = |threads: &str| {
+        let dir = tempfile::tempdir().unwrap();
+        let out = Command::cargo_bin("studies")
+            .unwrap()
+            .env("RAYON_NUM_THREADS", threads)
+            .args(["compare"])
+            .arg(path("tests/data/fem/coupling3d_n4_linear.csv"))
+            .arg(path("geometry/fem_n4.toml"))
+            .args([
+                "--coupling-b",
+                "reluctance",
+                "--fidelity",
+                "mesh",
+                "--mesh",
+                "coarse",
+            ])
+            .args(["--alpha-deg", "0,30", "--out-dir"])
+            .arg(dir.path())
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        ["compare.csv", "compare.md"].map(|f| std::fs::read(dir.path().join(f)).unwrap())
+    };
+    assert_eq!(run("1"), run("2"));
+}

@@ -331,19 +331,31 @@ pub fn compare_observed(
     poses: &[Pose],
     on_pose: &mut dyn FnMut(usize, usize),
 ) -> Result<Comparison, Error> {
+    use rayon::prelude::*;
+    // the poses are independent: evaluated in parallel a block at a time (one pose per worker),
+    // collected in pose order, so the result does not depend on the thread count
+    let block = rayon::current_num_threads().max(1);
     let mut points = Vec::with_capacity(poses.len());
-    for (k, p) in poses.iter().enumerate() {
-        let get = |s: &Side| {
-            s.at(p).ok_or_else(|| {
-                Error::Unavailable(format!("{} has no pose {}", s.label(), pose_text(p)))
+    for chunk in poses.chunks(block) {
+        let got: Vec<Result<ComparePoint, Error>> = chunk
+            .par_iter()
+            .map(|p| {
+                let get = |s: &Side| {
+                    s.at(p).ok_or_else(|| {
+                        Error::Unavailable(format!("{} has no pose {}", s.label(), pose_text(p)))
+                    })
+                };
+                Ok(ComparePoint {
+                    pose: *p,
+                    reference: get(reference)?,
+                    candidate: get(candidate)?,
+                })
             })
-        };
-        points.push(ComparePoint {
-            pose: *p,
-            reference: get(reference)?,
-            candidate: get(candidate)?,
-        });
-        on_pose(k + 1, poses.len());
+            .collect();
+        for point in got {
+            points.push(point?);
+        }
+        on_pose(points.len(), poses.len());
     }
     if points.is_empty() {
         return Err(Error::Unavailable("no pose to compare".into()));

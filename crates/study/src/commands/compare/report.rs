@@ -153,8 +153,11 @@ pub fn plot_overlay(
             let name = format!("{} α = {}°, θh = {}°", side.label(), out_deg(a), out_deg(h));
             let (tq, fk): (Vec<Point>, Vec<Point>) = match side {
                 Side::Law { law, .. } => {
+                    use rayon::prelude::*;
                     let n = ((t1 - t0).to_degrees() / 0.5).ceil().max(1.0) as usize;
-                    (0..=n)
+                    // independent poses, in parallel, collected in order
+                    let curve: Vec<(Point, Point)> = (0..=n)
+                        .into_par_iter()
                         .map(|i| {
                             let t = t0 + (t1 - t0) * i as f64 / n as f64;
                             let v = law.torques(&AngleState::from_twist(t, h, a));
@@ -163,7 +166,8 @@ pub fn plot_overlay(
                                 (t.to_degrees(), v.fork_nm),
                             )
                         })
-                        .unzip()
+                        .collect();
+                    curve.into_iter().unzip()
                 }
                 Side::Table { .. } => pts
                     .iter()

@@ -248,7 +248,7 @@ mod tests {
     }
 
     /// B4-70 at P/D = 1.0: K_T(0) = 0.455, 10·K_Q(0) = 0.675, K_T(0.6) = 0.226,
-    /// 10·K_Q(0.6) = 0.373, η0(0.6) = 0.58 (B-series open-water chart values; issue 11).
+    /// 10·K_Q(0.6) = 0.373, η0(0.6) = 0.58 (B-series open-water chart values).
     #[test]
     fn b4_70_at_unit_pitch_matches_published_values_within_1_percent() {
         let p = BSeries::new(4, 1.0, 0.70);

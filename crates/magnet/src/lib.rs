@@ -1,4 +1,4 @@
-//! Reluctance-network (magnetic equivalent circuit) coupling torque of an RMCT (issues 3, 8):
+//! Reluctance-network (magnetic equivalent circuit) coupling torque of an RMCT:
 //! every permeance from the geometry, nothing calibrated (docs/models.md, "Reluctance network").
 //!
 //! Front doors:

@@ -190,7 +190,7 @@ impl ReluctanceNetwork {
                     let g = t.permeance;
                     let (dg_m, dg_h, dg_a) = if t.degenerate {
                         // a symmetric pose where the exact derivative is one-sided: central
-                        // differences (step 10⁻⁶ rad), as the network of issue 8 did everywhere
+                        // differences (step 10⁻⁶ rad), as the earlier all-finite-difference network did everywhere
                         let buf = std::cell::RefCell::new(Vec::with_capacity(8));
                         let perm = |q: &[Vector2; 4], du: f64| {
                             let q = q.map(|v| Vector2::new(v.x + du, v.y));
@@ -427,7 +427,7 @@ mod tests {
     use super::*;
 
     /// ∂G/∂θm, ∂G/∂θh, ∂G/∂α of one element by central differences (step 10⁻⁶ rad), the
-    /// method of issue 8's network.
+    /// method of the earlier finite-difference network.
     fn central(net: &ReluctanceNetwork, s: &AngleState, e: &GapElement) -> [f64; 3] {
         let h = 1e-6;
         let (tm, th, al) = (s.theta_m_rad, s.theta_h_rad, s.alpha_rad);
@@ -545,7 +545,7 @@ mod tests {
                             .fold(0.0f64, f64::max);
                         for e in &els {
                             let c = central(&net, &s, e);
-                            // at α = 0, ∂G/∂α = 0 by the z-mirror symmetry (as in issue 8)
+                            // at α = 0, ∂G/∂α = 0 by the z-mirror symmetry
                             let n = if m == 0 { 2 } else { 3 };
                             for (got, want) in [e.dg_m, e.dg_h, e.dg_a].iter().zip(c).take(n) {
                                 assert!(

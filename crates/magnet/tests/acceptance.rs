@@ -1,5 +1,5 @@
 //! The prototype (geometry/chocron2014.toml, estimated dimensions, nothing calibrated since
-//! issue 8): its predictions against eq. 15, the curve, the TorqueMap.
+//! uncalibrated): its predictions against eq. 15, the curve, the TorqueMap.
 use rmct_core::design::Design;
 use rmct_core::{AngleState, CouplingLaw, FemFit};
 use rmct_magnet::{ReluctanceNetwork, TorqueMap, TorqueMapOptions};
@@ -48,7 +48,7 @@ fn alpha_ratio(n: &ReluctanceNetwork) -> f64 {
 
 #[test]
 fn uncalibrated_peak_stiffness_and_alpha_ratio_against_eq_15() {
-    // a finding, not a target (issue 8): with its estimated dimensions and no calibration the
+    // a finding, not a target: with its estimated dimensions and no calibration the
     // prototype's network is within a third of eq. 15's peak 0.23 N·m (0.162), within half of
     // its small-signal stiffness 0.92 N·m/rad (0.525), and within 0.07 of its α ratio
     // sqrt(cos 30°) = 0.93 (0.929)
@@ -129,7 +129,7 @@ fn torque_map_interpolates_the_network() {
     eprintln!("TorqueMap torque error worst {worst_t:.5} N.m, RMS {rms_t:.5} N.m; energy worst {worst_u:.3e} J");
     // documented bound (module doc of torque_map), relative to the network's own peak (0.162 N·m
     // uncalibrated): worst 3 % (at the steep onset of limb bridging), RMS 1 %; energy to 2 % of
-    // the peak × 1 rad (issue 3's network met 3 % and 0.5 % of its calibrated 0.23 N·m)
+    // the peak × 1 rad (a network calibrated to 0.23 N·m met 3 % and 0.5 %)
     let pk = peak(&n, 0.0, 0.0);
     assert!(worst_t < 0.03 * pk, "{worst_t} vs peak {pk}");
     assert!(rms_t < 0.01 * pk, "{rms_t} vs peak {pk}");
@@ -214,7 +214,7 @@ fn alpha_enters_through_geometry_nonhomokinetic_ripple() {
     }
 }
 
-/// Issue 9: the direct network and the TorqueMaps agree within their documented error
+/// The direct network and the TorqueMaps agree within their documented error
 /// (docs/models.md, "Reluctance network", map error) over 1 000 random states (fixed seed): the
 /// default map (72 × 8 × 10 nodes, |α| ≤ 45°) over any twist, θh and |α| ≤ 40°, and the one-α
 /// slice of the static metrics (36 × 4 nodes at α = 30°) over any twist and θh at α = 30°.

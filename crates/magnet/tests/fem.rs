@@ -1,6 +1,6 @@
 //! The network against the independent 3-D FEM table (tests/data/fem/coupling3d_n4_linear.csv,
 //! geometry in tests/data/fem/README.md) for the FEM's geometry as a design file
-//! (geometry/fem_n4.toml: constant μr = 1000, no calibration). Acceptance numbers of issue 8.
+//! (geometry/fem_n4.toml: constant μr = 1000, no calibration). The network's accuracy bounds against it.
 use rmct_core::design::Design;
 use rmct_core::AngleState;
 use rmct_magnet::ReluctanceNetwork;
@@ -167,7 +167,7 @@ fn report_against_fem() {
     }
 }
 
-/// The acceptance metrics of issue 8, network against FEM.
+/// The accuracy metrics of the network against the FEM.
 #[derive(Debug)]
 struct Metrics {
     /// RMS propeller-torque difference over the 24 poses / FEM peak.
@@ -233,7 +233,7 @@ fn metrics() -> Metrics {
     }
 }
 
-// Acceptance of issue 8. Where the network meets the issue's bound, the test asserts that bound;
+// Accuracy bounds. Where the network meets a bound, the test asserts that bound;
 // where it does not yet (see docs/models.md, "Reluctance network against the 3-D FEM"), the test
 // asserts the level reached, so that a regression fails, and says so. The FEM's own error is ±1 %.
 
@@ -241,14 +241,14 @@ fn metrics() -> Metrics {
 fn rms_propeller_torque_difference_over_the_24_poses() {
     let m = metrics();
     eprintln!("{m:#?}");
-    // within issue 8's 10 % of the FEM peak (9.9 %)
+    // within 10 % of the FEM peak (9.9 %)
     assert!(m.rms_rel < 0.10, "{}", m.rms_rel);
 }
 
 #[test]
 fn peak_and_peak_twist_at_alpha_zero() {
     let m = metrics();
-    // within issue 8's 10 % and 2° (+7 %: 0.256 vs 0.240 N·m; +0.9°)
+    // within 10 % and 2° (+7 %: 0.256 vs 0.240 N·m; +0.9°)
     assert!(m.peak_rel.abs() < 0.1, "{}", m.peak_rel);
     assert!(m.peak_twist_err_deg.abs() < 2.0, "{}", m.peak_twist_err_deg);
 }
@@ -256,7 +256,7 @@ fn peak_and_peak_twist_at_alpha_zero() {
 #[test]
 fn secant_stiffness_0_to_5_deg() {
     let m = metrics();
-    // α = 0: within issue 8's 20 % (−19.5 %); α = 30°: −43 %, beyond it
+    // α = 0: within 20 % (−19.5 %); α = 30°: −43 %, beyond it
     assert!(m.stiffness_rel[0].abs() < 0.2, "{:?}", m.stiffness_rel);
     assert!(m.stiffness_rel[1].abs() < 0.45, "{:?}", m.stiffness_rel);
 }
@@ -264,7 +264,7 @@ fn secant_stiffness_0_to_5_deg() {
 #[test]
 fn theta_h_variation_at_alpha_30_twist_10() {
     let m = metrics();
-    // issue 8 asks each within 0.02 N·m; reached: 0.023, 0.050, 0.037 N·m low
+    // the bound is 0.02 N·m each; reached: 0.023, 0.050, 0.037 N·m low
     assert!(
         m.theta_h_err_nm.iter().all(|e| e.abs() < 0.052),
         "{:?}",
@@ -279,10 +279,10 @@ fn fork_torque_at_the_tilted_poses() {
         // same sign as the FEM at every tilted pose (restoring toward α = 0)
         assert!(rel > -1.0, "alpha {a} theta_h {th} twist {d}: {rel}");
         if a < 30.0 {
-            // α = 10° and 20°: within issue 8's 20 % (−17.5 %, +17.6 %)
+            // α = 10° and 20°: within 20 % (−17.5 %, +17.6 %)
             assert!(rel.abs() < 0.2, "alpha {a}: {rel}");
         } else {
-            // α = 30°: +17 % to +45 % (too strong), beyond issue 8's 20 % at 9 of 12 poses
+            // α = 30°: +17 % to +45 % (too strong), beyond 20 % at 9 of 12 poses
             assert!(rel.abs() < 0.47, "alpha {a} theta_h {th} twist {d}: {rel}");
         }
     }

@@ -272,7 +272,7 @@ fn parabola_peak(c: &[(f64, f64)]) -> (f64, f64) {
     )
 }
 
-/// Issue 8's acceptance for the mesh level at its default resolution, against the 24 FEM poses
+/// The acceptance bounds of the mesh level at its default resolution, against the 24 FEM poses
 /// (no calibration).
 #[test]
 fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
@@ -336,7 +336,7 @@ fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
             r.2,
             100.0 * err
         );
-        // issue 8: within 20 % at every α = 10, 20 and 30° pose
+        // within 20 % at every α = 10, 20 and 30° pose
         assert!(err.abs() <= 0.2, "fork {r:?}: {:+.1} %", 100.0 * err);
     }
 }

@@ -1,4 +1,4 @@
-//! Physics of the reluctance network (issue 3 acceptance): symmetries, energy, Kirchhoff,
+//! Physics of the reluctance network : symmetries, energy, Kirchhoff,
 //! scaling laws, co-energy derivative, errors instead of NaN.
 use rmct_core::design::{magnetics::SteelModel, Design, MagneticsDesign};
 use rmct_core::AngleState;
@@ -146,7 +146,7 @@ fn saturation_lowers_the_peak() {
         .fold(0.0f64, f64::max);
     let mut ratios = Vec::new();
     let mut steel_b = Vec::new();
-    // the same magnet source fluxes as before issue 8 removed the prototype's calibration
+    // the same magnet source fluxes as without the prototype's former calibration
     // (k·B_r with k = 0.736: 0.88, 1.47, 2.2 T); at 3 T uncalibrated the damped fixed point of
     // the saturation iteration no longer converges (reported as NotConverged)
     for br in [0.88, 1.47, 2.2] {

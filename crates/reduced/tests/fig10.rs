@@ -1,7 +1,7 @@
 //! The step response of Fig. 10 (U = 6.44 V from rest, α = 0): the paper measured a final speed
 //! of 885 r/min, a final current of 575 mA and a time constant τ0 = 350 ms; the propeller turns
 //! synchronously with the motor (a magnetic coupling below its pull-out torque does not slip).
-//! Tolerances are the acceptance list of issue 2 (±1 %, ±2 %, ±5 %, 0.1 %).
+//! Tolerances (±1 %, ±2 %, ±5 %, 0.1 %).
 mod common;
 
 use common::{prototype, rpm};

@@ -1,4 +1,4 @@
-//! Rigid vs reduced model (issue 4): where the reduced model's assumptions hold — α = 0, or no
+//! Rigid vs reduced model: where the reduced model's assumptions hold — α = 0, or no
 //! bushing load friction — the two are the same physics and must agree; with the bushing's
 //! load friction the rigid model loses the speed the paper measured at α = 30°.
 use crate::common::compare::cross_validate;
@@ -32,7 +32,7 @@ fn step_at_alpha_zero_agrees_with_reduced_and_fig10() {
         .simulate(&law, &sc)
         .unwrap();
     let (la, lb) = (a.last().unwrap(), b.last().unwrap());
-    // acceptance of issue 4
+    // the two models' agreement bounds
     assert!(rel(la.omega_m_rad_per_s, lb.omega_m_rad_per_s) < 0.005);
     assert!(rel(t63(&a), t63(&b)) < 0.03, "{} {}", t63(&a), t63(&b));
     assert!(rel(la.current_a, lb.current_a) < 0.01);

@@ -1,4 +1,4 @@
-//! The field's whole load in the rigid model (issue 10): the servo holds the fork torque T_α,
+//! The field's whole load in the rigid model: the servo holds the fork torque T_α,
 //! the bushing carries the field's moment and the gyroscopic moment, and the rigid servo torque
 //! agrees with the reduced model's τ_s = I_y23·α̈ + Γ_Ff − T_α.
 use crate::common::{

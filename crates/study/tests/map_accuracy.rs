@@ -1,5 +1,5 @@
 //! The torque maps a study row uses against the direct reluctance network: the static metrics
-//! of `studies/magnet_count.toml` within 1 % of the direct network's (issue 9), and the
+//! of `studies/magnet_count.toml` within 1 % of the direct network's, and the
 //! interpolation error of the one-α slice map behind docs/models.md's figures.
 use rmct_core::design::Design;
 use rmct_core::{AngleState, CouplingLaw, CouplingTorques};
@@ -87,7 +87,7 @@ fn metric_errors(d: &Design, alpha_deg: f64, o: &StaticOptions) -> [f64; 3] {
     ]
 }
 
-/// Issue 9: the metrics of magnet_count.toml (stiffness, slip torque) from the row's torque map
+/// The metrics of magnet_count.toml (stiffness, slip torque) from the row's torque map
 /// stay within 1 % of the direct network's, at α = 0 and 30°, and the ripple within 0.5 points.
 #[test]
 fn magnet_count_metrics_within_one_percent_of_the_direct_network() {

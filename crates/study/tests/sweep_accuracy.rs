@@ -1,4 +1,4 @@
-//! The static metrics of `studies/gap_limb_magnet_1000.toml` (issue 9's 1 000-design sweep)
+//! The static metrics of `studies/gap_limb_magnet_1000.toml` (the 1 000-design sweep)
 //! against a brute-force evaluation of their definitions on the direct reluctance network
 //! (`rmct_study::metrics` module doc): at each of the sweep's propeller angles, a scan of 256
 //! twists over the pitch and a golden section (to 1e-10 rad) at every local maximum of the scan

@@ -1,4 +1,4 @@
-//! `[magnetics]`: magnet, pole-piece and limb geometry for the reluctance network (issue 3).
+//! `[magnetics]`: magnet, pole-piece and limb geometry for the reluctance network.
 //!
 //! Topology (paper §II, Figs. 2–3): N magnets, magnetised tangentially and alternately, sit
 //! between N trapezoidal steel pole pieces on the outer carrier (flux-concentrating: every pole

@@ -1,4 +1,4 @@
-//! Servo sizing metrics from an α move (issue 10), for any dynamic model.
+//! Servo sizing metrics from an α move, for any dynamic model.
 //!
 //! The **move run**: a voltage step from rest at α = 0; at [`MOVE_START_S`] (≈ 6 τ0 of Fig. 10,
 //! the propeller at its steady speed) the servo moves α from 0 to the row's α at its speed and

@@ -3,7 +3,8 @@
 //! 6.44 V, Table V) with the network's whole field load, the two dynamic models agree on that
 //! loss, and nonsense journal geometry is refused with one line naming the file, line and key.
 
-use assert_cmd::Command;
+mod common;
+
 use rmct_core::units::rpm_to_rad_per_s;
 use rmct_core::{Design, Scenario, Simulator};
 use rmct_reduced::{ReducedModel, ReducedOptions};
@@ -93,26 +94,7 @@ fn reduced_and_rigid_models_agree_on_the_journal_loss() {
 fn refused(from: &str, to: &str, key: &str) {
     let text = std::fs::read_to_string(DESIGN).unwrap();
     assert!(text.contains(from), "{from}");
-    let text = text.replacen(from, to, 1);
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("design.toml");
-    std::fs::write(&path, &text).unwrap();
-    let out = Command::cargo_bin("studies")
-        .unwrap()
-        .arg("check")
-        .arg(&path)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-    let line = text.lines().position(|l| l.starts_with(to)).unwrap() + 1;
-    assert!(
-        err.contains(&path.display().to_string())
-            && err.contains(key)
-            && err.contains(&format!("line {line}")),
-        "{err}"
-    );
+    common::check_refuses(&text.replacen(from, to, 1), to, key);
 }
 
 #[test]

@@ -2,6 +2,8 @@
 //! form of a first-order motor with the propeller's quadratic load, the two dynamic models
 //! against each other, the study's output, and a bad backing ratio.
 
+mod common;
+
 use assert_cmd::Command;
 use rmct_core::Design;
 use rmct_study::commands::manoeuvre::{run_manoeuvre, Manoeuvre, ManoeuvreKind};
@@ -189,26 +191,9 @@ fn a_backing_ratio_of_the_wrong_sign_is_refused() {
         "advance_speed_m_per_s = { value = 0.0,",
         "reverse_thrust_ratio = -0.7\nadvance_speed_m_per_s = { value = 0.0,",
     );
-    let dir = tempfile::tempdir().unwrap();
-    let path = dir.path().join("d.toml");
-    std::fs::write(&path, &text).unwrap();
-    let out = Command::cargo_bin("studies")
-        .unwrap()
-        .arg("check")
-        .arg(&path)
-        .output()
-        .unwrap();
-    let err = String::from_utf8_lossy(&out.stderr);
-    assert_eq!(out.status.code(), Some(2), "{err}");
-    assert_eq!(err.trim().lines().count(), 1, "{err}");
-    let line = text
-        .lines()
-        .position(|l| l.starts_with("reverse_thrust_ratio"))
-        .unwrap()
-        + 1;
-    assert!(
-        err.contains("propeller.hydro.reverse_thrust_ratio")
-            && err.contains(&format!("line {line}")),
-        "{err}"
+    common::check_refuses(
+        &text,
+        "reverse_thrust_ratio",
+        "propeller.hydro.reverse_thrust_ratio",
     );
 }

@@ -47,3 +47,27 @@ pub fn study_file(dir: &Path, name: &str, body: &str) -> PathBuf {
     std::fs::write(&p, text).unwrap();
     p
 }
+
+/// Writes the design `text` to a temporary file, runs `studies check` on it, and asserts one
+/// line on stderr, exit 2, naming the file, `key` and the line of the first line starting with
+/// `line_prefix`.
+pub fn check_refuses(text: &str, line_prefix: &str, key: &str) {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("design.toml");
+    std::fs::write(&path, text).unwrap();
+    let out = studies().arg("check").arg(&path).output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    let line = text
+        .lines()
+        .position(|l| l.starts_with(line_prefix))
+        .expect("the line is in the text")
+        + 1;
+    assert!(
+        err.contains(&path.display().to_string())
+            && err.contains(key)
+            && err.contains(&format!("line {line}")),
+        "{err}"
+    );
+}

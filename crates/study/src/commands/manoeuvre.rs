@@ -36,6 +36,15 @@ pub enum ManoeuvreKind {
 }
 
 impl ManoeuvreKind {
+    /// The reversed force component of a sample: lateral for the tilt, axial for the reversal
+    /// [N].
+    pub fn reversed_force_n(self, s: &Sample) -> f64 {
+        match self {
+            ManoeuvreKind::Tilt => s.thrust_lateral_n,
+            ManoeuvreKind::Reverse => s.thrust_axial_n,
+        }
+    }
+
     /// The name in the output.
     pub fn as_str(self) -> &'static str {
         match self {
@@ -112,12 +121,9 @@ impl Manoeuvre {
         s
     }
 
-    /// The reversed force component of a sample [N].
+    /// The reversed force component of a sample [N] ([`ManoeuvreKind::reversed_force_n`]).
     pub fn force_n(&self, s: &Sample) -> f64 {
-        match self.kind {
-            ManoeuvreKind::Tilt => s.thrust_lateral_n,
-            ManoeuvreKind::Reverse => s.thrust_axial_n,
-        }
+        self.kind.reversed_force_n(s)
     }
 }
 

@@ -221,29 +221,22 @@ impl ManoeuvreStudy {
                         };
                         let (metrics, series) =
                             run_manoeuvre(&design, law.as_ref(), load.clone(), model, &m)?;
-                        if ri == 0 && mi == 0 {
+                        // the headline (first backing ratio, first model) keeps its series
+                        let headline = ri == 0 && mi == 0;
+                        if headline {
                             let p = out.join(format!("timeseries_{}_{u}v.csv", kind.as_str()));
                             let f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
                             crate::csv_out::write_timeseries(std::io::BufWriter::new(f), &series)
                                 .map_err(|e| Error::io(&p, e))?;
-                            rows.push(ManoeuvreRow {
-                                voltage_v: u,
-                                backing_ratio: r,
-                                model,
-                                kind,
-                                metrics,
-                                series: Some(series),
-                            });
-                        } else {
-                            rows.push(ManoeuvreRow {
-                                voltage_v: u,
-                                backing_ratio: r,
-                                model,
-                                kind,
-                                metrics,
-                                series: None,
-                            });
                         }
+                        rows.push(ManoeuvreRow {
+                            voltage_v: u,
+                            backing_ratio: r,
+                            model,
+                            kind,
+                            metrics,
+                            series: headline.then_some(series),
+                        });
                     }
                 }
             }
@@ -378,44 +371,46 @@ fn write_plot(path: &Path, rows: &[ManoeuvreRow]) -> Result<(), Error> {
             .unwrap_or_default(),
         dashed: r.kind == ManoeuvreKind::Reverse,
     };
-    let panel = |title: &str, y: &str, f: &dyn Fn(&rmct_core::Sample) -> f64| Panel {
+    let panel = |title: &str, y: &str, series: Vec<Series>| Panel {
         title: title.to_string(),
         x_label: "time from the manoeuvre's start [s]".to_string(),
         y_label: y.to_string(),
-        series: headline.iter().map(|r| curve(f, r)).collect(),
+        series,
+    };
+    let of = |f: &dyn Fn(&rmct_core::Sample) -> f64| -> Vec<Series> {
+        headline.iter().map(|r| curve(f, r)).collect()
     };
     let panels = [
+        // each manoeuvre's own reversed force
         panel(
             "lateral thrust (tilt, solid) and axial thrust (reverse, dashed)",
             "force [N]",
-            &|s| s.thrust_lateral_n,
+            headline
+                .iter()
+                .map(|r| curve(&|s| r.kind.reversed_force_n(s), r))
+                .collect(),
         ),
-        panel("axial thrust", "thrust_axial [N]", &|s| s.thrust_axial_n),
-        panel("propeller speed", "omega_h [r/min]", &|s| {
-            rmct_core::units::rad_per_s_to_rpm(s.omega_h_rad_per_s)
-        }),
-        panel("motor current", "current [A]", &|s| s.current_a),
-        panel("servo torque", "servo torque [N·m]", &|s| {
-            s.servo_torque_nm
-        }),
-        panel("coupling twist", "twist [deg]", &|s| {
-            s.twist_rad().to_degrees()
-        }),
+        panel(
+            "axial thrust",
+            "thrust_axial [N]",
+            of(&|s| s.thrust_axial_n),
+        ),
+        panel(
+            "propeller speed",
+            "omega_h [r/min]",
+            of(&|s| rmct_core::units::rad_per_s_to_rpm(s.omega_h_rad_per_s)),
+        ),
+        panel("motor current", "current [A]", of(&|s| s.current_a)),
+        panel(
+            "servo torque",
+            "servo torque [N·m]",
+            of(&|s| s.servo_torque_nm),
+        ),
+        panel(
+            "coupling twist",
+            "twist [deg]",
+            of(&|s| s.twist_rad().to_degrees()),
+        ),
     ];
-    // the first panel shows each manoeuvre's own reversed force
-    let mut panels = panels.to_vec();
-    panels[0].series = headline
-        .iter()
-        .map(|r| {
-            let kind = r.kind;
-            curve(
-                &move |s: &rmct_core::Sample| match kind {
-                    ManoeuvreKind::Tilt => s.thrust_lateral_n,
-                    ManoeuvreKind::Reverse => s.thrust_axial_n,
-                },
-                r,
-            )
-        })
-        .collect();
     draw_panels(path, &panels)
 }

@@ -31,6 +31,7 @@
 //! B_t = μ0·H_t from central differences of ψ in the two adjacent layers. The propeller torque is
 //! T·z3, the fork torque T·y0, the motor torque the reaction −T·z1.
 
+pub mod anderson;
 pub mod bodies;
 pub mod grid;
 pub mod multigrid;
@@ -55,6 +56,12 @@ pub const PCG_TOLERANCE: f64 = 1e-9;
 pub const MULTIGRID_TOLERANCE: f64 = 1e-6;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
+/// The saturation iteration stops when max |ln(μr(B)/μ_s)| over the steel cells is below this.
+pub const SATURATION_TOLERANCE: f64 = 1e-6;
+/// Steps of the saturation iteration's Anderson mixing.
+pub const SATURATION_ANDERSON_DEPTH: usize = 6;
+/// Linear solves the saturation iteration may take.
+pub const SATURATION_MAX_ITERATIONS: usize = 200;
 
 /// Preconditioner of the conjugate gradients.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,7 +80,7 @@ pub struct MeshModel {
     geometry: Geometry,
     grid: Grid,
     resolution: MeshResolution,
-    mu_s: f64,
+    steel: Steel,
     solver: MeshSolver,
     tolerance: Option<f64>,
 }
@@ -91,8 +98,13 @@ pub struct MeshSolution {
     pub sphere_torques_nm: Vec<[f64; 3]>,
     /// Co-energy W′ [J] (up to a constant of the magnets).
     pub coenergy_j: f64,
-    /// Conjugate-gradient iterations.
+    /// Conjugate-gradient iterations (summed over the saturation iteration's linear solves).
     pub iterations: usize,
+    /// Linear solves of the saturation iteration (1 for linear steel).
+    pub saturation_iterations: usize,
+    /// Highest flux density |B| in a cell at least half steel [T] (saturation; 0 for linear
+    /// steel, whose iteration does not compute it).
+    pub steel_max_b_t: f64,
     /// Unknowns.
     pub unknowns: usize,
 }
@@ -110,19 +122,10 @@ fn mix(f: f64, mu_s: f64, mu_a: f64) -> f64 {
 }
 
 impl MeshModel {
-    /// Mesh level of a geometry at a resolution. Linear steel only (an error names the law
-    /// otherwise).
+    /// Mesh level of a geometry at a resolution, with the geometry's steel law (linear or
+    /// saturating: [`Self::evaluate_warm`]).
     pub fn new(geometry: Geometry, resolution: MeshResolution) -> Result<Self, Error> {
-        let mu_s = match geometry.steel {
-            Steel::Constant { mu_r } => mu_r,
-            _ => {
-                return Err(Error::InvalidOption {
-                    key: "steel".into(),
-                    message: "the mesh level models linear steel only (model = \"constant\")"
-                        .into(),
-                })
-            }
-        };
+        let steel = geometry.steel;
         if resolution.azimuth_cells < 8 || resolution.samples == 0 {
             return Err(Error::InvalidOption {
                 key: "mesh resolution".into(),
@@ -134,7 +137,7 @@ impl MeshModel {
             geometry,
             grid,
             resolution,
-            mu_s,
+            steel,
             solver: MeshSolver::default(),
             tolerance: None,
         })
@@ -200,28 +203,15 @@ impl MeshModel {
             });
         }
         let fr = self.fractions(s);
-        let sys = self.assemble(&fr);
-        let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
-        let tol = self.tolerance();
-        let sol = match self.solver {
-            MeshSolver::Mic => {
-                let d = sys.k.pivots();
-                pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
-            }
-            MeshSolver::Multigrid => {
-                let mg = multigrid::Multigrid::new(&sys.k);
-                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
-            }
-        };
-        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {
-            return Err(Error::NotConverged {
-                iters: sol.iterations,
-                residual: sol.relative_residual,
-            });
-        }
-        *psi = sol.x;
+        let Saturated {
+            sys,
+            iterations,
+            solves: saturation_iterations,
+            coenergy_correction_j: steel_correction,
+            steel_max_b_t,
+        } = self.solve_steel(&fr, psi)?;
         let psi = psi.as_slice();
-        let coenergy = sys.coenergy(psi);
+        let coenergy = sys.coenergy(psi) + steel_correction;
         let spheres = self.maxwell_torques(psi, &sys);
         let t = spheres.iter().sum::<Vector3<f64>>() / spheres.len() as f64;
         let r3 = propeller_rotation(s.theta_h_rad, s.alpha_rad);
@@ -242,7 +232,9 @@ impl MeshModel {
             rotor_torque_nm: [t.x, t.y, t.z],
             sphere_torques_nm: spheres.iter().map(|v| [v.x, v.y, v.z]).collect(),
             coenergy_j: coenergy,
-            iterations: sol.iterations,
+            iterations,
+            saturation_iterations,
+            steel_max_b_t,
             unknowns: self.grid.cells(),
         })
     }
@@ -256,7 +248,184 @@ impl MeshModel {
         poses.par_iter().map(|s| self.evaluate(s)).collect()
     }
 
-    fn assemble(&self, fr: &Fractions) -> System {
+    /// One linear solve of K(μ)·ψ = b(μ), the conjugate gradients started from `psi` when it
+    /// holds a potential of this grid; `psi` is left holding the solution. Returns the CG
+    /// iterations.
+    fn linear_solve(&self, sys: &System, psi: &mut Vec<f64>) -> Result<usize, Error> {
+        let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
+        let tol = self.tolerance();
+        let sol = match self.solver {
+            MeshSolver::Mic => {
+                let d = sys.k.pivots();
+                pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+            }
+            MeshSolver::Multigrid => {
+                let mg = multigrid::Multigrid::new(&sys.k);
+                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+            }
+        };
+        if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {
+            return Err(Error::NotConverged {
+                iters: sol.iterations,
+                residual: sol.relative_residual,
+            });
+        }
+        *psi = sol.x;
+        Ok(sol.iterations)
+    }
+
+    /// Solves the mesh with the model's steel law (module doc, "Saturation"): linear steel in
+    /// one linear solve; saturating steel by steps on the steel cells' x = ln μ_s until
+    /// max |ln(μr(B)/μ_s)| < [`SATURATION_TOLERANCE`], every linear solve warm-started from the
+    /// last; `psi` is left holding the potential of the last solve.
+    fn solve_steel(&self, fr: &Fractions, psi: &mut Vec<f64>) -> Result<Saturated, Error> {
+        let n = self.grid.cells();
+        let mut mu_s = vec![self.steel.relative_permeability(0.0); n];
+        let mut sys = self.assemble(fr, &mu_s);
+        let mut cg = self.linear_solve(&sys, psi)?;
+        if self.steel.is_linear() {
+            return Ok(Saturated {
+                sys,
+                iterations: cg,
+                solves: 1,
+                coenergy_correction_j: 0.0,
+                steel_max_b_t: 0.0,
+            });
+        }
+        let cells: Vec<usize> = (0..n).filter(|&i| fr.steel[i] > 0.0).collect();
+        let mut steps = vec![0.0; cells.len()];
+        let mut x: Vec<f64> = cells.iter().map(|&i| mu_s[i].ln()).collect();
+        // ln μr stays in [0, ln(2·max μr)] (μr ≥ 1; the law's peak from a scan of |B|)
+        let x_max = (0..=400)
+            .map(|k| self.steel.relative_permeability(0.01 * k as f64))
+            .fold(1.0f64, f64::max)
+            .mul_add(2.0, 0.0)
+            .ln();
+        let mut mixing = anderson::Anderson::new(SATURATION_ANDERSON_DEPTH);
+        let mut best = f64::INFINITY;
+        let mut residual = f64::INFINITY;
+        for solves in 1..=SATURATION_MAX_ITERATIONS {
+            let (b, vol) = self.cell_flux_density(&sys, psi);
+            residual = 0.0;
+            for (d, &i) in steps.iter_mut().zip(&cells) {
+                let (target, dln) = self.steel.mu_r_and_dln_mu_r_d_abs_b(b[i]);
+                let f = (target / mu_s[i]).ln();
+                // the cell's own Newton step at a fixed MMF across it, δx = F/c with
+                // c = 1 − ∂ln μr/∂ln|B|, where that is the smaller step (c > 1: saturation);
+                // at a fixed flux through it δx = F (module doc)
+                *d = f / (1.0 - dln * b[i]).max(1.0);
+                residual = residual.max(f.abs());
+            }
+            if std::env::var_os("RMCT_MESH_TRACE").is_some() {
+                eprintln!("solve {solves}: residual {residual:.3e}, CG {cg}");
+            }
+            if !residual.is_finite() {
+                return Err(Error::NonFinite {
+                    what: "mesh steel permeability".into(),
+                });
+            }
+            if residual < SATURATION_TOLERANCE {
+                let correction = cells
+                    .iter()
+                    .map(|&i| {
+                        fr.steel[i].min(1.0)
+                            * vol[i]
+                            * (self.steel.coenergy_density_j_per_m3(b[i])
+                                - b[i] * b[i] / (2.0 * MU0 * mu_s[i]))
+                    })
+                    .sum();
+                let steel_max_b_t = cells
+                    .iter()
+                    .filter(|&&i| fr.steel[i] >= 0.5)
+                    .fold(0.0f64, |m, &i| m.max(b[i]));
+                return Ok(Saturated {
+                    sys,
+                    iterations: cg,
+                    solves,
+                    coenergy_correction_j: correction,
+                    steel_max_b_t,
+                });
+            }
+            if residual > 4.0 * best {
+                // the mixing went astray: plain steps from here on the history's start
+                mixing.reset();
+            }
+            best = best.min(residual);
+            x = mixing.step(&x, &steps);
+            for (xi, &i) in x.iter_mut().zip(&cells) {
+                *xi = xi.clamp(0.0, x_max);
+                mu_s[i] = xi.exp();
+            }
+            sys = self.assemble(fr, &mu_s);
+            cg += self.linear_solve(&sys, psi)?;
+        }
+        Err(Error::NotConverged {
+            iters: SATURATION_MAX_ITERATIONS,
+            residual,
+        })
+    }
+
+    /// Every cell's flux density |B| [T] and its volume V′ [m³] from the face fluxes of the
+    /// solved potential: |B|² = Σ_f A_f·d_f·B_f²/V′, V′ = Σ_f A_f·d_f/3 over the cell's faces f
+    /// (B_f = Φ_f/A_f, d_f the centre-to-face distance), so that V′·|B|²/(2μ0μ) is the
+    /// co-energy Σ_f ½·Φ_f²·d_f/(μ0·μ·A_f) of the cell's half-branches (module doc).
+    fn cell_flux_density(&self, sys: &System, psi: &[f64]) -> (Vec<f64>, Vec<f64>) {
+        let gr = &self.grid;
+        let (nr, nt, np) = (gr.n_r(), gr.n_theta(), gr.n_phi);
+        let n = gr.cells();
+        let dphi = gr.dphi();
+        let mut sum = vec![0.0; n];
+        let mut vol = vec![0.0; n];
+        let mut add = |i: usize, a: f64, d: f64, phi: f64| {
+            if a > 0.0 {
+                sum[i] += d * phi * phi / a;
+                vol[i] += a * d / 3.0;
+            }
+        };
+        for ir in 0..nr {
+            let (r0, r1) = (gr.r[ir], gr.r[ir + 1]);
+            let rc = gr.rc(ir);
+            for it in 0..nt {
+                let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
+                let tc = gr.tc(it);
+                for ip in 0..np {
+                    let i = gr.index(ir, it, ip);
+                    let a = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                    if ir + 1 < nr {
+                        let j = gr.index(ir + 1, it, ip);
+                        let phi = sys.k.g_r[i] * (psi[i] - psi[j] + sys.e_r[i]);
+                        add(i, a, r1 - rc, phi);
+                        add(j, a, gr.rc(ir + 1) - r1, phi);
+                    } else {
+                        add(i, a, r1 - rc, sys.g_far[it * np + ip] * psi[i]);
+                    }
+                    if it + 1 < nt {
+                        let j = gr.index(ir, it + 1, ip);
+                        let a = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                        let phi = sys.k.g_t[i] * (psi[i] - psi[j] + sys.e_t[i]);
+                        add(i, a, rc * (t1 - tc), phi);
+                        add(j, a, rc * (gr.tc(it + 1) - t1), phi);
+                    }
+                    let j = gr.index(ir, it, (ip + 1) % np);
+                    let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
+                    let d = 0.5 * rc * tc.sin() * dphi;
+                    let phi = sys.k.g_p[i] * (psi[i] - psi[j] + sys.e_p[i]);
+                    add(i, a, d, phi);
+                    add(j, a, d, phi);
+                }
+            }
+        }
+        let b = sum
+            .iter()
+            .zip(&vol)
+            .map(|(s, v)| if *v > 0.0 { (s / v).sqrt() } else { 0.0 })
+            .collect();
+        (b, vol)
+    }
+
+    /// The system at the steel cells' relative permeabilities `mu_s` (per cell; read where the
+    /// cell holds steel).
+    fn assemble(&self, fr: &Fractions, mu_s: &[f64]) -> System {
         let gr = &self.grid;
         let (nr, nt, np) = (gr.n_r(), gr.n_theta(), gr.n_phi);
         let n = gr.cells();
@@ -279,7 +448,7 @@ impl MeshModel {
                     } else {
                         1.0
                     };
-                    mu[i] = MU0 * mix(f, self.mu_s, mu_a);
+                    mu[i] = MU0 * mix(f, mu_s[i], mu_a);
                     if fm > 0.0 {
                         let pc = (ip as f64 + 0.5) * dphi;
                         let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
@@ -427,6 +596,21 @@ impl MeshModel {
         }
         out
     }
+}
+
+/// The outcome of [`MeshModel::solve_steel`].
+struct Saturated {
+    /// The system of the last linear solve.
+    sys: System,
+    /// CG iterations, summed over the linear solves.
+    iterations: usize,
+    /// Linear solves.
+    solves: usize,
+    /// The steel's co-energy beyond the quadratic form of the last system,
+    /// Σ f·V′·(w′(B) − B²/(2μ0μ_s)) over the steel cells [J] (0 for linear steel).
+    coenergy_correction_j: f64,
+    /// Highest |B| in a cell at least half steel [T] (0 for linear steel).
+    steel_max_b_t: f64,
 }
 
 /// The assembled system and what the co-energy and the stress need.

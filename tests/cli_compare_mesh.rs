@@ -107,21 +107,50 @@ fn fidelity_mesh_needs_a_reluctance_side() {
         err.contains("--fidelity") && err.lines().count() == 1,
         "{err}"
     );
-    // the mesh level models linear steel only: the prototype's saturating steel is refused
+}
+
+/// The prototype as shipped (Roschke steel) runs at the mesh level: the saturating steel is
+/// solved, not refused (crates/magnet/tests/mesh_saturation.rs tests the physics).
+#[test]
+fn fidelity_mesh_runs_the_prototype_with_saturating_steel() {
+    let dir = tempfile::tempdir().unwrap();
     let out = Command::cargo_bin("studies")
         .unwrap()
         .args(["compare"])
         .arg(path("geometry/chocron2014.toml"))
         .arg(path("geometry/chocron2014.toml"))
-        .args(["--coupling-b", "reluctance", "--fidelity", "mesh"])
+        .args([
+            "--coupling-a",
+            "reluctance",
+            "--coupling-b",
+            "reluctance",
+            "--fidelity",
+            "mesh",
+            "--mesh",
+            "coarse",
+            "--alpha-deg",
+            "0",
+            "--step-deg",
+            "45",
+            "--out-dir",
+        ])
+        .arg(dir.path())
         .output()
         .unwrap();
-    assert_eq!(out.status.code(), Some(2));
-    let err = String::from_utf8(out.stderr).unwrap();
     assert!(
-        err.contains("linear steel only") && err.lines().count() == 1,
-        "{err}"
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
     );
+    let md = String::from_utf8(out.stdout).unwrap();
+    assert!(md.contains("mesh level"), "{md}");
+    let line = md
+        .lines()
+        .find(|l| l.starts_with("| secant stiffness 0-5 deg"))
+        .unwrap_or_else(|| panic!("{md}"));
+    let k: f64 = line.split('|').nth(3).unwrap().trim().parse().unwrap();
+    // the coarse mesh, saturating steel: 0.76 N·m/rad (the medium mesh's is in docs/models.md)
+    assert!(k > 0.5 && k < 1.2, "{line}");
 }
 
 /// The mesh level's poses are evaluated in parallel: the files are the same bytes with one

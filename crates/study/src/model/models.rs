@@ -92,12 +92,6 @@ pub fn build_mesh_coupling(
         ))
     })?;
     let g = rmct_magnet::Geometry::from_design(m)?;
-    if !g.steel.is_linear() {
-        return Err(Error::Unavailable(format!(
-            "design `{}`: the mesh level models linear steel only ([magnetics.steel] model = \"constant\"), this design's steel saturates",
-            design.name
-        )));
-    }
     let model = rmct_magnet::MeshModel::new(g, resolution)?;
     Ok(Arc::new(rmct_magnet::MeshCoupling { model }))
 }

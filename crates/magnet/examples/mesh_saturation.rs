@@ -1,7 +1,7 @@
 //! The mesh level with saturating steel against linear steel, and the fast network's same
 //! comparison: `cargo run --release -p rmct-magnet --example mesh_saturation --
 //! [coarse|medium|fine] [twist_deg]`. The prototype (`geometry/chocron2014.toml`, Roschke AISI
-//! 430 steel as shipped) and the same geometry with linear steel μr = 1000, at α = 0, θh = 0:
+//! 430 steel as shipped) and the same geometry with linear steel μr = 1000 and 274 (the law's μr at B = 0), at α = 0, θh = 0:
 //! propeller torque at the twist (default 2°), the secant stiffness T/twist, the linear solves of
 //! the saturation iteration, CG iterations and CPU seconds per pose (single-threaded).
 use rmct_core::{AngleState, Design};
@@ -27,6 +27,7 @@ fn main() {
     let s = AngleState::from_twist(twist_deg.to_radians(), 0.0, 0.0);
     for (name, steel) in [
         ("linear mu_r = 1000", Steel::Constant { mu_r: 1000.0 }),
+        ("linear mu_r = 274", Steel::Constant { mu_r: 274.0 }),
         ("Roschke AISI 430", g.steel),
     ] {
         let mut gs = g.clone();

@@ -26,6 +26,27 @@
 //! leaves it, and the virtual-work torque ∂W′/∂θh disagreed with the Maxwell stress by a factor
 //! 14 on the coarse mesh (harmonic: 3 %); it also converged more slowly (docs/models.md).
 //!
+//! Saturation (the steel's law [`Steel`], the Roschke fit the fast network uses): in a cell with
+//! steel, the steel part's μ_s is the law's μr(|B|) at the cell's flux density, which the harmonic
+//! mixing (flux through steel and rest in series) makes the same in both parts:
+//!
+//!   |B|² = Σ_f A_f·d_f·B_f²/V′,  V′ = Σ_f A_f·d_f/3,  B_f = Φ_f/A_f,
+//!
+//! over the cell's faces f, so that V′·|B|²/(2μ0μ) is exactly the co-energy of the cell's
+//! half-branches. The discrete problem is then the stationary point of the complementary energy
+//! Σ_cells V′·(f·w(B) + (1 − f)·B²/(2μ0μ_a)) over the divergence-free face fluxes, convex in them
+//! for a monotone B(H) (w(B) = ∫H dB convex, |B| a norm of the fluxes): one solution. It is found
+//! by a fixed point on x = ln μ_s of the steel cells: solve K(μ)·ψ = b(μ), F = ln μr(|B|) − x,
+//! the cell's step δx = F/max(c, 1) with c = 1 − ∂ln μr/∂ln|B| (the cell's own Newton step
+//! at a fixed MMF across it where that is the shorter one, i.e. in saturation; F at a fixed flux
+//! through it), the steps mixed over the last [`SATURATION_ANDERSON_DEPTH`] iterates
+//! ([`anderson`], a multisecant quasi-Newton method), every linear solve warm-started from the
+//! last, until max |F| < [`SATURATION_TOLERANCE`] (≈ 25 solves on the prototype, whose limbs
+//! reach 1.4–1.6 T). Linear steel is one solve, the same as before. The co-energy at the
+//! solution is the quadratic form below (the secant system's) plus the steel's nonlinear part
+//! Σ f·V′·(w′(B) − B²/(2μ0μ_s)), w′ the law's co-energy density; without it the virtual work
+//! misses the Maxwell stress by 10–27 % on the saturating prototype (tests/mesh_saturation.rs).
+//!
 //! Torque: Maxwell stress on the spheres of the gap's interior layer faces (all air), averaged
 //! over them: T = (1/μ0)·∮ B_r·(r × B_t) dA on the rotor; B_r is the face's flux over its area,
 //! B_t = μ0·H_t from central differences of ψ in the two adjacent layers. The propeller torque is

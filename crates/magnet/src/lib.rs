@@ -45,7 +45,7 @@ pub use geometry::Geometry;
 pub use mass::{mass_properties, Densities, MassProperties};
 pub use material::Steel;
 pub use mesh::grid::MeshResolution;
-pub use mesh::{MeshCoupling, MeshModel, MeshSolution, MeshSolver};
+pub use mesh::{MeshCoupling, MeshModel, MeshSolution, MeshSolver, MeshWarmStart};
 pub use solve::SolveOptions;
 pub use torque::{BranchFlux, NetworkSolution, ReluctanceNetwork};
 pub use torque_map::{reluctance_coupling, TorqueMap, TorqueMapOptions};

@@ -55,15 +55,15 @@ impl Anderson {
             return plain();
         }
         // normal equations (ΔFᵀΔF + ε·I)·γ = ΔFᵀ·f, ε a 10⁻¹⁰ of the mean diagonal
-        let mut a = vec![vec![0.0; m + 1]; m];
-        for p in 0..m {
-            for q in 0..=p {
-                let v = dot(&self.df[p], &self.df[q]);
-                a[p][q] = v;
-                a[q][p] = v;
-            }
-            a[p][m] = dot(&self.df[p], f);
-        }
+        let mut a: Vec<Vec<f64>> = self
+            .df
+            .iter()
+            .map(|dp| {
+                let mut row: Vec<f64> = self.df.iter().map(|dq| dot(dp, dq)).collect();
+                row.push(dot(dp, f));
+                row
+            })
+            .collect();
         let eps = 1e-10 * (0..m).map(|p| a[p][p]).sum::<f64>() / m as f64;
         for (p, row) in a.iter_mut().enumerate() {
             row[p] += eps;
@@ -94,10 +94,12 @@ fn gauss(mut a: Vec<Vec<f64>>) -> Option<Vec<f64>> {
         if !(piv.abs() > 0.0 && piv.is_finite()) {
             return None;
         }
-        for r in c + 1..m {
-            let k = a[r][c] / piv;
-            for q in c..=m {
-                a[r][q] -= k * a[c][q];
+        let (top, bottom) = a.split_at_mut(c + 1);
+        let pivot_row = &top[c];
+        for row in bottom.iter_mut() {
+            let k = row[c] / piv;
+            for (x, y) in row[c..].iter_mut().zip(&pivot_row[c..]) {
+                *x -= k * y;
             }
         }
     }

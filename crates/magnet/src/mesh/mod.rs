@@ -218,6 +218,28 @@ impl MeshModel {
     /// `psi` is left holding this pose's potential. The answer is the same to the solver's
     /// tolerance, not to the bit, as from ψ = 0.
     pub fn evaluate_warm(&self, s: &AngleState, psi: &mut Vec<f64>) -> Result<MeshSolution, Error> {
+        self.evaluate_from(s, psi, &mut Vec::new())
+    }
+
+    /// Solves the mesh at pose `s` from the state `warm` leaves (the previous pose of a
+    /// sequence: its potential, and with saturating steel the steel cells' permeabilities,
+    /// which the saturation iteration then starts from instead of μr(0)), and leaves this pose's
+    /// state in it; a new [`MeshWarmStart`] is the cold start of [`Self::evaluate`]. The answer
+    /// is the same to the solvers' tolerances, not to the bit, as from a cold start.
+    pub fn evaluate_sequence(
+        &self,
+        s: &AngleState,
+        warm: &mut MeshWarmStart,
+    ) -> Result<MeshSolution, Error> {
+        self.evaluate_from(s, &mut warm.psi, &mut warm.mu_s)
+    }
+
+    fn evaluate_from(
+        &self,
+        s: &AngleState,
+        psi: &mut Vec<f64>,
+        mu_start: &mut Vec<f64>,
+    ) -> Result<MeshSolution, Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
                 what: "angle state".into(),
@@ -230,7 +252,7 @@ impl MeshModel {
             solves: saturation_iterations,
             coenergy_correction_j: steel_correction,
             steel_max_b_t,
-        } = self.solve_steel(&fr, psi)?;
+        } = self.solve_steel(&fr, psi, mu_start)?;
         let psi = psi.as_slice();
         let coenergy = sys.coenergy(psi) + steel_correction;
         let spheres = self.maxwell_torques(psi, &sys);
@@ -299,9 +321,20 @@ impl MeshModel {
     /// one linear solve; saturating steel by steps on the steel cells' x = ln μ_s until
     /// max |ln(μr(B)/μ_s)| < [`SATURATION_TOLERANCE`], every linear solve warm-started from the
     /// last; `psi` is left holding the potential of the last solve.
-    fn solve_steel(&self, fr: &Fractions, psi: &mut Vec<f64>) -> Result<Saturated, Error> {
+    /// `mu_start` holds the steel cells' relative permeabilities to start from (any other
+    /// length: μr(0) everywhere) and is left holding the solution's.
+    fn solve_steel(
+        &self,
+        fr: &Fractions,
+        psi: &mut Vec<f64>,
+        mu_start: &mut Vec<f64>,
+    ) -> Result<Saturated, Error> {
         let n = self.grid.cells();
-        let mut mu_s = vec![self.steel.relative_permeability(0.0); n];
+        let mut mu_s = if mu_start.len() == n && !self.steel.is_linear() {
+            std::mem::take(mu_start)
+        } else {
+            vec![self.steel.relative_permeability(0.0); n]
+        };
         let mut sys = self.assemble(fr, &mu_s);
         let mut cg = self.linear_solve(&sys, psi)?;
         if self.steel.is_linear() {
@@ -359,6 +392,7 @@ impl MeshModel {
                     .iter()
                     .filter(|&&i| fr.steel[i] >= 0.5)
                     .fold(0.0f64, |m, &i| m.max(b[i]));
+                *mu_start = mu_s;
                 return Ok(Saturated {
                     sys,
                     iterations: cg,
@@ -617,6 +651,14 @@ impl MeshModel {
         }
         out
     }
+}
+
+/// What a sequence of poses carries from one pose to the next ([`MeshModel::evaluate_sequence`]):
+/// the potential ψ and the steel cells' relative permeabilities. `Default` is a cold start.
+#[derive(Debug, Clone, Default)]
+pub struct MeshWarmStart {
+    psi: Vec<f64>,
+    mu_s: Vec<f64>,
 }
 
 /// The outcome of [`MeshModel::solve_steel`].

@@ -44,7 +44,7 @@ fn main() {
         let dt = cpu_s() - t0;
         let net = ReluctanceNetwork::from_geometry(gs).evaluate(&s).unwrap();
         println!(
-            "{name:20}: mesh {:.5} N.m ({:.4} N.m/rad), {} solves, {} CG, {:.2} s, max B {:.2} T | network {:.5} N.m ({:.4} N.m/rad)",
+            "{name:20}: mesh {:.7} N.m ({:.4} N.m/rad), {} solves, {} CG, {:.2} s, max B {:.2} T | network {:.5} N.m ({:.4} N.m/rad)",
             r.torques.propeller_nm,
             r.torques.propeller_nm / twist_deg.to_radians(),
             r.saturation_iterations,

@@ -33,7 +33,9 @@ fn prototype_ships_with_saturating_steel() {
 fn linear_limit_of_the_roschke_law() {
     // μr = 1 + (μi − 1 + c_a·b)/(1 + c_b·b + bⁿ), b = |B|/B_μmax: with B_μmax far above the
     // working flux (≤ 2 T) the law is μi to 1 + 999·(0.02)^8.3 ≈ 1 + 10⁻¹¹ at c_a = c_b = 0, and
-    // within c_a·b/μi ≈ 2·10⁻³ with the AISI 430 c_a, c_b
+    // within c_a·b/μi ≈ 2·10⁻³ with the AISI 430 c_a, c_b. The first gives the linear answer to
+    // the solver's tolerance (10⁻⁶; the saturation iteration's first solve is a loose one, then
+    // a tight one from it, so not to the bit)
     let s = pose(10.0);
     let lin = MeshModel::new(
         with_steel(Steel::Constant { mu_r: 1000.0 }),
@@ -57,12 +59,12 @@ fn linear_limit_of_the_roschke_law() {
     assert!(t > 0.05, "{t}");
     assert!(sat.steel_max_b_t > 0.5, "{}", sat.steel_max_b_t);
     assert!(
-        (sat.torques.propeller_nm - t).abs() < 1e-9 * t,
+        (sat.torques.propeller_nm - t).abs() < 1e-6 * t,
         "{} vs {t}",
         sat.torques.propeller_nm
     );
     assert!(
-        (sat.coenergy_j - lin.coenergy_j).abs() < 1e-9 * lin.coenergy_j.abs(),
+        (sat.coenergy_j - lin.coenergy_j).abs() < 1e-6 * lin.coenergy_j.abs(),
         "{} vs {}",
         sat.coenergy_j,
         lin.coenergy_j

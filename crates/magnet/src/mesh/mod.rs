@@ -41,8 +41,9 @@
 //! at a fixed MMF across it where that is the shorter one, i.e. in saturation; F at a fixed flux
 //! through it), the steps mixed over the last [`SATURATION_ANDERSON_DEPTH`] iterates
 //! ([`anderson`], a multisecant quasi-Newton method), every linear solve warm-started from the
-//! last, until max |F| < [`SATURATION_TOLERANCE`] (≈ 25 solves on the prototype, whose limbs
-//! reach 1.4–1.6 T). Linear steel is one solve, the same as before. The co-energy at the
+//! last and stopped at the relative residual 10⁻³·max |F| (within [tol, 10⁻²]: inexact while μ
+//! is far from its law), until max |F| < [`SATURATION_TOLERANCE`] (≈ 25 solves, about 150 CG
+//! iterations, on the prototype, whose limbs reach 1.4–1.6 T). Linear steel is one solve, the same as before. The co-energy at the
 //! solution is the quadratic form below (the secant system's) plus the steel's nonlinear part
 //! Σ f·V′·(w′(B) − B²/(2μ0μ_s)), w′ the law's co-energy density; without it the virtual work
 //! misses the Maxwell stress by 10–27 % on the saturating prototype (tests/mesh_saturation.rs).
@@ -294,9 +295,8 @@ impl MeshModel {
     /// One linear solve of K(μ)·ψ = b(μ), the conjugate gradients started from `psi` when it
     /// holds a potential of this grid; `psi` is left holding the solution. Returns the CG
     /// iterations.
-    fn linear_solve(&self, sys: &System, psi: &mut Vec<f64>) -> Result<usize, Error> {
+    fn linear_solve(&self, sys: &System, psi: &mut Vec<f64>, tol: f64) -> Result<usize, Error> {
         let x0 = (psi.len() == sys.b.len()).then_some(psi.as_slice());
-        let tol = self.tolerance();
         let sol = match self.solver {
             MeshSolver::Mic => {
                 let d = sys.k.pivots();
@@ -336,7 +336,18 @@ impl MeshModel {
             vec![self.steel.relative_permeability(0.0); n]
         };
         let mut sys = self.assemble(fr, &mu_s);
-        let mut cg = self.linear_solve(&sys, psi)?;
+        let tol = self.tolerance();
+        // the saturation iteration's solves need not be tight while μ is far from its law: the
+        // first at a relative residual of 10⁻², then 10⁻³·max |F| of the last F, within
+        // [tol, 10⁻²] (the last ones at `tol`; the torques the same to 10⁻⁷ as with every solve
+        // at `tol`, in half the CG iterations: module doc)
+        let loose = |f: f64| (1e-3 * f).clamp(tol, 1e-2);
+        let mut last_tol = if self.steel.is_linear() {
+            tol
+        } else {
+            1e-2f64.max(tol)
+        };
+        let mut cg = self.linear_solve(&sys, psi, last_tol)?;
         if self.steel.is_linear() {
             return Ok(Saturated {
                 sys,
@@ -370,15 +381,12 @@ impl MeshModel {
                 *d = f / (1.0 - dln * b[i]).max(1.0);
                 residual = residual.max(f.abs());
             }
-            if std::env::var_os("RMCT_MESH_TRACE").is_some() {
-                eprintln!("solve {solves}: residual {residual:.3e}, CG {cg}");
-            }
             if !residual.is_finite() {
                 return Err(Error::NonFinite {
                     what: "mesh steel permeability".into(),
                 });
             }
-            if residual < SATURATION_TOLERANCE {
+            if residual < SATURATION_TOLERANCE && last_tol <= tol {
                 let correction = cells
                     .iter()
                     .map(|&i| {
@@ -412,7 +420,8 @@ impl MeshModel {
                 mu_s[i] = xi.exp();
             }
             sys = self.assemble(fr, &mu_s);
-            cg += self.linear_solve(&sys, psi)?;
+            last_tol = loose(residual);
+            cg += self.linear_solve(&sys, psi, last_tol)?;
         }
         Err(Error::NotConverged {
             iters: SATURATION_MAX_ITERATIONS,

@@ -1,12 +1,15 @@
 //! Criterion benches of the mesh level (`rmct_magnet::mesh`): one pose (α = 30°, θh = 22.5°,
 //! twist 10°) of the FEM geometry on the coarse and the default (medium) mesh, all of
 //! fractions, assembly, conjugate gradients and Maxwell stress, with the multigrid
-//! preconditioner (the default) and with MIC(0) (the slower solver), in one run.
+//! preconditioner (the default) and with MIC(0) (the slower solver), in one run; and one pose
+//! (α = 0, twist 5°) of the prototype with its saturating Roschke steel on the coarse mesh
+//! (`mesh_pose_coarse_roschke`: about 25 linear solves).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{AngleState, Design};
 use rmct_magnet::{Geometry, MeshModel, MeshResolution, MeshSolver};
 
 const FEM_DESIGN: &str = include_str!("../geometry/fem_n4.toml");
+const PROTOTYPE: &str = include_str!("../geometry/chocron2014.toml");
 
 fn mesh_pose(c: &mut Criterion) {
     let d = Design::from_toml_str(FEM_DESIGN).unwrap();
@@ -28,6 +31,14 @@ fn mesh_pose(c: &mut Criterion) {
             });
         }
     }
+    let d = Design::from_toml_str(PROTOTYPE).unwrap();
+    let g = Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap();
+    assert!(!g.steel.is_linear());
+    let s = AngleState::from_twist(5f64.to_radians(), 0.0, 0.0);
+    let m = MeshModel::new(g, MeshResolution::coarse()).unwrap();
+    group.bench_function("mesh_pose_coarse_roschke", |b| {
+        b.iter(|| m.evaluate(&s).unwrap())
+    });
     group.finish();
 }
 

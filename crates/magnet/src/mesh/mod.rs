@@ -361,11 +361,10 @@ impl MeshModel {
         let mut steps = vec![0.0; cells.len()];
         let mut x: Vec<f64> = cells.iter().map(|&i| mu_s[i].ln()).collect();
         // ln μr stays in [0, ln(2·max μr)] (μr ≥ 1; the law's peak from a scan of |B|)
-        let x_max = (0..=400)
+        let mu_peak = (0..=400)
             .map(|k| self.steel.relative_permeability(0.01 * k as f64))
-            .fold(1.0f64, f64::max)
-            .mul_add(2.0, 0.0)
-            .ln();
+            .fold(1.0f64, f64::max);
+        let x_max = (2.0 * mu_peak).ln();
         let mut mixing = anderson::Anderson::new(SATURATION_ANDERSON_DEPTH);
         let mut best = f64::INFINITY;
         let mut residual = f64::INFINITY;
@@ -410,7 +409,7 @@ impl MeshModel {
                 });
             }
             if residual > 4.0 * best {
-                // the mixing went astray: plain steps from here on the history's start
+                // the mixing went astray: forget its history (the next step is the plain one)
                 mixing.reset();
             }
             best = best.min(residual);

@@ -15,8 +15,8 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{Design, Scenario, Simulator};
 use rmct_reduced::{Integrator, ReducedModel, ReducedOptions};
-use rmct_study::csv_out::{write_timeseries, CsvStream};
-use rmct_study::simulate::{simulate, simulate_observed, SimulateRequest};
+use rmct_study::commands::csv_out::{write_timeseries, CsvStream};
+use rmct_study::commands::simulate::{simulate, simulate_observed, SimulateRequest};
 
 const PROTOTYPE: &str = include_str!("../geometry/chocron2014.toml");
 

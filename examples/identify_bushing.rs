@@ -12,7 +12,7 @@ use rmct_core::units::{deg_to_rad, rad_per_s_to_rpm, rpm_to_rad_per_s};
 use rmct_core::Design;
 use rmct_rigid::identify::steady_state;
 use rmct_rigid::{identify_bushing_friction, RigidModel, RigidOptions};
-use rmct_study::models::{build_coupling, CouplingKind};
+use rmct_study::model::models::{build_coupling, CouplingKind};
 use std::process::exit;
 
 fn main() {

@@ -150,7 +150,7 @@ pub fn table_csv(data: &[u8]) {
         return;
     };
     let path = Path::new("fuzz.csv");
-    let table = match rmct_study::table_file::parse_table(text, path) {
+    let table = match rmct_study::model::table_file::parse_table(text, path) {
         Ok(t) => t,
         Err(e) => {
             assert!(!e.to_string().is_empty());
@@ -214,7 +214,7 @@ pub fn kt_kq_csv(data: &[u8]) {
     let Ok(text) = std::str::from_utf8(data) else {
         return;
     };
-    match rmct_study::hydro::parse_table(text, Path::new("fuzz.csv")) {
+    match rmct_study::model::hydro::parse_table(text, Path::new("fuzz.csv")) {
         Ok(t) => {
             let j_max = t.j_max();
             assert!(j_max.is_finite() && j_max >= 0.0, "{j_max}");

@@ -10,7 +10,7 @@ use rmct_core::{Design, Scenario, Simulator};
 use rmct_reduced::{ReducedModel, ReducedOptions};
 use rmct_rigid::identify::steady_state;
 use rmct_rigid::{identify_bushing_friction, RigidModel, RigidOptions};
-use rmct_study::models::{build_coupling, CouplingKind};
+use rmct_study::model::models::{build_coupling, CouplingKind};
 
 const DESIGN: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/geometry/chocron2014.toml");
 const RPM: f64 = 60.0 / std::f64::consts::TAU;

@@ -5,8 +5,8 @@
 
 use assert_cmd::Command;
 use rmct_core::{AngleState, CouplingLaw, FemFit};
-use rmct_study::compare::{compare_design_with_table, Comparison};
-use rmct_study::models::CouplingKind;
+use rmct_study::commands::compare::{compare_design_with_table, Comparison};
+use rmct_study::model::models::CouplingKind;
 use std::f64::consts::PI;
 use std::path::Path;
 

@@ -530,7 +530,7 @@ fn help_readme_and_csv_say_what_the_commands_do() {
     }
     // the README lists every column of simulate's CSV
     let readme = read(&repo().join("README.md")).replace('\n', " ");
-    for c in rmct_study::csv_out::TIMESERIES_COLUMNS {
+    for c in rmct_study::commands::csv_out::TIMESERIES_COLUMNS {
         assert!(
             readme.contains(&format!(" {c},"))
                 || readme.contains(&format!(" {c}`"))

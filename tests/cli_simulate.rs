@@ -212,14 +212,14 @@ fn streamed_csv_is_the_one_pass_csv() {
     let (_, streamed) = simulate(&["--alpha-deg", "30", "--duration", "2"]);
     let design = rmct_core::Design::from_toml_str(&std::fs::read_to_string(DESIGN).unwrap())
         .expect("bundled design");
-    let request = rmct_study::simulate::SimulateRequest {
+    let request = rmct_study::commands::simulate::SimulateRequest {
         alpha_deg: 30.0,
         duration_s: 2.0,
         ..Default::default()
     };
-    let ts = rmct_study::simulate::simulate(&design, &request).expect("runs");
+    let ts = rmct_study::commands::simulate::simulate(&design, &request).expect("runs");
     let mut one_pass = Vec::new();
-    rmct_study::csv_out::write_timeseries(&mut one_pass, &ts).unwrap();
+    rmct_study::commands::csv_out::write_timeseries(&mut one_pass, &ts).unwrap();
     assert_eq!(ts.samples.len(), 2001);
     assert!(
         streamed == one_pass,

@@ -7,7 +7,7 @@ mod common;
 use assert_cmd::Command;
 use rmct_core::Design;
 use rmct_study::commands::manoeuvre::{run_manoeuvre, Manoeuvre, ManoeuvreKind};
-use rmct_study::models::{build_coupling, CouplingKind, DynamicKind};
+use rmct_study::model::models::{build_coupling, CouplingKind, DynamicKind};
 
 const DESIGN: &str = concat!(
     env!("CARGO_MANIFEST_DIR"),
@@ -77,7 +77,7 @@ fn fixed_thruster_reversal_matches_the_closed_form_first_order_response() {
             p.value = 0.0;
         }
         let law = build_coupling(&d, CouplingKind::FemFit).unwrap();
-        let load = rmct_study::hydro::propeller_load(&d, None)
+        let load = rmct_study::model::hydro::propeller_load(&d, None)
             .unwrap()
             .unwrap();
         let m = reverse(6.44, 3.0);
@@ -122,7 +122,7 @@ fn fixed_thruster_reversal_matches_the_closed_form_first_order_response() {
 fn both_dynamic_models_agree_on_the_reversal() {
     let d = design(0.7);
     let law = build_coupling(&d, CouplingKind::Reluctance).unwrap();
-    let load = rmct_study::hydro::propeller_load(&d, None).unwrap();
+    let load = rmct_study::model::hydro::propeller_load(&d, None).unwrap();
     let t = |model| {
         run_manoeuvre(&d, law.as_ref(), load.clone(), model, &reverse(12.0, 1.5))
             .unwrap()

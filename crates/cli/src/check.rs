@@ -1,7 +1,7 @@
 //! `studies check FILE`: validate a design (or study) file and print the resolved values; for a
 //! study, its size and an estimate of its run time.
 
-use rmct_study::design_file::{describe, load_design};
+use rmct_study::spec::design_file::{describe, load_design};
 use rmct_study::{LoadOptions, Study};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
@@ -40,13 +40,13 @@ pub fn execute(a: &CheckArgs) -> anyhow::Result<ExitCode> {
     if is_optimisation(&path) {
         return check_optimisation(&path);
     }
-    if rmct_study::study_file::looks_like_study(&path) {
+    if rmct_study::spec::study_file::looks_like_study(&path) {
         return check_study(&path);
     }
     let loaded = load_design(&path, &[])?;
     if loaded.design.coupling_table.is_some() {
         // the table must form a grid, as `--coupling table` needs it
-        rmct_study::models::build_table(&loaded.design)?;
+        rmct_study::model::models::build_table(&loaded.design)?;
     }
     print!("{}", describe(&loaded.design));
     eprintln!("{}: valid design `{}`", path.display(), loaded.design.name);

@@ -1,11 +1,11 @@
 //! `studies compare A B`: two coupling laws, or a law against a torque table (CSV).
 
 use crate::{ensure_parent, parse_list};
-use rmct_study::compare::{
+use rmct_study::commands::compare::{
     compare, compare_observed, grid_poses, plot_overlay, to_markdown, write_points_csv, Pose, Side,
 };
-use rmct_study::design_file::load_design;
-use rmct_study::models::{build_coupling, build_mesh_coupling, CouplingKind};
+use rmct_study::model::models::{build_coupling, build_mesh_coupling, CouplingKind};
+use rmct_study::spec::design_file::load_design;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -60,11 +60,11 @@ pub enum MeshLevel {
 }
 
 impl MeshLevel {
-    fn resolution(self) -> rmct_study::models::MeshResolution {
+    fn resolution(self) -> rmct_study::model::models::MeshResolution {
         match self {
-            MeshLevel::Coarse => rmct_study::models::MeshResolution::coarse(),
-            MeshLevel::Medium => rmct_study::models::MeshResolution::medium(),
-            MeshLevel::Fine => rmct_study::models::MeshResolution::fine(),
+            MeshLevel::Coarse => rmct_study::model::models::MeshResolution::coarse(),
+            MeshLevel::Medium => rmct_study::model::models::MeshResolution::medium(),
+            MeshLevel::Fine => rmct_study::model::models::MeshResolution::fine(),
         }
     }
 }
@@ -177,7 +177,7 @@ fn poses(a: &CompareArgs, reference: &Side, candidate: &Side) -> anyhow::Result<
                 for &x in &alphas {
                     for s in [reference, candidate] {
                         if let Side::Law { law, .. } = s {
-                            rmct_study::models::check_alpha_range(
+                            rmct_study::model::models::check_alpha_range(
                                 law.as_ref(),
                                 x.to_radians(),
                                 "--alpha-deg",

@@ -2,10 +2,11 @@
 
 use crate::ensure_parent;
 use crate::paths::Named;
-use rmct_study::design_file::load_design;
-use rmct_study::models::{CouplingKind, DynamicKind};
-use rmct_study::simulate::{simulate_loaded_observed, SimulateRequest};
-use rmct_study::{csv_out, plot};
+use rmct_study::commands::csv_out;
+use rmct_study::commands::simulate::{simulate_loaded_observed, SimulateRequest};
+use rmct_study::model::models::{CouplingKind, DynamicKind};
+use rmct_study::output::plot;
+use rmct_study::spec::design_file::load_design;
 use std::io::IsTerminal;
 use std::path::PathBuf;
 use std::process::ExitCode;

@@ -1,11 +1,11 @@
 //! `studies torque DESIGN`: static torque–twist curves.
 
 use crate::{ensure_parent, parse_list};
-use rmct_study::csv_out;
-use rmct_study::design_file::load_design;
-use rmct_study::models::{build_coupling, CouplingKind};
-use rmct_study::plot::{plot_torque_curves, Series};
-use rmct_study::torque::{summarize, torque_curves, TorqueRow};
+use rmct_study::commands::csv_out;
+use rmct_study::commands::torque::{summarize, torque_curves, TorqueRow};
+use rmct_study::model::models::{build_coupling, CouplingKind};
+use rmct_study::output::plot::{plot_torque_curves, Series};
+use rmct_study::spec::design_file::load_design;
 use std::path::PathBuf;
 use std::process::ExitCode;
 

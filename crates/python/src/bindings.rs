@@ -10,9 +10,9 @@ use crate::interrupt;
 use pyo3::prelude::*;
 use pyo3::types::{PyBytes, PyDict, PyList};
 use rmct_core::{CouplingKind, Named};
-use rmct_study::design_file::{describe, load_design, LoadedDesign};
-use rmct_study::models::{build_coupling, DynamicKind};
-use rmct_study::simulate::{simulate_loaded, SimulateRequest};
+use rmct_study::commands::simulate::{simulate_loaded, SimulateRequest};
+use rmct_study::model::models::{build_coupling, DynamicKind};
+use rmct_study::spec::design_file::{describe, load_design, LoadedDesign};
 use rmct_study::{find_study, Limits, LoadOptions, Metric, Observer, PointResult, Runner, Study};
 use std::path::PathBuf;
 use std::sync::atomic::AtomicBool;
@@ -60,7 +60,8 @@ impl PyDesign {
     /// `studies check`'s further checks: a `[coupling_table]` must form a grid.
     fn validate(&self, py: Python<'_>) -> PyResult<()> {
         if self.loaded.design.coupling_table.is_some() {
-            rmct_study::models::build_table(&self.loaded.design).map_err(|e| to_py(py, &e))?;
+            rmct_study::model::models::build_table(&self.loaded.design)
+                .map_err(|e| to_py(py, &e))?;
         }
         Ok(())
     }
@@ -132,7 +133,12 @@ fn torque<'py>(
     let design = &design.loaded.design;
     let rows = interrupt::run(py, None, || {
         let law = build_coupling(design, kind)?;
-        rmct_study::torque::torque_curves(law.as_ref(), &alpha_deg, &theta_h_deg, step_deg)
+        rmct_study::commands::torque::torque_curves(
+            law.as_ref(),
+            &alpha_deg,
+            &theta_h_deg,
+            step_deg,
+        )
     })?
     .map_err(|e| to_py(py, &e))?;
     to_python(py, columns::torque(&rows))
@@ -267,8 +273,11 @@ fn run_study<'py>(
     // Ctrl-C: the run has stopped cleanly and its files keep every finished row
     let (summary, rows) = result?.map_err(|e| to_py(py, &e))?;
     let mut all = if summary.resumed > 0 {
-        let csv = summary.out_dir.join(rmct_study::export::files::RESULTS_CSV);
-        let table = rmct_study::export::ResultsTable::read(&csv).map_err(|e| to_py(py, &e))?;
+        let csv = summary
+            .out_dir
+            .join(rmct_study::output::export::files::RESULTS_CSV);
+        let table =
+            rmct_study::output::export::ResultsTable::read(&csv).map_err(|e| to_py(py, &e))?;
         columns::kept_rows(&study, &table, summary.resumed, 0, 1).map_err(|e| to_py(py, &e))?
     } else {
         Vec::new()
@@ -386,7 +395,7 @@ fn compare<'py>(
     theta_h_deg: Vec<f64>,
     step_deg: f64,
 ) -> PyResult<(Bound<'py, PyList>, String, Bound<'py, PyDict>)> {
-    use rmct_study::compare::{compare, grid_poses, to_markdown, Side};
+    use rmct_study::commands::compare::{compare, grid_poses, to_markdown, Side};
     let ka = coupling_kind(py, "--coupling-a", coupling_a)?;
     let kb = coupling_kind(py, "--coupling-b", coupling_b)?;
     let work = || -> Result<_, rmct_study::Error> {
@@ -414,7 +423,7 @@ fn compare<'py>(
                 for &x in &alpha_deg {
                     for s in [&reference, &candidate] {
                         if let Side::Law { law, .. } = s {
-                            rmct_study::models::check_alpha_range(
+                            rmct_study::model::models::check_alpha_range(
                                 law.as_ref(),
                                 x.to_radians(),
                                 "--alpha-deg",
@@ -429,7 +438,7 @@ fn compare<'py>(
     };
     let c = interrupt::run(py, None, work)?.map_err(|e| to_py(py, &e))?;
     let mut csv = Vec::new();
-    rmct_study::compare::write_points_csv(&mut csv, &c)
+    rmct_study::commands::compare::write_points_csv(&mut csv, &c)
         .map_err(|e| pyo3::exceptions::PyRuntimeError::new_err(e.to_string()))?;
     let cols = csv_columns(py, &csv)?;
     let info = PyDict::new(py);
@@ -474,7 +483,7 @@ fn csv_columns<'py>(py: Python<'py>, csv: &[u8]) -> PyResult<Bound<'py, PyList>>
 /// `str` (`None` for an empty cell). The engine writes each number in its shortest round-trip
 /// form, so the parse gives back its bits.
 fn file_columns(py: Python<'_>, path: &std::path::Path) -> PyResult<Columns> {
-    let table = rmct_study::export::ResultsTable::read(path).map_err(|e| to_py(py, &e))?;
+    let table = rmct_study::output::export::ResultsTable::read(path).map_err(|e| to_py(py, &e))?;
     let mut out: Columns = Vec::with_capacity(table.headers.len());
     for (i, name) in table.headers.iter().enumerate() {
         let cells: Vec<&str> = table

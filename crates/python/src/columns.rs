@@ -1,9 +1,9 @@
 //! Result rows as whole, typed columns (the DataFrames' columns), in the order and with the
 //! names of the CSV files the command line writes.
 
-use rmct_study::csv_out::{timeseries_columns, torque_columns};
-use rmct_study::study::Study;
-use rmct_study::torque::TorqueRow;
+use rmct_study::commands::csv_out::{timeseries_columns, torque_columns};
+use rmct_study::commands::torque::TorqueRow;
+use rmct_study::spec::study::Study;
 use rmct_study::PointResult;
 
 /// One typed column.
@@ -109,7 +109,7 @@ fn param_column(cells: &[&toml::Value]) -> Column {
     Column::Str(
         cells
             .iter()
-            .map(|v| Some(rmct_study::export::fmt_value(v)))
+            .map(|v| Some(rmct_study::output::export::fmt_value(v)))
             .collect(),
     )
 }
@@ -119,7 +119,7 @@ fn param_column(cells: &[&toml::Value]) -> Column {
 /// metrics and the error are the file's cells (shortest round-trip numbers: the same bits).
 pub fn kept_rows(
     study: &Study,
-    table: &rmct_study::export::ResultsTable,
+    table: &rmct_study::output::export::ResultsTable,
     kept: usize,
     first: usize,
     step: usize,
@@ -131,7 +131,7 @@ pub fn kept_rows(
         let bad = |m: String| {
             rmct_study::Error::Inconsistent(m)
                 .with_line(k + 2)
-                .with_path(rmct_study::export::files::RESULTS_CSV)
+                .with_path(rmct_study::output::export::files::RESULTS_CSV)
         };
         if cells.len() != 2 + np + nm {
             return Err(bad(format!(
@@ -173,9 +173,10 @@ mod tests {
     fn torque_columns_are_the_csv_cells() {
         let law = rmct_core::FemFit::default();
         let rows =
-            rmct_study::torque::torque_curves(&law, &[0.0, 30.0], &[0.0, 10.0], 1.0).unwrap();
+            rmct_study::commands::torque::torque_curves(&law, &[0.0, 30.0], &[0.0, 10.0], 1.0)
+                .unwrap();
         let mut csv = Vec::new();
-        rmct_study::csv_out::write_torque(&mut csv, &rows).unwrap();
+        rmct_study::commands::csv_out::write_torque(&mut csv, &rows).unwrap();
         let text = String::from_utf8(csv).unwrap();
         let cols = torque(&rows);
         let names: Vec<&str> = cols.iter().map(|c| c.0.as_str()).collect();
@@ -204,13 +205,13 @@ mod tests {
             .unwrap(),
         )
         .unwrap();
-        let request = rmct_study::simulate::SimulateRequest {
+        let request = rmct_study::commands::simulate::SimulateRequest {
             duration_s: 0.05,
             ..Default::default()
         };
-        let ts = rmct_study::simulate::simulate(&design, &request).unwrap();
+        let ts = rmct_study::commands::simulate::simulate(&design, &request).unwrap();
         let mut csv = Vec::new();
-        rmct_study::csv_out::write_timeseries(&mut csv, &ts).unwrap();
+        rmct_study::commands::csv_out::write_timeseries(&mut csv, &ts).unwrap();
         let text = String::from_utf8(csv).unwrap();
         let cols = timeseries(&ts.samples);
         let mut lines = text.lines();

@@ -14,21 +14,25 @@
 //! ```
 //!
 //! Grouped by concern, each group depending only on those before it (ARCHITECTURE.md):
-//! - [`model`]: [`models`] (the one place models are built), [`metrics`] (static, from any
-//!   coupling law), [`dynamic`] (from a time series), [`servo`] (servo sizing from an α move),
-//!   [`health`], [`hydro`] (the propeller in water: table file, load, slip check, hydro
-//!   metrics), [`precision`], [`table_file`];
-//! - [`spec`]: [`study_file`] (raw file) → [`study`] (resolved: base design, [`sweep`] expanded),
-//!   [`params`], [`limits`], [`design_file`], [`rng`];
-//! - [`evaluate`] (one row);
-//! - [`output`]: [`export`] (file formats), [`plot`];
-//! - [`run`]: [`runner`] (parallel, ordered, resumable), [`shard`], [`merge`], [`lock`];
+//! - [`model`]: [`model::models`] (the one place models are built), [`model::metrics`] (the
+//!   metric table; static metrics from any coupling law), [`model::dynamic`] (from a time
+//!   series), [`model::servo`] (servo sizing from an α move), [`model::health`],
+//!   [`model::hydro`] (the propeller in water: table file, load, slip check, hydro metrics),
+//!   [`model::precision`], [`model::table_file`], [`model::data_files`];
+//! - [`spec`]: [`spec::study_file`] (raw file) → [`spec::study`] (resolved: base design,
+//!   [`spec::sweep`] expanded), [`spec::params`], [`spec::limits`], [`spec::design_file`],
+//!   [`spec::rng`];
+//! - [`evaluate`] (one row: a [`evaluate::PointContext`] and the metric groups);
+//! - [`output`]: [`output::export`] (file formats), [`output::plot`];
+//! - [`run`]: [`run::runner`] (parallel, ordered, resumable), [`run::shard`], [`run::merge`],
+//!   [`run::lock`];
 //! - [`optimize`]: the `studies optimize` search ([`optimize::spec`] → [`optimize::driver`] →
 //!   [`optimize::report`]), evaluating through [`evaluate`];
-//! - [`commands`]: [`simulate`], [`torque`], [`compare`], [`csv_out`].
+//! - [`commands`]: [`commands::simulate`], [`commands::torque`], [`commands::compare`],
+//!   [`commands::csv_out`].
 //!
 //! This crate (with the binary) is the only one that reads and writes files; it never prints
-//! (progress goes to a [`runner::Observer`]).
+//! (progress goes to a [`run::runner::Observer`]).
 #![warn(missing_docs)]
 
 pub mod commands;
@@ -40,13 +44,6 @@ pub mod optimize;
 pub mod output;
 pub mod run;
 pub mod spec;
-
-// The modules' paths before they were grouped, kept as the crate's public API.
-pub use commands::{compare, csv_out, simulate, torque};
-pub use model::{dynamic, health, hydro, metrics, models, precision, servo, table_file};
-pub use output::{export, plot};
-pub use run::{lock, merge, runner, shard};
-pub use spec::{design_file, limits, params, rng, study, study_file, sweep};
 
 pub use error::Error;
 pub use evaluate::{evaluate, PointResult};

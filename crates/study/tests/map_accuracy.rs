@@ -4,7 +4,7 @@
 use rmct_core::design::Design;
 use rmct_core::{AngleState, CouplingLaw, CouplingTorques};
 use rmct_magnet::ReluctanceNetwork;
-use rmct_study::metrics::{static_metrics, static_metrics_refined};
+use rmct_study::model::metrics::{static_metrics, static_metrics_refined};
 use rmct_study::StaticOptions;
 
 const PROTO: &str = include_str!("../../../geometry/chocron2014.toml");
@@ -68,14 +68,14 @@ fn rel(a: f64, b: f64) -> f64 {
 /// the direct network.
 fn metric_errors(d: &Design, alpha_deg: f64, o: &StaticOptions) -> [f64; 3] {
     let alpha = alpha_deg.to_radians();
-    let map = rmct_study::models::build_coupling_static(
+    let map = rmct_study::model::models::build_coupling_static(
         d,
-        rmct_study::models::CouplingKind::Reluctance,
+        rmct_study::model::models::CouplingKind::Reluctance,
         alpha,
     )
     .unwrap();
     let direct = Direct(ReluctanceNetwork::from_design(d).unwrap());
-    let net = rmct_study::models::NetworkLaw::new(d).unwrap();
+    let net = rmct_study::model::models::NetworkLaw::new(d).unwrap();
     let (m, x) = (
         static_metrics_refined(map.as_ref(), &net, alpha, o),
         static_metrics(&direct, alpha, o),
@@ -146,7 +146,7 @@ fn static_map_grid_exploration() {
         let alpha = alpha_deg.to_radians();
         let net = ReluctanceNetwork::from_design(d).unwrap();
         let x = static_metrics(&Direct(net.clone()), alpha, &o);
-        let law = rmct_study::models::NetworkLaw::new(d).unwrap();
+        let law = rmct_study::model::models::NetworkLaw::new(d).unwrap();
         for (gi, &(nt, nh)) in grids.iter().enumerate() {
             if alpha == 0.0 && nh != grids[gi].1 {
                 continue;

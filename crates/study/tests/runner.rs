@@ -250,7 +250,8 @@ fn magnet_health_only_for_the_reluctance_network() {
         .run()
         .unwrap();
     assert!(s.complete() && s.failed == 0, "{s:?}");
-    let table = rmct_study::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
+    let table =
+        rmct_study::output::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
     let (b, st) = (
         table.column("magnet_min_b_t").unwrap(),
         table.column("steel_max_b_t").unwrap(),
@@ -280,7 +281,8 @@ fn dynamic_metrics_of_the_reduced_model_reproduce_fig_10() {
         .run()
         .unwrap();
     assert!(s.complete() && s.failed == 0, "{s:?}");
-    let table = rmct_study::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
+    let table =
+        rmct_study::output::export::ResultsTable::read(&tmp.path().join("o/results.csv")).unwrap();
     let col = |n: &str| table.column(n).unwrap();
     let speed0 = table.number(0, col("speed_rpm")).unwrap();
     assert!((speed0 - 885.0).abs() < 0.01 * 885.0, "{speed0}");

@@ -61,7 +61,7 @@ fn brute(d: &Design, alpha: f64, m: usize) -> [f64; 4] {
                 let (l, r) = (vs[(i + steps - 1) % steps], vs[(i + 1) % steps]);
                 if vs[i] >= l && vs[i] >= r && vs[i] >= hi - 0.2 * hi.abs() {
                     let hs = p / steps as f64;
-                    let c = rmct_study::metrics::golden_max(
+                    let c = rmct_study::model::metrics::golden_max(
                         &|x| t(x, th),
                         ds[i] - hs,
                         ds[i] + hs,
@@ -232,18 +232,23 @@ fn solves_per_row() {
             let slice = rmct_magnet::TorqueMap::propeller_slice(
                 &net,
                 alpha,
-                rmct_study::models::STATIC_TWIST_POINTS,
-                rmct_study::models::STATIC_THETA_H_POINTS,
+                rmct_study::model::models::STATIC_TWIST_POINTS,
+                rmct_study::model::models::STATIC_THETA_H_POINTS,
             )
             .unwrap();
-            let law = rmct_study::models::NetworkLaw::new(d).unwrap();
+            let law = rmct_study::model::models::NetworkLaw::new(d).unwrap();
             let c = Counting(&law, AtomicUsize::new(0), AtomicUsize::new(0));
-            rmct_study::metrics::static_metrics_refined(&slice, &c, alpha, &s.static_options);
+            rmct_study::model::metrics::static_metrics_refined(
+                &slice,
+                &c,
+                alpha,
+                &s.static_options,
+            );
             // the slice's solves (`TorqueMap`'s module doc): every node of the columns
             // between the self-mirror ones
             let (nd, nh) = (
-                rmct_study::models::STATIC_TWIST_POINTS,
-                rmct_study::models::STATIC_THETA_H_POINTS,
+                rmct_study::model::models::STATIC_TWIST_POINTS,
+                rmct_study::model::models::STATIC_THETA_H_POINTS,
             );
             // (the self-mirror columns θh = 0 and P/2 need half their nodes and one)
             let slice_solves = if alpha == 0.0 {

@@ -68,9 +68,8 @@ pub fn write_timeseries<W: Write>(mut w: W, ts: &TimeSeries) -> io::Result<()> {
 /// Lines per formatting block of [`write_timeseries`] (≈ 1.4 MB of text).
 pub const BLOCK_LINES: usize = 8192;
 
-/// Samples per block of a [`CsvStream`] (≈ 190 kB of samples and of text: blocks stay in the
-/// caches and their buffers are reused).
-pub const PIPELINE_BLOCK: usize = 1024;
+/// Samples per block of a [`CsvStream`]: the blocks the dynamic runs hand over.
+pub use crate::model::models::PIPELINE_BLOCK;
 
 /// The CSV of [`write_timeseries`], formatted and written block by block as the series is
 /// computed: [`CsvStream::push`] takes each block of new samples as the model hands it over

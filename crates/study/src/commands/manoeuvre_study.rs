@@ -226,8 +226,11 @@ impl ManoeuvreStudy {
                         if headline {
                             let p = out.join(format!("timeseries_{}_{u}v.csv", kind.as_str()));
                             let f = std::fs::File::create(&p).map_err(|e| Error::io(&p, e))?;
-                            crate::csv_out::write_timeseries(std::io::BufWriter::new(f), &series)
-                                .map_err(|e| Error::io(&p, e))?;
+                            crate::commands::csv_out::write_timeseries(
+                                std::io::BufWriter::new(f),
+                                &series,
+                            )
+                            .map_err(|e| Error::io(&p, e))?;
                         }
                         rows.push(ManoeuvreRow {
                             voltage_v: u,
@@ -360,7 +363,7 @@ fn write_csv(path: &Path, rows: &[ManoeuvreRow]) -> Result<(), Error> {
 }
 
 fn write_plot(path: &Path, rows: &[ManoeuvreRow]) -> Result<(), Error> {
-    use crate::plot::{draw_panels, Panel, Series};
+    use crate::output::plot::{draw_panels, Panel, Series};
     let headline: Vec<&ManoeuvreRow> = rows.iter().filter(|r| r.series.is_some()).collect();
     let curve = |f: &dyn Fn(&rmct_core::Sample) -> f64, r: &ManoeuvreRow| Series {
         label: format!("{} {} V", r.kind.as_str(), r.voltage_v),

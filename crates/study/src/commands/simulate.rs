@@ -131,8 +131,8 @@ pub fn simulate_loaded(
 }
 
 /// [`simulate_loaded`], handing the samples to `on_block` in time order as they are computed
-/// ([`crate::models::run_dynamic_observed`]): `studies simulate` formats its CSV with a
-/// [`crate::csv_out::CsvStream`] while the model integrates.
+/// ([`crate::model::models::run_dynamic_observed`]): `studies simulate` formats its CSV with a
+/// [`crate::commands::csv_out::CsvStream`] while the model integrates.
 pub fn simulate_loaded_observed(
     loaded: &crate::spec::design_file::LoadedDesign,
     request: &SimulateRequest,
@@ -178,6 +178,7 @@ fn simulate_at(
         dt_s: request.dt_s,
         bushing_load_friction: Some(request.bushing_load_friction),
         reduced_bushing_friction: request.reduced_bushing_friction,
+        ..Default::default()
     };
     let load = crate::model::hydro::propeller_load(design, path)?;
     crate::model::models::run_dynamic_observed(

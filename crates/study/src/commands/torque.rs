@@ -23,7 +23,7 @@ pub struct TorqueRow {
 }
 
 impl TorqueRow {
-    /// The row in the order of [`crate::csv_out::TORQUE_COLUMNS`].
+    /// The row in the order of [`crate::commands::csv_out::TORQUE_COLUMNS`].
     pub fn values(&self) -> [f64; 6] {
         [
             self.alpha_deg,

@@ -31,6 +31,14 @@ pub fn magnet_health(
         return Ok(None);
     }
     let net = rmct_magnet::ReluctanceNetwork::from_design(design)?;
+    Ok(Some(magnet_health_of(&net, alpha_rad)?))
+}
+
+/// Magnet health of the reluctance network `net` at `alpha_rad` (module doc).
+pub fn magnet_health_of(
+    net: &rmct_magnet::ReluctanceNetwork,
+    alpha_rad: f64,
+) -> Result<MagnetHealth, Error> {
     let pitch = 2.0 * std::f64::consts::PI / net.pole_count() as f64;
     let mut h = MagnetHealth {
         magnet_min_b_t: f64::INFINITY,
@@ -43,5 +51,5 @@ pub fn magnet_health(
             h.steel_max_b_t = h.steel_max_b_t.max(s.steel_max_b_t);
         }
     }
-    Ok(Some(h))
+    Ok(h)
 }

@@ -11,8 +11,9 @@
 //! - `thrust_n`, `thrust_axial_n` (T·cos α), `thrust_lateral_n` (T·sin α), `hydro_torque_nm`:
 //!   at the steady state.
 
-use crate::model::metrics::{static_metrics, StaticOptions};
-use crate::Error;
+use crate::error::Error;
+use crate::model::data_files::DataFiles;
+use crate::model::metrics::LawStatics;
 use rmct_core::slip::{detect_slip, SlipEvent};
 use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, TimeSeries};
 use rmct_hydro::{OpenWaterPropeller, OpenWaterTable};
@@ -81,13 +82,22 @@ pub fn propeller_load(
     design: &Design,
     design_path: Option<&Path>,
 ) -> Result<Option<Arc<dyn PropellerLoad>>, Error> {
+    propeller_load_with(design, design_path, &DataFiles::default())
+}
+
+/// [`propeller_load`], the table file read through `data` (once per study).
+pub fn propeller_load_with(
+    design: &Design,
+    design_path: Option<&Path>,
+    data: &DataFiles,
+) -> Result<Option<Arc<dyn PropellerLoad>>, Error> {
     let Some(h) = &design.propeller.hydro else {
         return Ok(None);
     };
     let table = match (&h.table, design_path) {
         (Some(name), Some(p)) => {
             let dir = p.parent().unwrap_or(Path::new("."));
-            Some(read_table(&dir.join(name))?)
+            Some(OpenWaterTable::clone(&*data.open_water_table(&dir.join(name))?))
         }
         (Some(name), None) => {
             return Err(Error::Unavailable(format!(
@@ -106,6 +116,16 @@ pub fn pull_out_twist_fn(
     law: &dyn CouplingLaw,
     scenario: &Scenario,
 ) -> impl Fn(f64) -> f64 + use<> {
+    pull_out_twist_fn_with(law, scenario, &LawStatics::default())
+}
+
+/// [`pull_out_twist_fn`] with the run's static sampling and known static metrics
+/// ([`LawStatics::at`]).
+pub fn pull_out_twist_fn_with(
+    law: &dyn CouplingLaw,
+    scenario: &Scenario,
+    statics: &LawStatics,
+) -> impl Fn(f64) -> f64 + use<> {
     let a0 = scenario.alpha.at(0.0).alpha_rad;
     let a1 = scenario.alpha.at(scenario.duration_s).alpha_rad;
     let (lo, hi) = (a0.min(a1), a0.max(a1));
@@ -117,7 +137,7 @@ pub fn pull_out_twist_fn(
             } else {
                 lo + (hi - lo) * k as f64 / (n - 1) as f64
             };
-            let s = static_metrics(law, a, &StaticOptions::default());
+            let s = statics.at(law, a);
             (a, s.pullout_twist_deg.abs().to_radians())
         })
         .collect();
@@ -215,6 +235,20 @@ pub fn min_slip_margin_over(
     scenario: &Scenario,
     voltage_v: f64,
 ) -> Option<f64> {
+    let statics = LawStatics::default();
+    min_slip_margin_over_with(design, load, law, scenario, voltage_v, &statics)
+}
+
+/// [`min_slip_margin_over`] with the run's static sampling and known static metrics
+/// ([`LawStatics::at`]).
+pub fn min_slip_margin_over_with(
+    design: &Design,
+    load: Option<&dyn PropellerLoad>,
+    law: &dyn CouplingLaw,
+    scenario: &Scenario,
+    voltage_v: f64,
+    statics: &LawStatics,
+) -> Option<f64> {
     let a0 = scenario.alpha.at(0.0).alpha_rad;
     let a1 = scenario.alpha.at(scenario.duration_s).alpha_rad;
     let (lo, hi) = (a0.min(a1), a0.max(a1));
@@ -226,7 +260,7 @@ pub fn min_slip_margin_over(
         } else {
             lo + (hi - lo) * k as f64 / (n - 1) as f64
         };
-        let p = static_metrics(law, a, &StaticOptions::default()).slip_torque_nm;
+        let p = statics.at(law, a).slip_torque_nm;
         let m = hydro_metrics(design, load, law, a, voltage_v, scenario.load_torque_nm, p)
             .slip_margin?;
         worst = Some(worst.map_or(m, |w: f64| w.min(m)));

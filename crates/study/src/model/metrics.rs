@@ -15,96 +15,127 @@ use rmct_core::{AngleState, CouplingLaw};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::PI;
 
-/// One result metric.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
-pub enum Metric {
+/// The metric table: every metric's column name, unit, better direction and group, in column
+/// order. It defines [`Metric`] (one variant a row, named by its column name in files) and
+/// [`METRICS`]. Adding a metric is one row here and its value in its group's code
+/// (`crate::evaluate::groups`).
+macro_rules! metric_table {
+    ($($(#[doc = $doc:literal])* $variant:ident = $name:literal, $unit:literal, $better:ident, $group:ident;)*) => {
+        /// One result metric (its row of [`METRICS`]).
+        #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
+        pub enum Metric {
+            $($(#[doc = $doc])* #[serde(rename = $name)] $variant,)*
+        }
+
+        /// The metric table, in column order (see `metric_table!`).
+        pub const METRICS: &[MetricInfo] = &[
+            $(MetricInfo { metric: Metric::$variant, name: $name, unit: $unit, better: Better::$better, group: Group::$group },)*
+        ];
+    };
+}
+
+metric_table! {
     /// Slope of propeller torque vs twist at twist 0, averaged over θh [N·m/rad].
-    #[serde(rename = "stiffness_nm_per_rad")]
-    StiffnessNmPerRad,
+    StiffnessNmPerRad = "stiffness_nm_per_rad", "N·m/rad", Larger, Statics;
     /// Pull-out torque at the worst propeller angle [N·m].
-    #[serde(rename = "slip_torque_nm")]
-    SlipTorqueNm,
+    SlipTorqueNm = "slip_torque_nm", "N·m", Larger, Statics;
     /// Twist where the pull-out torque is reached [deg].
-    #[serde(rename = "pullout_twist_deg")]
-    PulloutTwistDeg,
+    PulloutTwistDeg = "pullout_twist_deg", "deg", Neither, Statics;
     /// Peak-to-peak of the pull-out torque over a revolution, % of its mean [%].
-    #[serde(rename = "torque_ripple_pct")]
-    TorqueRipplePct,
+    TorqueRipplePct = "torque_ripple_pct", "%", Smaller, Statics;
     /// Coupling natural frequency √(K/I_z3)/2π [Hz].
-    #[serde(rename = "natural_freq_hz")]
-    NaturalFreqHz,
+    NaturalFreqHz = "natural_freq_hz", "Hz", Larger, Statics;
     /// Lowest flux density in a magnet (reluctance only) [T].
-    #[serde(rename = "magnet_min_b_t")]
-    MagnetMinBT,
+    MagnetMinBT = "magnet_min_b_t", "T", Larger, Health;
     /// Highest flux density in the steel (reluctance only) [T].
-    #[serde(rename = "steel_max_b_t")]
-    SteelMaxBT,
+    SteelMaxBT = "steel_max_b_t", "T", Smaller, Health;
     /// Mean propeller speed over the end window of a voltage step [r/min].
-    #[serde(rename = "speed_rpm")]
-    SpeedRpm,
+    SpeedRpm = "speed_rpm", "r/min", Larger, Dynamic;
     /// Peak-to-peak propeller speed over the end window [r/min].
-    #[serde(rename = "speed_ripple_rpm")]
-    SpeedRippleRpm,
+    SpeedRippleRpm = "speed_ripple_rpm", "r/min", Smaller, Dynamic;
     /// Speed at α = 0 minus speed at the row's α (same design, voltage, load) [r/min].
-    #[serde(rename = "speed_loss_rpm")]
-    SpeedLossRpm,
+    SpeedLossRpm = "speed_loss_rpm", "r/min", Smaller, Dynamic;
     /// Largest |servo torque| over an α move 0 → α and the hold, holding included [N·m].
-    #[serde(rename = "servo_torque_peak_nm")]
-    ServoTorquePeakNm,
+    ServoTorquePeakNm = "servo_torque_peak_nm", "N·m", Smaller, Servo;
     /// Pull-out torque over the steady propeller-axis load (hydro + friction + load) [-].
-    #[serde(rename = "slip_margin")]
-    SlipMargin,
+    SlipMargin = "slip_margin", "-", Larger, Hydro;
     /// 1 if the coupling loses synchronism in the scenario, else 0 [-].
-    #[serde(rename = "slips")]
-    Slips,
+    Slips = "slips", "-", Smaller, Hydro;
     /// Steady speed at which the propeller-axis load reaches the pull-out torque [r/min].
-    #[serde(rename = "max_speed_before_slip_rpm")]
-    MaxSpeedBeforeSlipRpm,
+    MaxSpeedBeforeSlipRpm = "max_speed_before_slip_rpm", "r/min", Larger, Hydro;
     /// Steady propeller thrust along z3 [N].
-    #[serde(rename = "thrust_n")]
-    ThrustN,
+    ThrustN = "thrust_n", "N", Larger, Hydro;
     /// Steady thrust along z0, T·cos α [N].
-    #[serde(rename = "thrust_axial_n")]
-    ThrustAxialN,
+    ThrustAxialN = "thrust_axial_n", "N", Neither, Hydro;
     /// Steady thrust along x0, T·sin α (the vectored thrust) [N].
-    #[serde(rename = "thrust_lateral_n")]
-    ThrustLateralN,
+    ThrustLateralN = "thrust_lateral_n", "N", Neither, Hydro;
     /// Steady hydrodynamic torque on the propeller [N·m].
-    #[serde(rename = "hydro_torque_nm")]
-    HydroTorqueNm,
+    HydroTorqueNm = "hydro_torque_nm", "N·m", Neither, Hydro;
     /// |Mean servo torque| holding the final α against the field [N·m].
-    #[serde(rename = "servo_holding_torque_nm")]
-    ServoHoldingTorqueNm,
+    ServoHoldingTorqueNm = "servo_holding_torque_nm", "N·m", Smaller, Servo;
     /// Servo torque limit over `servo_torque_peak_nm` [-].
-    #[serde(rename = "servo_margin")]
-    ServoMargin,
+    ServoMargin = "servo_margin", "-", Larger, Servo;
     /// Total magnet volume N·t·l·h [m³].
-    #[serde(rename = "magnet_volume_m3")]
-    MagnetVolumeM3,
+    MagnetVolumeM3 = "magnet_volume_m3", "m³", Smaller, Mass;
     /// Total magnet mass [kg].
-    #[serde(rename = "magnet_mass_kg")]
-    MagnetMassKg,
+    MagnetMassKg = "magnet_mass_kg", "kg", Smaller, Mass;
     /// Steel mass of the carrier's pole pieces [kg].
-    #[serde(rename = "carrier_steel_mass_kg")]
-    CarrierSteelMassKg,
+    CarrierSteelMassKg = "carrier_steel_mass_kg", "kg", Smaller, Mass;
     /// Steel mass of the inner rotor (core and limbs) [kg].
-    #[serde(rename = "rotor_steel_mass_kg")]
-    RotorSteelMassKg,
+    RotorSteelMassKg = "rotor_steel_mass_kg", "kg", Smaller, Mass;
     /// The inner rotor's moment of inertia about its own axis, from its geometry [kg·m²].
-    #[serde(rename = "rotor_inertia_kg_m2")]
-    RotorInertiaKgM2,
+    RotorInertiaKgM2 = "rotor_inertia_kg_m2", "kg·m²", Smaller, Mass;
     /// Carrier's outer diameter (the envelope) [m].
-    #[serde(rename = "carrier_outer_diameter_m")]
-    CarrierOuterDiameterM,
+    CarrierOuterDiameterM = "carrier_outer_diameter_m", "m", Smaller, Mass;
     /// Carrier's axial length along the motor axis (the envelope) [m].
-    #[serde(rename = "carrier_axial_length_m")]
-    CarrierAxialLengthM,
+    CarrierAxialLengthM = "carrier_axial_length_m", "m", Smaller, Mass;
     /// Slip torque over magnet mass [N·m/kg].
-    #[serde(rename = "torque_density_nm_per_kg")]
-    TorqueDensityNmPerKg,
+    TorqueDensityNmPerKg = "torque_density_nm_per_kg", "N·m/kg", Larger, Mass;
     /// Magnet mass times `magnet_cost_usd_per_kg` [USD].
-    #[serde(rename = "magnet_cost_usd")]
-    MagnetCostUsd,
+    MagnetCostUsd = "magnet_cost_usd", "USD", Smaller, Mass;
+}
+
+/// Which way a metric is better (for the summary's rankings).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub enum Better {
+    /// Larger values are better.
+    Larger,
+    /// Smaller values are better.
+    Smaller,
+    /// No direction (a position, a component).
+    Neither,
+}
+
+/// The group of code that computes a metric (`crate::evaluate::groups`, one function each).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
+pub enum Group {
+    /// Static metrics of the coupling law at the row's α.
+    Statics,
+    /// Magnet and steel flux densities (reluctance network only).
+    Health,
+    /// Speeds of the voltage-step run.
+    Dynamic,
+    /// The α-move run (servo sizing).
+    Servo,
+    /// The propeller in water (`[propeller.hydro]`).
+    Hydro,
+    /// Masses, envelope, torque density, cost (`[magnetics]`).
+    Mass,
+}
+
+/// One row of the metric table.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MetricInfo {
+    /// The metric.
+    pub metric: Metric,
+    /// Column name in results (`stiffness_nm_per_rad`).
+    pub name: &'static str,
+    /// Unit (`N·m/rad`; `-` for a ratio or a flag).
+    pub unit: &'static str,
+    /// Which way is better.
+    pub better: Better,
+    /// The group that computes it.
+    pub group: Group,
 }
 
 impl rmct_core::Named for Metric {
@@ -112,130 +143,67 @@ impl rmct_core::Named for Metric {
 }
 
 impl Metric {
-    /// Every metric, in column order.
-    pub const ALL: [Metric; 29] = [
-        Metric::StiffnessNmPerRad,
-        Metric::SlipTorqueNm,
-        Metric::PulloutTwistDeg,
-        Metric::TorqueRipplePct,
-        Metric::NaturalFreqHz,
-        Metric::MagnetMinBT,
-        Metric::SteelMaxBT,
-        Metric::SpeedRpm,
-        Metric::SpeedRippleRpm,
-        Metric::SpeedLossRpm,
-        Metric::ServoTorquePeakNm,
-        Metric::SlipMargin,
-        Metric::Slips,
-        Metric::MaxSpeedBeforeSlipRpm,
-        Metric::ThrustN,
-        Metric::ThrustAxialN,
-        Metric::ThrustLateralN,
-        Metric::HydroTorqueNm,
-        Metric::ServoHoldingTorqueNm,
-        Metric::ServoMargin,
-        Metric::MagnetVolumeM3,
-        Metric::MagnetMassKg,
-        Metric::CarrierSteelMassKg,
-        Metric::RotorSteelMassKg,
-        Metric::RotorInertiaKgM2,
-        Metric::CarrierOuterDiameterM,
-        Metric::CarrierAxialLengthM,
-        Metric::TorqueDensityNmPerKg,
-        Metric::MagnetCostUsd,
-    ];
+    /// Every metric, in column order (the metric table's).
+    pub const ALL: [Metric; METRICS.len()] = {
+        let mut all = [Metric::StiffnessNmPerRad; METRICS.len()];
+        let mut i = 0;
+        while i < METRICS.len() {
+            all[i] = METRICS[i].metric;
+            i += 1;
+        }
+        all
+    };
 
-    /// Column name: the serde name above ([`rmct_core::names::variant_name`]).
-    pub fn name(&self) -> &'static str {
-        rmct_core::names::variant_name(self)
+    /// The metric's row of the table.
+    pub fn info(&self) -> &'static MetricInfo {
+        // the table is in variant order (tested)
+        &METRICS[*self as usize]
     }
 
-    /// Needs a dynamic simulation.
+    /// Column name: the table's (the serde name).
+    pub fn name(&self) -> &'static str {
+        self.info().name
+    }
+
+    /// Unit, as in the table.
+    pub fn unit(&self) -> &'static str {
+        self.info().unit
+    }
+
+    /// The group that computes it.
+    pub fn group(&self) -> Group {
+        self.info().group
+    }
+
+    /// Needs a dynamic simulation (the dynamic and servo groups).
     pub fn is_dynamic(&self) -> bool {
-        matches!(
-            self,
-            Metric::SpeedRpm
-                | Metric::SpeedRippleRpm
-                | Metric::SpeedLossRpm
-                | Metric::ServoTorquePeakNm
-                | Metric::ServoHoldingTorqueNm
-                | Metric::ServoMargin
-        )
+        matches!(self.group(), Group::Dynamic | Group::Servo)
     }
 
     /// Measured on the α-move run (`servo` module) rather than the voltage step.
     pub fn is_servo(&self) -> bool {
-        matches!(
-            self,
-            Metric::ServoTorquePeakNm | Metric::ServoHoldingTorqueNm | Metric::ServoMargin
-        )
+        self.group() == Group::Servo
     }
 
     /// A metric of the propeller in water (`[propeller.hydro]`): computed from the closed-form
     /// steady state (and, for `slips`, from the dynamic run when there is one); left out of the
     /// default metric list of a study whose base design has no `[propeller.hydro]`.
     pub fn is_hydro(&self) -> bool {
-        matches!(
-            self,
-            Metric::SlipMargin
-                | Metric::Slips
-                | Metric::MaxSpeedBeforeSlipRpm
-                | Metric::ThrustN
-                | Metric::ThrustAxialN
-                | Metric::ThrustLateralN
-                | Metric::HydroTorqueNm
-        )
+        self.group() == Group::Hydro
     }
 
     /// A metric of the bodies' geometry and materials (`[magnetics]`, `rmct_magnet::mass`):
     /// computed only when listed in `metrics.compute` (not in the default list).
     pub fn is_mass(&self) -> bool {
-        matches!(
-            self,
-            Metric::MagnetVolumeM3
-                | Metric::MagnetMassKg
-                | Metric::CarrierSteelMassKg
-                | Metric::RotorSteelMassKg
-                | Metric::RotorInertiaKgM2
-                | Metric::CarrierOuterDiameterM
-                | Metric::CarrierAxialLengthM
-                | Metric::TorqueDensityNmPerKg
-                | Metric::MagnetCostUsd
-        )
+        self.group() == Group::Mass
     }
 
     /// Which way is better, for the summary: `Some(true)` larger, `Some(false)` smaller.
     pub fn larger_is_better(&self) -> Option<bool> {
-        match self {
-            Metric::StiffnessNmPerRad
-            | Metric::SlipTorqueNm
-            | Metric::NaturalFreqHz
-            | Metric::MagnetMinBT
-            | Metric::SpeedRpm
-            | Metric::SlipMargin
-            | Metric::MaxSpeedBeforeSlipRpm
-            | Metric::ThrustN
-            | Metric::ServoMargin
-            | Metric::TorqueDensityNmPerKg => Some(true),
-            Metric::TorqueRipplePct
-            | Metric::SteelMaxBT
-            | Metric::SpeedRippleRpm
-            | Metric::SpeedLossRpm
-            | Metric::ServoTorquePeakNm
-            | Metric::Slips
-            | Metric::ServoHoldingTorqueNm
-            | Metric::MagnetVolumeM3
-            | Metric::MagnetMassKg
-            | Metric::CarrierSteelMassKg
-            | Metric::RotorSteelMassKg
-            | Metric::RotorInertiaKgM2
-            | Metric::CarrierOuterDiameterM
-            | Metric::CarrierAxialLengthM
-            | Metric::MagnetCostUsd => Some(false),
-            Metric::PulloutTwistDeg
-            | Metric::ThrustAxialN
-            | Metric::ThrustLateralN
-            | Metric::HydroTorqueNm => None,
+        match self.info().better {
+            Better::Larger => Some(true),
+            Better::Smaller => Some(false),
+            Better::Neither => None,
         }
     }
 }
@@ -254,6 +222,35 @@ impl Default for StaticOptions {
         Self {
             theta_h_steps: 72,
             twist_steps: 64,
+        }
+    }
+}
+
+/// Where a dynamic run's slip check and slip margin take a law's static metrics from: computed
+/// with `options`, except at the α of `known`, whose metrics were computed already.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct LawStatics {
+    /// Sampling of the static metrics.
+    pub options: StaticOptions,
+    /// The law's static metrics at one α, computed with `options`.
+    pub known: Option<KnownStatics>,
+}
+
+/// [`static_metrics`] of a coupling law at one α.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KnownStatics {
+    /// α [rad].
+    pub alpha_rad: f64,
+    /// The metrics.
+    pub metrics: StaticMetrics,
+}
+
+impl LawStatics {
+    /// [`static_metrics`] of `law` at `alpha_rad`: the known ones at their α, else computed.
+    pub fn at(&self, law: &dyn CouplingLaw, alpha_rad: f64) -> StaticMetrics {
+        match self.known {
+            Some(k) if k.alpha_rad == alpha_rad => k.metrics,
+            _ => static_metrics(law, alpha_rad, &self.options),
         }
     }
 }

@@ -2,9 +2,11 @@
 //! dynamic models are built), the static [`metrics`], the [`dynamic`] and [`servo`] metrics of a
 //! time series, [`hydro`] (the propeller in water), [`mass`] (masses, envelope, cost), [`health`] checks,
 //! [`precision`] (the metrics' noise floor), [`static_check`] (the physical check of a static result),
-//! and [`table_file`] (the torque table of the `table` law). Computes and
+//! [`table_file`] (the torque table of the `table` law) and [`data_files`] (each data file read
+//! once per study). Computes and
 //! reads the two data files the laws need (torque table, K_T/K_Q table); writes nothing.
 
+pub mod data_files;
 pub mod drive_bounds;
 pub mod dynamic;
 pub mod health;

@@ -1,6 +1,8 @@
 //! Building the coupling law and running the dynamic model a command or a study asks for.
 
-use crate::Error;
+use crate::error::Error;
+use crate::model::data_files::DataFiles;
+use crate::model::metrics::LawStatics;
 use rmct_core::slip::SlipEvent;
 use rmct_core::{
     AngleState, CouplingLaw, Design, Named, PropellerLoad, Scenario, Simulator, TimeSeries,
@@ -59,22 +61,39 @@ pub struct DynamicOptions {
     /// Reduced model: the journal bushing's quasi-static friction (`ReducedModel::with_bushing`)
     /// when the design has a journal (default off: the paper's model has no bushing load).
     pub reduced_bushing_friction: bool,
+    /// The static metrics behind the run's slip check and slip margin (the law's pull-out
+    /// torque and twist): a study's `[metrics]` sampling, and those it already computed.
+    pub statics: LawStatics,
 }
 
-/// The coupling law of `design` for `kind`.
+/// The coupling law of `design` for `kind` (a table law's file read now).
 pub fn build_coupling(design: &Design, kind: CouplingKind) -> Result<Arc<dyn CouplingLaw>, Error> {
+    build_coupling_with(design, kind, &DataFiles::default())
+}
+
+/// [`build_coupling`], a table law's file taken from `data` (read once per study).
+pub fn build_coupling_with(
+    design: &Design,
+    kind: CouplingKind,
+    data: &DataFiles,
+) -> Result<Arc<dyn CouplingLaw>, Error> {
     match kind {
         CouplingKind::FemFit => Ok(Arc::new(design.fem_fit_law())),
         CouplingKind::Reluctance => match rmct_magnet::reluctance_coupling(design) {
             Ok(map) => Ok(Arc::new(map)),
-            Err(rmct_magnet::Error::NoMagnetics) => Err(Error::Unavailable(format!(
-                "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
-                design.name
-            ))),
+            Err(rmct_magnet::Error::NoMagnetics) => Err(no_magnetics(design)),
             Err(e) => Err(Error::Magnet(e)),
         },
-        CouplingKind::Table => Ok(Arc::new(build_table(design)?)),
+        CouplingKind::Table => Ok(build_table_with(design, data)?),
     }
+}
+
+/// The error of a reluctance coupling for a design without `[magnetics]`.
+fn no_magnetics(design: &Design) -> Error {
+    Error::Unavailable(format!(
+        "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
+        design.name
+    ))
 }
 
 /// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
@@ -105,13 +124,26 @@ pub fn build_mesh_coupling(
 /// The table law of the design's `[coupling_table]` (its `file` resolved by
 /// [`crate::model::table_file::resolve_table_path`] when the design was loaded).
 pub fn build_table(design: &Design) -> Result<rmct_table::TableLaw, Error> {
-    let t = design.coupling_table.as_ref().ok_or_else(|| {
+    let t = table_section(design)?;
+    crate::model::table_file::read_table(std::path::Path::new(&t.file))?.law(t.pole_count)
+}
+
+/// [`build_table`], the file read through `data` (once per study).
+pub fn build_table_with(
+    design: &Design,
+    data: &DataFiles,
+) -> Result<Arc<rmct_table::TableLaw>, Error> {
+    let t = table_section(design)?;
+    data.table_law(std::path::Path::new(&t.file), t.pole_count)
+}
+
+fn table_section(design: &Design) -> Result<&rmct_core::design::CouplingTableDesign, Error> {
+    design.coupling_table.as_ref().ok_or_else(|| {
         Error::Unavailable(format!(
             "design `{}` has no [coupling_table] section: the table coupling needs its file",
             design.name
         ))
-    })?;
-    crate::model::table_file::read_table(std::path::Path::new(&t.file))?.law(t.pole_count)
+    })
 }
 
 fn round6(x: f64) -> f64 {
@@ -144,14 +176,20 @@ pub fn build_coupling_for_alpha(
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
-    reluctance_map_or(design, kind, |net| {
-        let opts = rmct_magnet::TorqueMapOptions {
-            alpha_points: 3,
-            alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
-            ..Default::default()
-        };
-        rmct_magnet::TorqueMap::build(net, &opts)
-    })
+    reluctance_map_or(design, kind, |net| map_for_alpha(net, alpha_rad))
+}
+
+/// The torque map of [`build_coupling_for_alpha`] on an already built network.
+pub fn map_for_alpha(
+    net: &rmct_magnet::ReluctanceNetwork,
+    alpha_rad: f64,
+) -> Result<rmct_magnet::TorqueMap, rmct_magnet::Error> {
+    let opts = rmct_magnet::TorqueMapOptions {
+        alpha_points: 3,
+        alpha_max_rad: alpha_rad.abs().max(1f64.to_radians()),
+        ..Default::default()
+    };
+    rmct_magnet::TorqueMap::build(net, &opts)
 }
 
 /// `build(network)` for the reluctance network of `design`, [`build_coupling`] for the other
@@ -183,8 +221,9 @@ pub const STATIC_THETA_H_POINTS: usize = 4;
 /// only (static metrics, magnet health, hydro steady state, torque curves; no dynamic run). For
 /// the reluctance network it is one α slice of the torque map,
 /// [`STATIC_TWIST_POINTS`] × [`STATIC_THETA_H_POINTS`] nodes (one θh column at α = 0): exact in
-/// α, and `STATIC_TWIST_POINTS · STATIC_THETA_H_POINTS` network solves instead of the
-/// 72 + 2·72·8 = 1 224 of [`build_coupling_for_alpha`]. It holds the propeller torque only
+/// α, with 74 network solves for its 144 nodes (the mirror symmetry of the map copies about
+/// half of them, `rmct_magnet::torque_map`) instead of the 617 of the 3-α map of
+/// [`build_coupling_for_alpha`]. It holds the propeller torque only
 /// (`rmct_magnet::TorqueMap::propeller_slice`; its motor and fork torques and its energy are
 /// NaN): what those callers use.
 pub fn build_coupling_static(
@@ -192,14 +231,20 @@ pub fn build_coupling_static(
     kind: CouplingKind,
     alpha_rad: f64,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
-    reluctance_map_or(design, kind, |net| {
-        rmct_magnet::TorqueMap::propeller_slice(
-            net,
-            alpha_rad,
-            STATIC_TWIST_POINTS,
-            STATIC_THETA_H_POINTS,
-        )
-    })
+    reluctance_map_or(design, kind, |net| map_static(net, alpha_rad))
+}
+
+/// The one-α slice of [`build_coupling_static`] on an already built network.
+pub fn map_static(
+    net: &rmct_magnet::ReluctanceNetwork,
+    alpha_rad: f64,
+) -> Result<rmct_magnet::TorqueMap, rmct_magnet::Error> {
+    rmct_magnet::TorqueMap::propeller_slice(
+        net,
+        alpha_rad,
+        STATIC_TWIST_POINTS,
+        STATIC_THETA_H_POINTS,
+    )
 }
 
 /// The reluctance network solved directly at every query, as a [`CouplingLaw`] (for the
@@ -214,10 +259,17 @@ pub struct NetworkLaw {
 impl NetworkLaw {
     /// The network of `design` (its `[magnetics]` section).
     pub fn new(design: &Design) -> Result<Self, Error> {
-        Ok(Self {
-            net: rmct_magnet::ReluctanceNetwork::from_design(design)?,
+        Ok(Self::from_network(
+            rmct_magnet::ReluctanceNetwork::from_design(design)?,
+        ))
+    }
+
+    /// The law of an already built network.
+    pub fn from_network(net: rmct_magnet::ReluctanceNetwork) -> Self {
+        Self {
+            net,
             error: Default::default(),
-        })
+        }
     }
 
     /// The network.
@@ -281,6 +333,11 @@ impl CouplingLaw for NetworkLaw {
     }
 }
 
+/// Samples per block that a dynamic run hands to its observer while it integrates (≈ 190 kB of
+/// samples and of their CSV text, `crate::commands::csv_out::CsvStream`: blocks stay in the
+/// caches and their buffers are reused).
+pub const PIPELINE_BLOCK: usize = 1024;
+
 /// A dynamic run and the loss of synchronism detected in it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DynamicRun {
@@ -307,7 +364,7 @@ pub fn run_dynamic_with(
 }
 
 /// [`run_dynamic_with`], handing the samples to `on_block` in time order as they are computed
-/// (blocks of [`crate::csv_out::PIPELINE_BLOCK`] from the reduced model, while it integrates;
+/// (blocks of [`PIPELINE_BLOCK`] from the reduced model, while it integrates;
 /// the whole series at once from the rigid model): every sample exactly once.
 pub fn run_dynamic_observed(
     design: &Design,
@@ -319,12 +376,13 @@ pub fn run_dynamic_observed(
     on_block: &mut (dyn FnMut(&[rmct_core::Sample]) + Send),
 ) -> Result<DynamicRun, Error> {
     let slip_margin = load.as_ref().and_then(|l| {
-        crate::model::hydro::min_slip_margin_over(
+        crate::model::hydro::min_slip_margin_over_with(
             design,
             Some(l.as_ref()),
             coupling,
             scenario,
             scenario.voltage.at(f64::MAX),
+            &options.statics,
         )
     });
     // the slip check's pull-out search (static metrics of the law) does not depend on the run:
@@ -332,7 +390,7 @@ pub fn run_dynamic_observed(
     let (series, pull_out) = std::thread::scope(|scope| {
         let search = std::thread::Builder::new()
             .spawn_scoped(scope, || {
-                crate::model::hydro::pull_out_twist_fn(coupling, scenario)
+                crate::model::hydro::pull_out_twist_fn_with(coupling, scenario, &options.statics)
             })
             .ok();
         let series = run_model(design, kind, coupling, scenario, options, load, on_block);
@@ -340,7 +398,9 @@ pub fn run_dynamic_observed(
             Some(Ok(f)) => f,
             // a panic in the search is a bug: re-raise it here
             Some(Err(panic)) => std::panic::resume_unwind(panic),
-            None => crate::model::hydro::pull_out_twist_fn(coupling, scenario),
+            None => {
+                crate::model::hydro::pull_out_twist_fn_with(coupling, scenario, &options.statics)
+            }
         };
         (series, pull_out)
     });
@@ -386,7 +446,7 @@ fn run_model(
                     model = model.with_bushing(j);
                 }
             }
-            let block = crate::csv_out::PIPELINE_BLOCK;
+            let block = PIPELINE_BLOCK;
             Ok(model
                 .run_observed(coupling, scenario, block, on_block)?
                 .series)

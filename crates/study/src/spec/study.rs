@@ -5,6 +5,7 @@
 //! [`Error::StudyFile`] naming file, line and key.
 
 use crate::error::Error;
+use crate::model::data_files::DataFiles;
 use crate::model::metrics::{Metric, StaticOptions};
 use crate::model::models::CouplingKind;
 use crate::spec::limits::{self, Limits};
@@ -16,6 +17,7 @@ use rmct_core::Design;
 use serde::Serialize;
 use sha2::{Digest, Sha256};
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
 pub use crate::number::as_f64;
 pub use crate::spec::study_file::OPERATING_KEYS;
@@ -89,6 +91,46 @@ pub struct Study {
     point_count: usize,
     /// α is not swept: each sweep point is evaluated at each `operating.alpha_deg`.
     add_alpha: bool,
+    /// What each of [`Study::columns`] sets.
+    column_kinds: Vec<Column>,
+    /// The base design's text parsed once (the points' overrides are set on a copy).
+    base_doc: toml::Table,
+    /// The base design with the `--set` overrides, before its table path is resolved: the
+    /// design of a point that overrides nothing.
+    unresolved_base: Design,
+    /// The data files the points' designs name, each read once ([`DataFiles`]).
+    pub data: Arc<DataFiles>,
+}
+
+/// What a parameter column of a study sets for a design point.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Column {
+    /// `operating.alpha_deg`.
+    AlphaDeg,
+    /// `operating.voltage_v`.
+    VoltageV,
+    /// `operating.load_torque_nm`.
+    LoadTorqueNm,
+    /// `models.coupling`.
+    Coupling,
+    /// `models.dynamic`.
+    Dynamic,
+    /// A dotted key of the design.
+    Design(String),
+}
+
+impl Column {
+    /// The column of key `key`.
+    pub fn of(key: &str) -> Self {
+        match key {
+            ALPHA_COLUMN => Column::AlphaDeg,
+            "operating.voltage_v" => Column::VoltageV,
+            "operating.load_torque_nm" => Column::LoadTorqueNm,
+            "models.coupling" => Column::Coupling,
+            "models.dynamic" => Column::Dynamic,
+            k => Column::Design(k.to_string()),
+        }
+    }
 }
 
 /// How a study is loaded: `--set` overrides of the base design, and `--force`.
@@ -184,11 +226,21 @@ impl Study {
                 format!("`{k}` is swept by the study: set it there, or sweep another key"),
             ));
         }
-        let mut base_design =
+        let unresolved_base =
             Design::from_toml_str_with(&base_source, &overrides).map_err(|e| Error::Design {
                 path: base_design_path.clone(),
                 error: e,
             })?;
+        // parses: the design above did
+        let base_doc: toml::Table = toml::from_str(&base_source).map_err(|e| Error::Design {
+            path: base_design_path.clone(),
+            error: rmct_core::Error::new(rmct_core::ErrorKind::Parse {
+                line: None,
+                key: None,
+                message: e.to_string(),
+            }),
+        })?;
+        let mut base_design = unresolved_base.clone();
         crate::model::table_file::resolve_table_path(&mut base_design, &base_design_path);
         for p in &sweep.params {
             crate::spec::params::check_param(p, &base_source, &|k, m| err(k, m))?;
@@ -324,7 +376,12 @@ impl Study {
                 Some(limits::HARD_MAX_POINTS),
             )
             .map_err(|msg| err("metrics.alpha_deg", format!("with these angles, {msg}")))?;
+        let column_kinds = columns.iter().map(|c| Column::of(c)).collect();
         Ok(Study {
+            column_kinds,
+            base_doc,
+            unresolved_base,
+            data: Arc::default(),
             name: file.name.clone(),
             description: file.description.clone(),
             path: path.to_path_buf(),
@@ -447,7 +504,9 @@ impl Study {
     }
 
     /// The resolved inputs of design point `p`: design overrides, operating point and models.
-    pub fn point_inputs(&self, p: &DesignPoint) -> PointInputs {
+    /// A value of the wrong type for its column (the sweep's checks refuse them when the study
+    /// is loaded) is an error naming the column.
+    pub fn point_inputs(&self, p: &DesignPoint) -> Result<PointInputs, Error> {
         let mut inputs = PointInputs {
             overrides: self.overrides.clone(),
             alpha_deg: self.operating.alpha_deg[0],
@@ -456,28 +515,72 @@ impl Study {
             coupling: self.models.coupling,
             dynamic: self.models.dynamic,
         };
-        for (key, v) in self.columns.iter().zip(&p.values) {
-            let x = as_f64(v).unwrap_or(f64::NAN);
-            match key.as_str() {
-                "operating.alpha_deg" => inputs.alpha_deg = x,
-                "operating.voltage_v" => inputs.voltage_v = x,
-                "operating.load_torque_nm" => inputs.load_torque_nm = x,
-                "models.coupling" => {
-                    inputs.coupling = v
-                        .as_str()
-                        .and_then(|s| s.parse().ok())
-                        .unwrap_or(inputs.coupling)
+        for ((column, key), v) in self.column_kinds.iter().zip(&self.columns).zip(&p.values) {
+            let number = || {
+                as_f64(v).ok_or_else(|| Error::argument(key, format!("expected a number, got {v}")))
+            };
+            let name = || {
+                v.as_str()
+                    .ok_or_else(|| Error::argument(key, format!("expected a model name, got {v}")))
+            };
+            match column {
+                Column::AlphaDeg => inputs.alpha_deg = number()?,
+                Column::VoltageV => inputs.voltage_v = number()?,
+                Column::LoadTorqueNm => inputs.load_torque_nm = number()?,
+                Column::Coupling => {
+                    inputs.coupling = name()?
+                        .parse()
+                        .map_err(|e: String| Error::argument(key, e))?
                 }
-                "models.dynamic" => {
-                    inputs.dynamic = v
-                        .as_str()
-                        .and_then(DynamicChoice::parse)
-                        .unwrap_or(inputs.dynamic)
+                Column::Dynamic => {
+                    let n = name()?;
+                    inputs.dynamic = DynamicChoice::parse(n).ok_or_else(|| {
+                        Error::argument(key, format!("unknown dynamic model `{n}`"))
+                    })?
                 }
-                _ => inputs.overrides.push((key.clone(), v.clone())),
+                Column::Design(k) => inputs.overrides.push((k.clone(), v.clone())),
             }
         }
-        inputs
+        Ok(inputs)
+    }
+
+    /// The validated design of a point with design overrides `overrides` (the `--set` ones
+    /// first, [`PointInputs::overrides`]), its table path resolved: the base design's text is
+    /// parsed once per study, each point sets its values on a copy
+    /// (`rmct_core::Design::from_toml_str_with` on the parsed table, with the same errors).
+    pub fn point_design(
+        &self,
+        overrides: &[(String, toml::Value)],
+    ) -> Result<Design, rmct_core::Error> {
+        let mut design = if overrides.is_empty() {
+            self.unresolved_base.clone()
+        } else {
+            let mut doc = self.base_doc.clone();
+            for (key, value) in overrides {
+                rmct_core::design::set_dotted(&mut doc, key, value.clone())?;
+            }
+            let design: Design =
+                toml::Value::Table(doc)
+                    .try_into()
+                    .map_err(|e: toml::de::Error| {
+                        let key = overrides
+                            .iter()
+                            .map(|(k, _)| k.as_str())
+                            .collect::<Vec<_>>()
+                            .join(", ");
+                        rmct_core::Error::new(rmct_core::ErrorKind::Override {
+                            key,
+                            message: e.message().trim().to_string(),
+                        })
+                    })?;
+            design.validate().map_err(|e| {
+                e.from_overrides(overrides.iter().map(|(k, _)| k.as_str()))
+                    .with_line_from(&self.base_source)
+            })?;
+            design
+        };
+        crate::model::table_file::resolve_table_path(&mut design, &self.base_design_path);
+        Ok(design)
     }
 }
 

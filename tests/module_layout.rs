@@ -1,21 +1,34 @@
-//! The layout has no module cycle: within each crate, the graph of top-level modules (an edge
-//! m → n when code in m, outside comments, names `crate::n` or `super::n` at the top level)
-//! is acyclic. A submodule directory (`export/`, or a group of crates/study such as `spec/`)
-//! counts as one module. The study crate's groups are layered as ARCHITECTURE.md shows.
+//! The layout has no module cycle and no upward import. Within each crate, the graph of modules
+//! is built at every depth (`a.rs` and `a/mod.rs` are `a`, `a/b.rs` is `a::b`): an edge m → n
+//! when code in m, outside comments and unit tests, names a path (`crate::…`, `super::…`,
+//! `self::…`, with `{…}` groups) whose longest module prefix is n; a name re-exported by the
+//! crate root (`pub use a::b::Item;` in lib.rs) counts as its module's. The checks:
+//! - no cycle among the modules of any crate;
+//! - no upward import: no module uses one of its ancestors (a parent's items belong in a
+//!   module of their own, or the child is not a child);
+//! - the study crate's groups (its top-level modules) are layered as ARCHITECTURE.md shows.
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::Path;
 
-/// Top-level module of a source file: `a.rs` → `a`, `a/b.rs` → `a`, `lib.rs` → `lib`.
-fn module_of(src: &Path, file: &Path) -> String {
+/// A module path: `["model", "hydro"]`; the crate root is `[]`.
+type ModPath = Vec<String>;
+/// Module graph: each module and the modules it uses.
+type Graph = BTreeMap<ModPath, BTreeSet<ModPath>>;
+
+/// Module of a source file: `a.rs` and `a/mod.rs` → `a`, `a/b.rs` → `a::b`, `lib.rs` → root.
+fn module_of(src: &Path, file: &Path) -> ModPath {
     let rel = file.strip_prefix(src).unwrap();
-    let first = rel
+    let mut parts: ModPath = rel
         .components()
-        .next()
-        .unwrap()
-        .as_os_str()
-        .to_string_lossy();
-    first.trim_end_matches(".rs").to_string()
+        .map(|c| c.as_os_str().to_string_lossy().into_owned())
+        .collect();
+    let last = parts.pop().unwrap();
+    let stem = last.trim_end_matches(".rs");
+    if !(stem == "mod" || (parts.is_empty() && (stem == "lib" || stem == "main"))) {
+        parts.push(stem.to_string());
+    }
+    parts
 }
 
 fn rs_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
@@ -29,41 +42,100 @@ fn rs_files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
-/// Module graph of one crate's `src/`.
-fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
+fn ident(s: &str) -> String {
+    s.chars()
+        .take_while(|c| c.is_alphanumeric() || *c == '_')
+        .collect()
+}
+
+/// The paths named at the start of `rest` (the text after `crate::`, `super::` or `self::`):
+/// `a::b::C` → `[a, b, C]`; `a::{b, c::D}` → `[a, b]`, `[a, c, D]`.
+fn paths_at(rest: &str) -> Vec<Vec<String>> {
+    let mut prefix = Vec::new();
+    let mut s = rest;
+    loop {
+        if let Some(group) = s.strip_prefix('{') {
+            let end = group.find('}').unwrap_or(group.len());
+            return group[..end]
+                .split(',')
+                .map(|item| {
+                    let mut p = prefix.clone();
+                    p.extend(paths_at(item.trim()).into_iter().next().unwrap_or_default());
+                    p
+                })
+                .collect();
+        }
+        let name = ident(s);
+        if name.is_empty() {
+            return vec![prefix];
+        }
+        s = &s[name.len()..];
+        prefix.push(name);
+        match s.strip_prefix("::") {
+            Some(r) => s = r,
+            None => return vec![prefix],
+        }
+    }
+}
+
+/// The longest prefix of `path` that is a module (the root when none is).
+fn longest_module(path: &[String], modules: &BTreeSet<ModPath>) -> ModPath {
+    (0..=path.len())
+        .rev()
+        .map(|n| path[..n].to_vec())
+        .find(|p| modules.contains(p))
+        .unwrap_or_default()
+}
+
+/// `pub use a::b::Item;` and `pub use a::{b::C, D};` of the root file: item name → module.
+fn root_reexports(root_text: &str, modules: &BTreeSet<ModPath>) -> BTreeMap<String, ModPath> {
+    let mut out = BTreeMap::new();
+    for line in root_text.lines() {
+        let Some(rest) = line.trim().strip_prefix("pub use ") else {
+            continue;
+        };
+        let rest = rest.trim_end_matches(';');
+        for p in paths_at(rest) {
+            if let Some(name) = p.last() {
+                out.insert(name.clone(), longest_module(&p, modules));
+            }
+        }
+    }
+    out
+}
+
+/// Module graph of one crate's `src/` (unit tests left out: they may use anything).
+fn graph(src: &Path) -> Graph {
     let mut files = Vec::new();
     rs_files(src, &mut files);
-    let modules: BTreeSet<String> = files.iter().map(|f| module_of(src, f)).collect();
-    let mut g: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let modules: BTreeSet<ModPath> = files.iter().map(|f| module_of(src, f)).collect();
+    let root_text = ["lib.rs", "main.rs"]
+        .iter()
+        .find_map(|f| std::fs::read_to_string(src.join(f)).ok())
+        .unwrap_or_default();
+    let reexports = root_reexports(&root_text, &modules);
+    let mut g = Graph::new();
     for f in &files {
         let m = module_of(src, f);
-        let top_level = f.parent() == Some(src);
+        g.entry(m.clone()).or_default();
+        if m.last().is_some_and(|l| l == "tests") {
+            continue; // a unit-test module in its own file
+        }
         let text = std::fs::read_to_string(f).unwrap();
-        let mut in_tests = false;
         for line in text.lines() {
             let code = line.split("//").next().unwrap_or("");
             if code.trim_start().starts_with("#[cfg(test)]") {
-                in_tests = true; // unit tests may use anything of the crate
+                break; // unit tests may use anything of the crate
             }
-            if in_tests {
-                continue;
-            }
-            let mut refs: Vec<&str> = Vec::new();
-            for (i, _) in code.match_indices("crate::") {
-                refs.push(&code[i + 7..]);
-            }
-            if top_level {
-                for (i, _) in code.match_indices("super::") {
-                    refs.push(&code[i + 7..]);
+            for uses in uses_of(code, &m) {
+                let mut n = longest_module(&uses, &modules);
+                if n.is_empty() {
+                    if let Some(target) = uses.first().and_then(|i| reexports.get(i)) {
+                        n = target.clone();
+                    }
                 }
-            }
-            for r in refs {
-                let name: String = r
-                    .chars()
-                    .take_while(|c| c.is_alphanumeric() || *c == '_')
-                    .collect();
-                if name != m && modules.contains(&name) && name != "lib" {
-                    g.entry(m.clone()).or_default().insert(name);
+                if n != m {
+                    g.get_mut(&m).unwrap().insert(n);
                 }
             }
         }
@@ -71,30 +143,68 @@ fn graph(src: &Path) -> BTreeMap<String, BTreeSet<String>> {
     g
 }
 
+/// The absolute paths that a line of code in module `m` names.
+fn uses_of(code: &str, m: &ModPath) -> Vec<ModPath> {
+    let mut out = Vec::new();
+    for (i, _) in code.match_indices("crate::") {
+        if code[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == '$') {
+            continue; // `rmct_crate::`, `$crate::`
+        }
+        out.extend(paths_at(&code[i + 7..]));
+    }
+    for (i, _) in code.match_indices("super::") {
+        if code[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == ':') {
+            continue; // counted with the `super::super::` that starts it
+        }
+        let mut rest = &code[i..];
+        let mut base = m.clone();
+        while let Some(r) = rest.strip_prefix("super::") {
+            base.pop();
+            rest = r;
+        }
+        for p in paths_at(rest) {
+            let mut abs = base.clone();
+            abs.extend(p);
+            out.push(abs);
+        }
+    }
+    for (i, _) in code.match_indices("self::") {
+        if code[..i].ends_with(|c: char| c.is_alphanumeric() || c == '_' || c == ':') {
+            continue;
+        }
+        for p in paths_at(&code[i + 6..]) {
+            let mut abs = m.clone();
+            abs.extend(p);
+            out.push(abs);
+        }
+    }
+    out
+}
+
 /// A cycle of the graph, if any (depth-first search).
-fn cycle(g: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
-    fn visit(
-        n: &str,
-        g: &BTreeMap<String, BTreeSet<String>>,
-        stack: &mut Vec<String>,
-        done: &mut BTreeSet<String>,
-    ) -> Option<Vec<String>> {
+fn cycle<N: Ord + Clone>(g: &BTreeMap<N, BTreeSet<N>>) -> Option<Vec<N>> {
+    fn visit<N: Ord + Clone>(
+        n: &N,
+        g: &BTreeMap<N, BTreeSet<N>>,
+        stack: &mut Vec<N>,
+        done: &mut BTreeSet<N>,
+    ) -> Option<Vec<N>> {
         if let Some(i) = stack.iter().position(|s| s == n) {
             let mut c = stack[i..].to_vec();
-            c.push(n.to_string());
+            c.push(n.clone());
             return Some(c);
         }
         if done.contains(n) {
             return None;
         }
-        stack.push(n.to_string());
+        stack.push(n.clone());
         for m in g.get(n).into_iter().flatten() {
             if let Some(c) = visit(m, g, stack, done) {
                 return Some(c);
             }
         }
         stack.pop();
-        done.insert(n.to_string());
+        done.insert(n.clone());
         None
     }
     let mut done = BTreeSet::new();
@@ -106,58 +216,154 @@ fn cycle(g: &BTreeMap<String, BTreeSet<String>>) -> Option<Vec<String>> {
     None
 }
 
-#[test]
-fn no_module_cycle_in_any_crate() {
+/// The edges from a module to one of its ancestors (the root included).
+fn upward(g: &Graph) -> Vec<(ModPath, ModPath)> {
+    g.iter()
+        .flat_map(|(m, uses)| {
+            uses.iter()
+                .filter(|n| n.len() < m.len() && m.starts_with(n))
+                .map(move |n| (m.clone(), n.clone()))
+        })
+        .collect()
+}
+
+fn show(p: &ModPath) -> String {
+    if p.is_empty() {
+        "crate".into()
+    } else {
+        p.join("::")
+    }
+}
+
+fn crates() -> Vec<(String, Graph)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates");
-    let mut cycles = Vec::new();
+    let mut out = Vec::new();
     for e in std::fs::read_dir(&root).unwrap().flatten() {
         let src = e.path().join("src");
         if src.is_dir() {
-            if let Some(c) = cycle(&graph(&src)) {
-                cycles.push(format!(
-                    "{}: {}",
-                    e.file_name().to_string_lossy(),
-                    c.join(" -> ")
-                ));
-            }
+            out.push((e.file_name().to_string_lossy().into_owned(), graph(&src)));
+        }
+    }
+    out.sort_by(|a, b| a.0.cmp(&b.0));
+    out
+}
+
+#[test]
+fn no_module_cycle_in_any_crate() {
+    let mut cycles = Vec::new();
+    for (name, g) in crates() {
+        if let Some(c) = cycle(&g) {
+            let c: Vec<String> = c.iter().map(show).collect();
+            cycles.push(format!("{name}: {}", c.join(" -> ")));
         }
     }
     assert!(cycles.is_empty(), "module cycles:\n{}", cycles.join("\n"));
 }
 
 #[test]
-fn the_cycle_check_finds_a_cycle() {
+fn no_module_imports_its_ancestor() {
+    let mut wrong = Vec::new();
+    for (name, g) in crates() {
+        for (m, n) in upward(&g) {
+            wrong.push(format!("{name}: {} -> {}", show(&m), show(&n)));
+        }
+    }
+    assert!(wrong.is_empty(), "upward imports:\n{}", wrong.join("\n"));
+}
+
+fn p(s: &str) -> ModPath {
+    s.split("::")
+        .filter(|x| !x.is_empty())
+        .map(str::to_string)
+        .collect()
+}
+
+#[test]
+fn the_checks_see_nested_paths_and_can_fail() {
     let mut g = BTreeMap::new();
     g.insert("a".to_string(), BTreeSet::from(["b".to_string()]));
     g.insert("b".to_string(), BTreeSet::from(["a".to_string()]));
     assert!(cycle(&g).is_some());
     g.insert("b".to_string(), BTreeSet::new());
     assert!(cycle(&g).is_none());
+    // a nested cycle through a group, as model::models -> commands::csv_out -> model::hydro
+    let modules: BTreeSet<ModPath> = [
+        "",
+        "model",
+        "model::models",
+        "model::hydro",
+        "commands",
+        "commands::csv_out",
+    ]
+    .iter()
+    .map(|s| p(s))
+    .collect();
+    let m = p("model::models");
+    let uses = uses_of("let b = crate::commands::csv_out::PIPELINE_BLOCK;", &m);
+    assert_eq!(longest_module(&uses[0], &modules), p("commands::csv_out"));
+    let back = uses_of(
+        "use super::super::model::{hydro::f, models};",
+        &p("commands::csv_out"),
+    );
+    let targets: Vec<ModPath> = back.iter().map(|u| longest_module(u, &modules)).collect();
+    assert_eq!(targets, [p("model::hydro"), p("model::models")]);
+    let mut g = Graph::new();
+    g.insert(m.clone(), BTreeSet::from([p("commands::csv_out")]));
+    g.insert(p("commands::csv_out"), BTreeSet::from([p("model::hydro")]));
+    g.insert(p("model::hydro"), BTreeSet::from([m.clone()]));
+    assert!(cycle(&g).is_some());
+    // an upward import: a child that uses its parent's items
+    let up = uses_of("use super::Thing;", &p("model::hydro"));
+    let mut g = Graph::new();
+    g.insert(
+        p("model::hydro"),
+        BTreeSet::from([longest_module(&up[0], &modules)]),
+    );
+    assert_eq!(upward(&g), [(p("model::hydro"), p("model"))]);
+    // the root's re-exports resolve to their modules
+    let r = root_reexports(
+        "pub use model::hydro::{Load, f};\npub use commands::csv_out::Csv;",
+        &modules,
+    );
+    assert_eq!(r["Load"], p("model::hydro"));
+    assert_eq!(r["Csv"], p("commands::csv_out"));
 }
 
 /// crates/study's groups in layer order (ARCHITECTURE.md): each may use only those before it.
-const STUDY_LAYERS: [&str; 10] = [
-    "error", "number", "model", "spec", "evaluate", "output", "run", "optimize", "commands", "lib",
+const STUDY_LAYERS: [&str; 9] = [
+    "error", "number", "model", "spec", "evaluate", "output", "run", "optimize", "commands",
 ];
 
 #[test]
 fn the_study_groups_are_layered_as_documented() {
     let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("crates/study/src");
     let g = graph(&src);
-    let rank = |m: &str| STUDY_LAYERS.iter().position(|l| *l == m);
+    let rank = |m: &ModPath| {
+        m.first()
+            .and_then(|t| STUDY_LAYERS.iter().position(|l| l == t))
+    };
     let mut wrong = Vec::new();
+    let mut groups: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     for (m, uses) in &g {
-        let r = rank(m).unwrap_or_else(|| panic!("module `{m}` is in no layer"));
+        let Some(r) = rank(m) else {
+            assert!(m.is_empty(), "module `{}` is in no layer", show(m));
+            continue;
+        };
         for n in uses {
+            if n.first() == m.first() {
+                continue;
+            }
+            groups.entry(m[0].clone()).or_default().insert(show(n));
             if rank(n).is_none_or(|k| k >= r) {
-                wrong.push(format!("{m} -> {n}"));
+                wrong.push(format!("{} -> {}", show(m), show(n)));
             }
         }
     }
     assert!(wrong.is_empty(), "edges against the layers: {wrong:?}");
-    // the check sees the groups' edges
+    // the check sees the groups' nested edges
     assert!(
-        g["spec"].contains("model") && g["run"].contains("output"),
-        "{g:?}"
+        groups["spec"].iter().any(|n| n.starts_with("model::"))
+            && groups["run"].iter().any(|n| n.starts_with("output::")),
+        "{groups:?}"
     );
 }

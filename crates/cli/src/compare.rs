@@ -2,10 +2,10 @@
 
 use crate::{ensure_parent, parse_list};
 use rmct_study::commands::compare::{
-    compare, compare_observed, grid_poses, plot_overlay, to_markdown, write_points_csv, Pose, Side,
+    compare, compare_observed, is_table_file as is_table, plot_overlay, poses_of, to_markdown,
+    write_points_csv, Grid, Pose, Side,
 };
-use rmct_study::model::models::{build_coupling, build_mesh_coupling, CouplingKind};
-use rmct_study::spec::design_file::load_design;
+use rmct_study::model::models::CouplingKind;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -80,26 +80,13 @@ pub enum Fidelity {
     Both,
 }
 
-fn is_table(path: &Path) -> bool {
-    path.extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
-}
-
 fn side(path: &Path, kind: CouplingKind, mesh: Option<MeshLevel>) -> anyhow::Result<Side> {
-    if is_table(path) {
-        return Ok(Side::table(path)?);
-    }
-    let loaded = load_design(path, &[])?;
-    if let (Some(level), CouplingKind::Reluctance) = (mesh, kind) {
-        return Ok(Side::Law {
-            label: format!("{} (reluctance, mesh level {level:?})", loaded.design.name),
-            law: build_mesh_coupling(&loaded.design, level.resolution())?,
-        });
-    }
-    Ok(Side::Law {
-        label: format!("{} ({})", loaded.design.name, kind.as_str()),
-        law: build_coupling(&loaded.design, kind)?,
-    })
+    let level = mesh.map(|l| (l.resolution(), format!("{l:?}")));
+    Ok(Side::from_file(
+        path,
+        kind,
+        level.as_ref().map(|(r, n)| (*r, n.as_str())),
+    )?)
 }
 
 pub fn execute(a: &CompareArgs) -> anyhow::Result<ExitCode> {
@@ -165,38 +152,37 @@ fn reluctance_side(a: &CompareArgs, reference: &Side, candidate: &Side) -> Optio
     }
 }
 
+/// The poses of a level: a table side's (of the command's files, or of the level), else the
+/// grid of `--alpha-deg`, `--theta-h-deg` and `--step-deg`.
 fn poses(a: &CompareArgs, reference: &Side, candidate: &Side) -> anyhow::Result<Vec<Pose>> {
-    Ok(
-        match (table_poses(a)?, reference.poses(), candidate.poses()) {
-            (Some(p), _, _) | (None, Some(p), _) | (None, None, Some(p)) => p,
-            (None, None, None) => {
-                let Side::Law { law, .. } = reference else {
-                    unreachable!("a side without poses is a law")
-                };
-                let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
-                for &x in &alphas {
-                    for s in [reference, candidate] {
-                        if let Side::Law { law, .. } = s {
-                            rmct_study::model::models::check_alpha_range(
-                                law.as_ref(),
-                                x.to_radians(),
-                                "--alpha-deg",
-                            )?;
-                        }
-                    }
-                }
-                let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
-                grid_poses(&alphas, &thetas, a.step_deg, law.pole_count())?
-            }
-        },
-    )
+    let table = table_side(a)?;
+    let mut sides: Vec<&Side> = table.iter().collect();
+    sides.extend([reference, candidate]);
+    let grid = || -> Result<Grid, rmct_study::Error> {
+        let list = |flag: &str, text: &str| {
+            parse_list(flag, text).map_err(|e| {
+                let msg = e.to_string();
+                let msg = msg
+                    .strip_prefix(&format!("{flag}: "))
+                    .unwrap_or(&msg)
+                    .to_string();
+                rmct_study::Error::argument(flag, msg)
+            })
+        };
+        Ok(Grid {
+            alpha_deg: list("--alpha-deg", &a.alpha_deg)?,
+            theta_h_deg: list("--theta-h-deg", &a.theta_h_deg)?,
+            step_deg: a.step_deg,
+        })
+    };
+    Ok(poses_of(&sides, &grid, "--alpha-deg")?)
 }
 
-/// The poses of a table side of the command, if either side is a table file.
-fn table_poses(a: &CompareArgs) -> anyhow::Result<Option<Vec<Pose>>> {
+/// The table side of the command, if either file is a table.
+fn table_side(a: &CompareArgs) -> anyhow::Result<Option<Side>> {
     for p in [&a.a, &a.b] {
         if is_table(p) {
-            return Ok(Side::table(p)?.poses());
+            return Ok(Some(Side::table(p)?));
         }
     }
     Ok(None)

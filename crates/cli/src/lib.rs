@@ -71,6 +71,29 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// `--set KEY=VALUE`: overrides of a design's values, shared by every command that loads a
+/// design or a study.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct SetOptions {
+    /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable; in a study, of the
+    /// base design for every point, and a swept key cannot be set).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `--out FILE` and `--plot FILE`: the CSV and the SVG of `simulate` and `torque`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct FileOutputs {
+    /// CSV output file (default: standard output; `simulate` on a terminal prints only its
+    /// summary).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// SVG plot (simulate: speeds, current and torques; torque: the curves, with the FEM fit,
+    /// eq. 15, overlaid when the coupling is not the FEM fit).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
+}
+
 /// Parses a comma-separated list of numbers (`0,15,30`).
 pub(crate) fn parse_list(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> {
     text.split(',')

@@ -36,9 +36,8 @@ pub struct OptimizeArgs {
     /// Write one design file per front member into DIR/designs/.
     #[arg(long)]
     pub export_designs: bool,
-    /// Override a base-design value for every design (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub overrides: Vec<String>,
+    #[command(flatten)]
+    pub set: crate::SetOptions,
     /// Lift the study size limits (docs/study-file.md).
     #[arg(long)]
     pub force: bool,
@@ -70,7 +69,7 @@ pub fn execute(args: &OptimizeArgs) -> anyhow::Result<ExitCode> {
     let os = OptimizeStudy::load(
         &path,
         &LoadOptions {
-            overrides: args.overrides.clone(),
+            overrides: args.set.overrides.clone(),
             limits: Limits { force: args.force },
         },
     )?;

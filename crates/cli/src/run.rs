@@ -48,10 +48,8 @@ pub struct RunArgs {
     /// without it such a directory is refused.
     #[arg(long, conflicts_with = "resume")]
     pub overwrite: bool,
-    /// Override a base-design value for every point: --set motor.resistance_ohm=1.6
-    /// (repeatable; a swept key cannot be set).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub overrides: Vec<String>,
+    #[command(flatten)]
+    pub set: crate::SetOptions,
     /// Lift the study size limits (design points, theta_h_steps, twist_steps, duration_s; see
     /// docs/study-file.md).
     #[arg(long)]
@@ -70,7 +68,7 @@ fn manoeuvre(args: &RunArgs, path: &std::path::Path) -> anyhow::Result<ExitCode>
             "--shard",
         ),
         (args.resume, "--resume"),
-        (!args.overrides.is_empty(), "--set"),
+        (!args.set.overrides.is_empty(), "--set"),
     ] {
         if given {
             return Err(rmct_study::Error::argument(
@@ -141,7 +139,7 @@ pub fn execute(args: &RunArgs) -> anyhow::Result<ExitCode> {
     let study = Study::load_with(
         &path,
         &LoadOptions {
-            overrides: args.overrides.clone(),
+            overrides: args.set.overrides.clone(),
             limits: Limits { force: args.force },
         },
     )?;

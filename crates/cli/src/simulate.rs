@@ -60,28 +60,22 @@ pub struct SimulateArgs {
     /// `[bushing] length_m`).
     #[arg(long)]
     reduced_bushing_friction: bool,
-    /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    overrides: Vec<String>,
-    /// CSV output file (default: standard output when it is a file or a pipe; on a terminal
-    /// only the summary is printed).
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// SVG plot of speeds, current and torques.
-    #[arg(long)]
-    plot: Option<PathBuf>,
+    #[command(flatten)]
+    set: crate::SetOptions,
+    #[command(flatten)]
+    files: crate::FileOutputs,
 }
 
 pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     rmct_study::Limits { force: a.force }
         .simulation(a.duration, a.sample_interval, a.dt)
         .map_err(|(flag, m)| rmct_study::Error::argument(flag, m))?;
-    let loaded = load_design(&a.design, &a.overrides)?;
+    let loaded = load_design(&a.design, &a.set.overrides)?;
     refuse_clashes(
         &loaded.design,
         &a.design,
-        a.out.as_deref(),
-        a.plot.as_deref(),
+        a.files.out.as_deref(),
+        a.files.plot.as_deref(),
     )?;
     let request = SimulateRequest {
         model: a.model,
@@ -100,7 +94,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     // the CSV is formatted and written block by block while the model integrates (on the
     // reduced model's sampling thread; same bytes as csv_out::write_timeseries); the output is
     // opened at the first sample
-    let out = a.out.clone();
+    let out = a.files.out.clone();
     // thousands of lines are no use on a terminal: there only the summary is printed
     let to_terminal = out.is_none() && std::io::stdout().is_terminal();
     let open = move || -> std::io::Result<Box<dyn std::io::Write + Send>> {
@@ -120,7 +114,7 @@ pub fn execute(a: &SimulateArgs) -> anyhow::Result<ExitCode> {
     }
     let ts = run.series;
     csv.finish()?;
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.files.plot {
         ensure_parent(path)?;
         let title = format!(
             "{} ({} model, {})",

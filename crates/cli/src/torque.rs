@@ -28,15 +28,10 @@ pub struct TorqueArgs {
     /// Twist step [deg]; the twist spans one period, −180/N to +180/N.
     #[arg(long, default_value_t = 0.5)]
     step_deg: f64,
-    /// Override a design value: --set KEY=VALUE (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    overrides: Vec<String>,
-    /// CSV output file (default: standard output).
-    #[arg(long)]
-    out: Option<PathBuf>,
-    /// SVG plot (overlays the FEM fit, eq. 15, when the coupling is not the FEM fit).
-    #[arg(long)]
-    plot: Option<PathBuf>,
+    #[command(flatten)]
+    set: crate::SetOptions,
+    #[command(flatten)]
+    files: crate::FileOutputs,
 }
 
 fn curves(rows: &[TorqueRow], label: &str) -> Vec<Series> {
@@ -58,23 +53,23 @@ fn curves(rows: &[TorqueRow], label: &str) -> Vec<Series> {
 pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
     let alphas = parse_list("--alpha-deg", &a.alpha_deg)?;
     let thetas = parse_list("--theta-h-deg", &a.theta_h_deg)?;
-    let loaded = load_design(&a.design, &a.overrides)?;
+    let loaded = load_design(&a.design, &a.set.overrides)?;
     crate::simulate::refuse_clashes(
         &loaded.design,
         &a.design,
-        a.out.as_deref(),
-        a.plot.as_deref(),
+        a.files.out.as_deref(),
+        a.files.plot.as_deref(),
     )?;
     let law = build_coupling(&loaded.design, a.coupling)?;
     let rows = torque_curves(law.as_ref(), &alphas, &thetas, a.step_deg)?;
-    crate::write_output(a.out.as_deref(), |w| csv_out::write_torque(w, &rows))?;
+    crate::write_output(a.files.out.as_deref(), |w| csv_out::write_torque(w, &rows))?;
     for s in summarize(law.as_ref(), &rows) {
         eprintln!(
             "alpha = {} deg, theta_h = {} deg: peak propeller torque {:.4} N.m at twist {} deg, peak motor torque {:.4} N.m, stiffness at twist 0 {:.4} N.m/rad",
             s.alpha_deg, s.theta_h_deg, s.peak_propeller_torque_nm, s.peak_twist_deg, s.peak_motor_torque_nm, s.stiffness_nm_per_rad
         );
     }
-    if let Some(path) = &a.plot {
+    if let Some(path) = &a.files.plot {
         ensure_parent(path)?;
         let reference = if a.coupling == CouplingKind::FemFit {
             Vec::new()

@@ -23,8 +23,12 @@ fn study() -> Study {
 fn designs(s: &Study) -> Vec<Design> {
     s.points()
         .map(|p| {
-            let inp = s.point_inputs(&p);
-            Design::from_toml_str_with(&s.base_source, &inp.overrides).unwrap()
+            let inp = s.point_inputs(&p).unwrap();
+            let d = Design::from_toml_str_with(&s.base_source, &inp.overrides).unwrap();
+            // the study's route (the base design parsed once, the point's values set on it)
+            // gives the design of the text route
+            assert_eq!(s.point_design(&inp.overrides).unwrap(), d);
+            d
         })
         .collect()
 }

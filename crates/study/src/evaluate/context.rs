@@ -162,6 +162,19 @@ impl<'s> PointContext<'s> {
         Ok(self.coupling.get_or_init(|| law).as_ref())
     }
 
+    /// The law of the row's static metrics, for curves at the row's α: [`PointContext::coupling`]
+    /// without a dynamic run; with one, the one-α slice of the reluctance network on
+    /// [`PointContext::network`] (other laws do not depend on it).
+    pub fn static_coupling(&self) -> Result<Arc<dyn CouplingLaw>, Error> {
+        if self.needs_dynamic {
+            if let (CouplingKind::Reluctance, Ok(net)) = (self.inputs.coupling, self.network()) {
+                return Ok(Arc::new(map_static(net.network(), self.alpha_rad)?));
+            }
+        }
+        self.coupling()?;
+        Ok(self.coupling.get().expect("built above").clone())
+    }
+
     /// [`static_metrics`] of the coupling law at the row's α with the study's sampling (once).
     pub fn law_statics(&self) -> Result<StaticMetrics, Error> {
         if let Some(s) = self.law_statics.get() {

@@ -31,36 +31,70 @@ pub fn read_table(path: &Path) -> Result<OpenWaterTable, Error> {
     parse_table(&text, path)
 }
 
-/// [`read_table`] on text (`path` for messages).
+/// [`read_table`] on text (`path` for messages), read with the csv crate (fields trimmed,
+/// quoted fields allowed); a `#` ends the row's data (a comment to the end of the line).
 pub fn parse_table(text: &str, path: &Path) -> Result<OpenWaterTable, Error> {
     let err = |line: usize, message: String| Error::DataFile {
         path: path.to_path_buf(),
         line: Some(line),
         message,
     };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_reader(text.as_bytes());
     let mut rows = Vec::new();
     let mut lines = Vec::new();
     let mut header_seen = false;
-    for (i, raw) in text.lines().enumerate() {
-        let l = raw.split('#').next().unwrap_or("").trim();
-        if l.is_empty() {
+    // the 1-based line where a record starts (the reader counts neither the blank lines it
+    // skips nor, in its position, the line breaks before the record)
+    let line_at = |p: Option<&csv::Position>| {
+        let bytes = text.as_bytes();
+        let mut byte = p.map_or(0, |p| p.byte() as usize).min(bytes.len());
+        while byte < bytes.len() && matches!(bytes[byte], b'\n' | b'\r') {
+            byte += 1;
+        }
+        1 + bytes[..byte].iter().filter(|&&b| b == b'\n').count()
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| err(line_at(e.position()), format!("not CSV: {e}")))?;
+        let line = line_at(record.position());
+        // the fields before a `#` (a comment after the data)
+        let mut fields: Vec<&str> = Vec::new();
+        for f in record.iter() {
+            match f.split_once('#') {
+                Some((data, _)) => {
+                    fields.push(data.trim());
+                    break;
+                }
+                None => fields.push(f),
+            }
+        }
+        if fields.len() == 1 && fields[0].is_empty() {
             continue;
         }
-        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
         let nums: Result<Vec<f64>, _> = fields.iter().map(|f| f.parse::<f64>()).collect();
         match nums {
             Ok(v) if v.len() == 3 => {
                 rows.push((v[0], v[1], v[2]));
-                lines.push(i + 1);
+                lines.push(line);
             }
             Ok(v) => {
                 return Err(err(
-                    i + 1,
+                    line,
                     format!("expected 3 columns (J, K_T, K_Q), got {}", v.len()),
                 ))
             }
             Err(_) if rows.is_empty() && !header_seen => header_seen = true,
-            Err(_) => return Err(err(i + 1, format!("not three numbers: `{l}`"))),
+            Err(_) => {
+                return Err(err(
+                    line,
+                    format!("not three numbers: `{}`", fields.join(",")),
+                ))
+            }
         }
     }
     OpenWaterTable::new(&rows).map_err(|e| match e {
@@ -303,5 +337,14 @@ mod tests {
         assert!(e.to_string().starts_with("t.csv:4:"), "{e}");
         let t = parse_table("0,0.4,0.06 # bollard\n1,0.0,0.02\n", Path::new("t.csv")).unwrap();
         assert_eq!(t.coefficients(0.5), (0.2, 0.04));
+        // comments, blank lines, spaces and a quoted field; lines counted as in the file
+        let t = parse_table(
+            "# B4-70\n\nJ, K_T, K_Q\n  0 ,\"0.4\", 0.06\n# mid\n1,0.0,0.02 # end\n",
+            Path::new("t.csv"),
+        )
+        .unwrap();
+        assert_eq!(t.coefficients(0.5), (0.2, 0.04));
+        let e = parse_table("J,KT,KQ\n0,0.4,0.06\n\n1,x,0.02\n", Path::new("t.csv")).unwrap_err();
+        assert_eq!(e.to_string(), "t.csv:4: not three numbers: `1,x,0.02`");
     }
 }

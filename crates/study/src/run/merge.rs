@@ -346,7 +346,12 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         std::fs::write(&p, text).map_err(|e| Error::io(&p, e))?;
     }
     let table = ResultsTable::parse(&csv_text, &out.join(files::RESULTS_CSV))?;
-    write_reports(out, &name, &study_json, &table)?;
+    write_reports(
+        out,
+        &name,
+        crate::output::export::curves::CurveLaws::StudyJson(&study_json),
+        &table,
+    )?;
     Ok(MergeSummary {
         inputs: dirs,
         points: total,

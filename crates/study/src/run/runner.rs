@@ -259,7 +259,12 @@ impl<'a> Runner<'a> {
             interrupted: kept + written < len,
         };
         if summary.complete() && self.shard.is_none() {
-            write_reports(&dir, &self.study.name, &sj, &ResultsTable::read(&csv_path)?)?;
+            write_reports(
+                &dir,
+                &self.study.name,
+                crate::output::export::curves::CurveLaws::Study(self.study),
+                &ResultsTable::read(&csv_path)?,
+            )?;
         }
         self.observer.finished(&summary);
         Ok(summary)

@@ -20,8 +20,8 @@ mod report;
 
 pub use report::{plot_overlay, to_markdown, write_points_csv};
 
+use crate::error::Error;
 use crate::model::table_file::{read_table, TableFile};
-use crate::Error;
 use rmct_core::{AngleState, CouplingLaw};
 use std::path::Path;
 use std::sync::Arc;
@@ -274,6 +274,80 @@ impl Side {
             table,
         })
     }
+}
+
+/// A file given to `studies compare` is a torque table when it ends in `.csv`.
+pub fn is_table_file(path: &Path) -> bool {
+    path.extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("csv"))
+}
+
+impl Side {
+    /// The side of a file: a torque table (`.csv`, [`Side::table`]), or the design at `path`
+    /// with the coupling law `kind`; a `reluctance` one at the mesh level `mesh` (its
+    /// resolution and the level's name for the label) when given.
+    pub fn from_file(
+        path: &Path,
+        kind: crate::model::models::CouplingKind,
+        mesh: Option<(crate::model::models::MeshResolution, &str)>,
+    ) -> Result<Side, Error> {
+        use crate::model::models::{build_coupling, build_mesh_coupling, CouplingKind};
+        if is_table_file(path) {
+            return Side::table(path);
+        }
+        let loaded = crate::spec::design_file::load_design(path, &[])?;
+        if let (Some((level, name)), CouplingKind::Reluctance) = (mesh, kind) {
+            return Ok(Side::Law {
+                label: format!("{} (reluctance, mesh level {name})", loaded.design.name),
+                law: build_mesh_coupling(&loaded.design, level)?,
+            });
+        }
+        Ok(Side::Law {
+            label: format!("{} ({})", loaded.design.name, kind.as_str()),
+            law: build_coupling(&loaded.design, kind)?,
+        })
+    }
+}
+
+/// The grid of a comparison whose sides are both laws.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Grid {
+    /// α [deg].
+    pub alpha_deg: Vec<f64>,
+    /// θh [deg].
+    pub theta_h_deg: Vec<f64>,
+    /// Twist step [deg] (twist from 0 to 180°/N).
+    pub step_deg: f64,
+}
+
+/// The poses of a comparison: the poses of the first table among `sides`, else `grid()` (asked
+/// only then) over the first law's pitch, its α within every law's range (`alpha_flag` names
+/// the α list in errors).
+pub fn poses_of(
+    sides: &[&Side],
+    grid: &dyn Fn() -> Result<Grid, Error>,
+    alpha_flag: &str,
+) -> Result<Vec<Pose>, Error> {
+    if let Some(p) = sides.iter().find_map(|s| s.poses()) {
+        return Ok(p);
+    }
+    let laws: Vec<&Arc<dyn CouplingLaw>> = sides
+        .iter()
+        .filter_map(|s| match s {
+            Side::Law { law, .. } => Some(law),
+            Side::Table { .. } => None,
+        })
+        .collect();
+    let first = laws
+        .first()
+        .ok_or_else(|| Error::argument(alpha_flag, "a comparison needs a law or a table"))?;
+    let g = grid()?;
+    for &a in &g.alpha_deg {
+        for law in &laws {
+            crate::model::models::check_alpha_range(law.as_ref(), a.to_radians(), alpha_flag)?;
+        }
+    }
+    grid_poses(&g.alpha_deg, &g.theta_h_deg, g.step_deg, first.pole_count())
 }
 
 /// Grid poses: every α × θh × twist from 0 to 180°/N in `step_deg` (twist 0 and 5° always in).
@@ -550,12 +624,11 @@ pub fn compare_design_with_table(
     kind: crate::model::models::CouplingKind,
 ) -> Result<Comparison, Error> {
     let reference = Side::table(table)?;
-    let loaded = crate::spec::design_file::load_design(design, &[])?;
-    let law = crate::model::models::build_coupling(&loaded.design, kind)?;
-    let candidate = Side::Law {
-        label: format!("{} ({})", loaded.design.name, kind.as_str()),
-        law,
-    };
-    let poses = reference.poses().expect("a table side");
+    let candidate = Side::from_file(design, kind, None)?;
+    let poses = poses_of(
+        &[&reference, &candidate],
+        &|| unreachable!("a table side"),
+        "",
+    )?;
     compare(&reference, &candidate, &poses)
 }

@@ -6,15 +6,30 @@
 //! parameters that tell the rows apart, [`super::labels::distinguishing_columns`]), in a legend
 //! right of the plot area.
 //!
-//! The designs are rebuilt from `study.json` (the parsed base design) and the row's parameter
-//! cells, not from the study file, so a merge of shards draws the same bytes as a single run.
+//! A run draws each row's law as its evaluation built it ([`CurveLaws::Study`]:
+//! [`PointContext::static_coupling`] of the row's design point). A merge of shards, which has
+//! no study, rebuilds the row's design from `study.json` ([`CurveLaws::StudyJson`]: the parsed
+//! base design as a TOML table, the row's design cells set on it, validated) and builds the same
+//! law. A row that cannot be drawn is an error naming it.
 
 use super::table::ResultsTable;
 use crate::error::Error;
+use crate::evaluate::PointContext;
 use crate::model::models::{build_coupling_static, CouplingKind};
+use crate::spec::study::Study;
 use plotters::prelude::*;
-use rmct_core::{AngleState, Design};
+use rmct_core::{AngleState, CouplingLaw, Design};
 use std::path::Path;
+use std::sync::Arc;
+
+/// Where the drawn rows' coupling laws come from.
+#[derive(Debug, Clone, Copy)]
+pub enum CurveLaws<'a> {
+    /// The study that evaluated the rows: each row's law as its evaluation builds it.
+    Study(&'a Study),
+    /// The text of `study.json` alone (a merge of shards).
+    StudyJson(&'a str),
+}
 
 /// Designs drawn.
 pub const CURVES: usize = 3;
@@ -52,26 +67,87 @@ fn chosen_rows(t: &ResultsTable) -> Vec<usize> {
     rows
 }
 
-/// The torque–twist curve of row `r`, or `None` if its design cannot be rebuilt.
-fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Curve> {
-    let base: Design = serde_json::from_value(study["base_design"]["design"].clone()).ok()?;
-    let base_text = toml::to_string(&base).ok()?;
-    let mut coupling: CouplingKind =
-        serde_json::from_value(study["models"]["coupling"].clone()).ok()?;
+/// The error of a row that cannot be drawn.
+fn curve_error(t: &ResultsTable, r: usize, why: impl std::fmt::Display) -> Error {
+    Error::Plot {
+        path: Path::new("torque_twist.svg").to_path_buf(),
+        message: format!("design point {}: {why}", t.rows[r][0]),
+    }
+}
+
+/// Row `r`'s coupling law at its α (and α [deg]), from the study that evaluated it.
+fn law_from_study(
+    study: &Study,
+    t: &ResultsTable,
+    r: usize,
+) -> Result<(Arc<dyn CouplingLaw>, f64), Error> {
+    let index: usize = t.rows[r][0]
+        .parse()
+        .map_err(|_| curve_error(t, r, "no point index"))?;
+    if index >= study.point_count() {
+        return Err(curve_error(t, r, "beyond the study's points"));
+    }
+    let inputs = study.point_inputs(&study.point(index))?;
+    let alpha_deg = inputs.alpha_deg;
+    let ctx = PointContext::new(study, inputs)?;
+    Ok((ctx.static_coupling()?, alpha_deg))
+}
+
+/// Row `r`'s coupling law at its α (and α [deg]), from `study.json` and the row's cells.
+fn law_from_json(
+    study: &serde_json::Value,
+    t: &ResultsTable,
+    r: usize,
+) -> Result<(Arc<dyn CouplingLaw>, f64), Error> {
+    let bad = |why: String| curve_error(t, r, why);
+    let base: Design = serde_json::from_value(study["base_design"]["design"].clone())
+        .map_err(|e| bad(format!("study.json: base design: {e}")))?;
+    let mut doc = toml::Table::try_from(&base).map_err(|e| bad(format!("base design: {e}")))?;
+    let mut coupling: CouplingKind = serde_json::from_value(study["models"]["coupling"].clone())
+        .map_err(|e| bad(format!("study.json: models.coupling: {e}")))?;
     let mut alpha_deg: f64 = 0.0;
-    let mut overrides = Vec::new();
+    let mut keys = Vec::new();
     for c in t.param_columns() {
         let (key, cell) = (&t.headers[c], &t.rows[r][c]);
         match key.as_str() {
-            "operating.alpha_deg" => alpha_deg = cell.parse().ok()?,
-            "models.coupling" => coupling = cell.parse().ok()?,
+            "operating.alpha_deg" => {
+                alpha_deg = cell
+                    .parse()
+                    .map_err(|_| bad(format!("{key} = `{cell}` is not a number")))?
+            }
+            "models.coupling" => coupling = cell.parse().map_err(|e: String| bad(e))?,
             k if k.starts_with("operating.") || k.starts_with("models.") => {}
-            k => overrides.push(rmct_core::design::parse_override(&format!("{k}={cell}")).ok()?),
+            k => {
+                let (key, value) = rmct_core::design::parse_override(&format!("{k}={cell}"))
+                    .map_err(|e| bad(e.to_string()))?;
+                rmct_core::design::set_dotted(&mut doc, &key, value)
+                    .map_err(|e| bad(e.to_string()))?;
+                keys.push(key);
+            }
         }
     }
-    let design = Design::from_toml_str_with(&base_text, &overrides).ok()?;
+    let design: Design = toml::Value::Table(doc)
+        .try_into()
+        .map_err(|e: toml::de::Error| {
+            bad(format!("{}: {}", keys.join(", "), e.message().trim()))
+        })?;
+    design.validate().map_err(|e| bad(e.to_string()))?;
+    let law = build_coupling_static(&design, coupling, alpha_deg.to_radians())?;
+    Ok((law, alpha_deg))
+}
+
+/// The torque–twist curve of row `r`.
+fn curve_of(
+    laws: &CurveLaws,
+    study_json: &serde_json::Value,
+    t: &ResultsTable,
+    r: usize,
+) -> Result<Curve, Error> {
+    let (law, alpha_deg) = match laws {
+        CurveLaws::Study(study) => law_from_study(study, t, r)?,
+        CurveLaws::StudyJson(_) => law_from_json(study_json, t, r)?,
+    };
     let alpha = alpha_deg.to_radians();
-    let law = build_coupling_static(&design, coupling, alpha).ok()?;
     let period = law.twist_period_rad();
     let pts = (0..SAMPLES)
         .map(|i| {
@@ -96,25 +172,33 @@ fn curve_of(study: &serde_json::Value, t: &ResultsTable, r: usize) -> Option<Cur
     if label.len() == 1 && named.is_empty() {
         label.insert(0, format!("point {}", t.rows[r][0]));
     }
-    Some((label.join(", "), pts))
+    Ok((label.join(", "), pts))
 }
 
-/// Writes `plots/torque_twist.svg` into `plots_dir` (nothing if no row can be drawn).
+/// Writes `plots/torque_twist.svg` into `plots_dir` (nothing if no row is without error); a
+/// chosen row whose law cannot be built is an error.
 pub fn write_torque_curves(
     plots_dir: &Path,
-    study_json: &str,
+    laws: CurveLaws,
     t: &ResultsTable,
 ) -> Result<(), Error> {
-    let Ok(study) = serde_json::from_str::<serde_json::Value>(study_json) else {
-        return Ok(());
-    };
-    let curves: Vec<Curve> = chosen_rows(t)
-        .into_iter()
-        .filter_map(|r| curve_of(&study, t, r))
-        .collect();
-    if curves.is_empty() {
+    let rows = chosen_rows(t);
+    if rows.is_empty() {
         return Ok(());
     }
+    let study_json = match laws {
+        CurveLaws::StudyJson(text) => {
+            serde_json::from_str::<serde_json::Value>(text).map_err(|e| Error::Plot {
+                path: plots_dir.join("torque_twist.svg"),
+                message: format!("study.json: {e}"),
+            })?
+        }
+        CurveLaws::Study(_) => serde_json::Value::Null,
+    };
+    let curves = rows
+        .into_iter()
+        .map(|r| curve_of(&laws, &study_json, t, r))
+        .collect::<Result<Vec<Curve>, Error>>()?;
     let path = plots_dir.join("torque_twist.svg");
     let svg = draw(&curves).map_err(|m| Error::Plot {
         path: path.clone(),

@@ -32,18 +32,18 @@ pub mod files {
 }
 
 /// Writes the final reports (summary, plots, torque–twist curves) of a complete results table
-/// into `dir`; `study_json` is the text of its `study.json`.
+/// into `dir`; `laws` gives the drawn rows' coupling laws.
 pub fn write_reports(
     dir: &std::path::Path,
     study_name: &str,
-    study_json: &str,
+    laws: curves::CurveLaws,
     table: &ResultsTable,
-) -> Result<(), crate::Error> {
+) -> Result<(), crate::error::Error> {
     let md =
         summary::summary_markdown(study_name, table) + &slip_boundary::boundary_markdown(table);
     let p = dir.join(files::SUMMARY_MD);
-    std::fs::write(&p, md).map_err(|e| crate::Error::io(&p, e))?;
+    std::fs::write(&p, md).map_err(|e| crate::error::Error::io(&p, e))?;
     svg::write_plots(&dir.join(files::PLOTS_DIR), table)?;
     slip_boundary::write_boundary_plot(&dir.join(files::PLOTS_DIR), table)?;
-    curves::write_torque_curves(&dir.join(files::PLOTS_DIR), study_json, table)
+    curves::write_torque_curves(&dir.join(files::PLOTS_DIR), laws, table)
 }

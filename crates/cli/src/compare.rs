@@ -1,6 +1,7 @@
 //! `studies compare A B`: two coupling laws, or a law against a torque table (CSV).
 
 use crate::{ensure_parent, parse_list};
+use anyhow::Context;
 use rmct_study::commands::compare::{
     compare, compare_observed, is_table_file as is_table, plot_overlay, poses_of, to_markdown,
     write_points_csv, Grid, Pose, Side,
@@ -134,7 +135,7 @@ pub fn execute(a: &CompareArgs) -> anyhow::Result<ExitCode> {
         if let Some(dir) = &a.out_dir {
             let p = dir.join("compare_levels.md");
             ensure_parent(&p)?;
-            std::fs::write(&p, &md).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+            std::fs::write(&p, &md).with_context(|| p.display().to_string())?;
         }
     }
     Ok(ExitCode::SUCCESS)
@@ -228,7 +229,7 @@ fn run(
         ensure_parent(&csv)?;
         crate::write_output(Some(&csv), |w| write_points_csv(w, &c))?;
         let mdp = dir.join(format!("compare{suffix}.md"));
-        std::fs::write(&mdp, &md).map_err(|e| anyhow::anyhow!("{}: {e}", mdp.display()))?;
+        std::fs::write(&mdp, &md).with_context(|| mdp.display().to_string())?;
         if !mesh {
             plot_overlay(
                 &dir.join(format!("compare{suffix}.svg")),

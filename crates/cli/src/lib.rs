@@ -14,6 +14,7 @@ mod run;
 mod simulate;
 mod torque;
 
+use anyhow::Context;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -114,10 +115,8 @@ pub(crate) fn write_output(
     match path {
         Some(path) => {
             ensure_parent(path)?;
-            let file = std::fs::File::create(path)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            write(&mut std::io::BufWriter::new(file))
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+            let file = std::fs::File::create(path).with_context(|| path.display().to_string())?;
+            write(&mut std::io::BufWriter::new(file)).with_context(|| path.display().to_string())
         }
         None => Ok(write(&mut std::io::stdout().lock())?),
     }
@@ -126,7 +125,7 @@ pub(crate) fn write_output(
 /// Creates the parent directory of an output file.
 pub(crate) fn ensure_parent(path: &std::path::Path) -> anyhow::Result<()> {
     if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        std::fs::create_dir_all(p).with_context(|| p.display().to_string())?;
     }
     Ok(())
 }

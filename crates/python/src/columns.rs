@@ -129,7 +129,7 @@ pub fn kept_rows(
     for (k, cells) in table.rows.iter().take(kept).enumerate() {
         let p = study.point(first + k * step);
         let bad = |m: String| {
-            rmct_study::Error::Inconsistent(m)
+            rmct_study::Error::Inconsistent(rmct_study::error::Inconsistency::BadRow(m))
                 .with_line(k + 2)
                 .with_path(rmct_study::output::export::files::RESULTS_CSV)
         };

@@ -4,6 +4,7 @@ use std::path::PathBuf;
 
 /// An error of a study-runner operation; its message names the file and, where known, the line.
 #[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A file could not be read or written.
     #[error("{}: {error}", path.display())]
@@ -133,7 +134,7 @@ pub enum Error {
     },
     /// Shard outputs do not merge: a point missing or duplicated, different studies.
     #[error("merge: {0}")]
-    Merge(String),
+    Merge(#[from] MergeError),
     /// A data file named by a design (e.g. a propeller K_T/K_Q table) is malformed.
     /// Displayed as `FILE:LINE: message`.
     #[error("{}", located(path, *line, None, message))]
@@ -165,7 +166,165 @@ pub enum Error {
     /// Output files that disagree with each other (e.g. results.csv and results.jsonl on
     /// `--resume`).
     #[error("{0}")]
-    Inconsistent(String),
+    Inconsistent(Inconsistency),
+}
+
+/// Why shard outputs do not merge (`studies merge`).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum MergeError {
+    /// No directory was given.
+    #[error("no input directories")]
+    NoInputs,
+    /// A `shard-*` directory without `shard.json`.
+    #[error("{}: not a shard directory (no shard.json)", .0.display())]
+    NotAShard(PathBuf),
+    /// A plain run's results next to shard directories.
+    #[error("{}: holds a plain run's results.csv next to shard-* directories; merge takes shards only: move the plain run away (or remove the shards)", .0.display())]
+    PlainRunBesideShards(PathBuf),
+    /// A plain run given as a shard.
+    #[error("{}: a plain run, not a shard (no shard.json): it needs no merge; merge takes the directories of `studies run --shard`", .0.display())]
+    PlainRun(PathBuf),
+    /// A directory that holds no shard.
+    #[error("{}: no shard.json and no shard-* directories", .0.display())]
+    NoShards(PathBuf),
+    /// An `--out` that would overwrite an input or a shard.
+    #[error("--out {}: {why}; write the merge elsewhere (e.g. DIR/merged)", out.display())]
+    BadOut {
+        /// The `--out` given.
+        out: PathBuf,
+        /// What it would overwrite.
+        why: String,
+    },
+    /// A `study.json` that is not JSON.
+    #[error("{}: {message}", path.display())]
+    BadStudyJson {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A `study.json` without the point count.
+    #[error("study.json has no `points`")]
+    NoPointCount,
+    /// Shards of different studies.
+    #[error("{} holds a different study than {} (study.json differs)", dir.display(), first.display())]
+    DifferentStudy {
+        /// The shard.
+        dir: PathBuf,
+        /// The first shard.
+        first: PathBuf,
+    },
+    /// A malformed `shard.json`.
+    #[error("{}: bad shard.json", .0.display())]
+    BadShardJson(PathBuf),
+    /// Shards of runs with different shard counts.
+    #[error("{} is shard {index}/{count} but {} is one of {first_count} shards: the shards come from runs with different shard counts; merge the shards of one run", dir.display(), first.display())]
+    ShardCounts {
+        /// The shard.
+        dir: PathBuf,
+        /// Its 1-based index.
+        index: usize,
+        /// Its shard count.
+        count: usize,
+        /// The first shard.
+        first: PathBuf,
+        /// The first shard's count.
+        first_count: usize,
+    },
+    /// A `results.csv` whose header differs from the first shard's.
+    #[error("{}: results.csv header differs", .0.display())]
+    HeaderDiffers(PathBuf),
+    /// A `results.csv` cut inside a row.
+    #[error("{}: results.csv ends with a partial row (interrupted shard? run it again with --resume)", .0.display())]
+    PartialRow(PathBuf),
+    /// A row that does not start with a point index.
+    #[error("{}: row without a point index: {row}", dir.display())]
+    NoPointIndex {
+        /// The shard.
+        dir: PathBuf,
+        /// The row.
+        row: String,
+    },
+    /// A row of another shard.
+    #[error("{}: design point {point} does not belong to shard {index}/{count} (shard.json does not match the rows)", dir.display())]
+    NotInShard {
+        /// The shard.
+        dir: PathBuf,
+        /// The point.
+        point: usize,
+        /// The shard's 1-based index.
+        index: usize,
+        /// Its shard count.
+        count: usize,
+    },
+    /// A point in two shards' `results.csv`.
+    #[error("design point {point} appears twice: in {} and {}", first.display(), second.display())]
+    Twice {
+        /// The point.
+        point: usize,
+        /// The shard it was first found in.
+        first: PathBuf,
+        /// The other.
+        second: PathBuf,
+    },
+    /// A `results.jsonl` line without a point.
+    #[error("{}: bad results.jsonl line", .0.display())]
+    BadJsonl(PathBuf),
+    /// A point twice in the `results.jsonl` files.
+    #[error("design point {0} appears twice in results.jsonl files")]
+    TwiceInJsonl(usize),
+    /// Points no shard holds.
+    #[error("{missing} of {total} design points missing ({list}): a shard is absent, failed or was interrupted")]
+    Missing {
+        /// How many.
+        missing: usize,
+        /// The study's points.
+        total: usize,
+        /// The first ones.
+        list: String,
+    },
+    /// A point beyond the study's.
+    #[error("design point {point} is beyond the study's {total} points")]
+    Beyond {
+        /// The point.
+        point: usize,
+        /// The study's points.
+        total: usize,
+    },
+    /// `results.csv` and `results.jsonl` hold different points.
+    #[error("results.jsonl and results.csv hold different design points")]
+    FilesDiffer,
+    /// A header that is not the columns of `study.json`.
+    #[error("the results.csv header is not the columns of study.json ({0})")]
+    HeaderNotColumns(String),
+    /// A row whose two files disagree.
+    #[error("{}: results.csv and results.jsonl disagree at design point {point} ({why}); a file was edited or damaged: run the shard again", dir.display())]
+    RowsDisagree {
+        /// The shard.
+        dir: PathBuf,
+        /// The point.
+        point: usize,
+        /// Which value differs.
+        why: String,
+    },
+}
+
+/// Output files that disagree with each other.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Inconsistency {
+    /// `--resume`: a row of `results.csv` and its line of `results.jsonl` disagree.
+    #[error("--resume: results.csv and results.jsonl disagree at design point {point} ({why}); a file was edited or damaged: restore it, or run again without --resume")]
+    ResumeRowsDisagree {
+        /// The point.
+        point: usize,
+        /// Which value differs.
+        why: String,
+    },
+    /// A row of `results.csv` that does not read back as the study's row.
+    #[error("{0}")]
+    BadRow(String),
 }
 
 fn located(path: &std::path::Path, line: Option<usize>, key: Option<&str>, msg: &str) -> String {
@@ -256,7 +415,7 @@ mod tests {
         // a model crate error that prints its own cause inline is not repeated
         let m = Error::Magnet(rmct_magnet::Error::Design(core.clone()));
         assert_eq!(m.report(), format!("reluctance network: design: {core}"));
-        let w = Error::Inconsistent("differ".into())
+        let w = Error::Inconsistent(Inconsistency::BadRow("differ".into()))
             .with_line(3)
             .with_path("results.csv");
         assert_eq!(w.report(), "results.csv: line 3: differ");

@@ -55,11 +55,14 @@ impl DataFiles {
         )
     }
 
-    /// The K_T/K_Q table at `path` ([`crate::model::hydro::read_table`]).
-    pub fn open_water_table(&self, path: &Path) -> Result<Arc<OpenWaterTable>, Error> {
-        cached(&self.open_water, &path.to_path_buf(), || {
-            crate::model::hydro::read_table(path)
-        })
+    /// The K_T/K_Q table at `path`, read by `read` (`crate::model::hydro::read_table`) the
+    /// first time.
+    pub fn open_water_table(
+        &self,
+        path: &Path,
+        read: impl FnOnce(&Path) -> Result<OpenWaterTable, Error>,
+    ) -> Result<Arc<OpenWaterTable>, Error> {
+        cached(&self.open_water, &path.to_path_buf(), || read(path))
     }
 }
 
@@ -74,16 +77,17 @@ mod tests {
         let p = dir.join("kq.csv");
         std::fs::write(&p, "J,KT,KQ\n0,0.4,0.06\n1,0.0,0.02\n").unwrap();
         let data = DataFiles::default();
-        let a = data.open_water_table(&p).unwrap();
+        let read = crate::model::hydro::read_table;
+        let a = data.open_water_table(&p, read).unwrap();
         // the file changes on disk: the study keeps the table it read
         std::fs::write(&p, "J,KT,KQ\n0,0.5,0.07\n1,0.0,0.02\n").unwrap();
-        let b = data.open_water_table(&p).unwrap();
+        let b = data.open_water_table(&p, read).unwrap();
         assert!(Arc::ptr_eq(&a, &b));
         assert_eq!(b.coefficients(0.5), (0.2, 0.04));
         let missing = dir.join("missing.csv");
-        assert!(data.open_water_table(&missing).is_err());
+        assert!(data.open_water_table(&missing, read).is_err());
         std::fs::write(&missing, "0,0.4,0.06\n1,0.0,0.02\n").unwrap();
-        assert!(data.open_water_table(&missing).is_ok());
+        assert!(data.open_water_table(&missing, read).is_ok());
         std::fs::remove_dir_all(&dir).ok();
     }
 }

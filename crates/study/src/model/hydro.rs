@@ -131,7 +131,7 @@ pub fn propeller_load_with(
     let table = match (&h.table, design_path) {
         (Some(name), Some(p)) => {
             let dir = p.parent().unwrap_or(Path::new("."));
-            Some(OpenWaterTable::clone(&*data.open_water_table(&dir.join(name))?))
+            Some(OpenWaterTable::clone(&*data.open_water_table(&dir.join(name), read_table)?))
         }
         (Some(name), None) => {
             return Err(Error::Unavailable(format!(

@@ -4,7 +4,7 @@
 
 use crate::error::Error;
 use crate::number::fmt_value;
-use crate::optimize::driver::Record;
+use crate::optimize::record::Record;
 use crate::optimize::spec::OptimizeStudy;
 use std::path::Path;
 

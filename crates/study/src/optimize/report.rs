@@ -11,8 +11,8 @@
 use crate::error::Error;
 use crate::number::{fmt_f64, fmt_value};
 use crate::optimize::batch::metric_value;
-use crate::optimize::driver::Record;
 use crate::optimize::plots;
+use crate::optimize::record::Record;
 use crate::optimize::spec::OptimizeStudy;
 use rmct_optimize::{hypervolume, pareto_filter};
 use std::path::Path;

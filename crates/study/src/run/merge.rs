@@ -11,6 +11,7 @@
 //! shard and the output are locked ([`crate::run::lock`]) while the merge runs.
 
 use crate::error::Error;
+use crate::error::MergeError;
 use crate::output::export::{files, write_reports, ResultsTable};
 use crate::run::lock::DirLock;
 use crate::run::runner::point_of_csv;
@@ -54,31 +55,13 @@ pub fn expand_inputs(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, Error> {
             .collect();
         subs.sort();
         if let Some(s) = subs.iter().find(|s| !is_shard(s)) {
-            return Err(Error::Merge(format!(
-                "{}: not a shard directory (no shard.json)",
-                s.display()
-            )));
+            return Err(MergeError::NotAShard(s.clone()).into());
         }
         let plain = d.join(files::RESULTS_CSV).is_file();
         match (plain, subs.is_empty()) {
-            (true, false) => {
-                return Err(Error::Merge(format!(
-                    "{}: holds a plain run's results.csv next to shard-* directories; merge takes shards only: move the plain run away (or remove the shards)",
-                    d.display()
-                )))
-            }
-            (true, true) => {
-                return Err(Error::Merge(format!(
-                    "{}: a plain run, not a shard (no shard.json): it needs no merge; merge takes the directories of `studies run --shard`",
-                    d.display()
-                )))
-            }
-            (false, true) => {
-                return Err(Error::Merge(format!(
-                    "{}: no shard.json and no shard-* directories",
-                    d.display()
-                )))
-            }
+            (true, false) => return Err(MergeError::PlainRunBesideShards(d.clone()).into()),
+            (true, true) => return Err(MergeError::PlainRun(d.clone()).into()),
+            (false, true) => return Err(MergeError::NoShards(d.clone()).into()),
             (false, false) => out.extend(subs),
         }
     }
@@ -112,10 +95,11 @@ fn resolved(p: &Path) -> PathBuf {
 fn check_out(inputs: &[PathBuf], shards: &[PathBuf], out: &Path) -> Result<(), Error> {
     let o = resolved(out);
     let refuse = |why: String| {
-        Err(Error::Merge(format!(
-            "--out {}: {why}; write the merge elsewhere (e.g. DIR/merged)",
-            out.display()
-        )))
+        Err(MergeError::BadOut {
+            out: out.to_path_buf(),
+            why,
+        }
+        .into())
     };
     if let Some(s) = shards.iter().find(|s| o.starts_with(resolved(s))) {
         return refuse(format!(
@@ -154,7 +138,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
 fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
     let dirs = expand_inputs(inputs)?;
     if dirs.is_empty() {
-        return Err(Error::Merge("no input directories".into()));
+        return Err(MergeError::NoInputs.into());
     }
     check_out(inputs, &dirs, out)?;
     // no run may write into a shard, nor a second merge into `out`, while this one reads
@@ -169,14 +153,14 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
     let _out_lock = DirLock::acquire(out)?;
     let study_json = read(&dirs[0].join(files::STUDY_JSON))?;
     let meta: serde_json::Value = serde_json::from_str(&study_json).map_err(|e| {
-        Error::Merge(format!(
-            "{}: {e}",
-            dirs[0].join(files::STUDY_JSON).display()
-        ))
+        Error::from(MergeError::BadStudyJson {
+            path: dirs[0].join(files::STUDY_JSON),
+            message: e.to_string(),
+        })
     })?;
     let total = meta["points"]
         .as_u64()
-        .ok_or_else(|| Error::Merge("study.json has no `points`".into()))? as usize;
+        .ok_or_else(|| Error::from(MergeError::NoPointCount))? as usize;
     let name = meta["study"]["name"]
         .as_str()
         .unwrap_or("study")
@@ -195,11 +179,11 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
     let mut json_rows: BTreeMap<usize, String> = BTreeMap::new();
     for (di, d) in dirs.iter().enumerate() {
         if read(&d.join(files::STUDY_JSON))? != study_json {
-            return Err(Error::Merge(format!(
-                "{} holds a different study than {} (study.json differs)",
-                d.display(),
-                dirs[0].display()
-            )));
+            return Err(MergeError::DifferentStudy {
+                dir: d.clone(),
+                first: dirs[0].clone(),
+            }
+            .into());
         }
         let shard: crate::Shard =
             serde_json::from_str::<serde_json::Value>(&read(&d.join(files::SHARD_JSON))?)
@@ -208,17 +192,18 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
                     let (i, n) = (v["index"].as_u64()?, v["count"].as_u64()?);
                     crate::Shard::parse(&format!("{i}/{n}")).ok()
                 })
-                .ok_or_else(|| Error::Merge(format!("{}: bad shard.json", d.display())))?;
+                .ok_or_else(|| Error::from(MergeError::BadShardJson(d.clone())))?;
         match shard_count {
             None => shard_count = Some((shard.count, d)),
             Some((n, first)) if n != shard.count => {
-                return Err(Error::Merge(format!(
-                    "{} is shard {}/{} but {} is one of {n} shards: the shards come from runs with different shard counts; merge the shards of one run",
-                    d.display(),
-                    shard.index + 1,
-                    shard.count,
-                    first.display()
-                )))
+                return Err(MergeError::ShardCounts {
+                    dir: d.clone(),
+                    index: shard.index + 1,
+                    count: shard.count,
+                    first: first.clone(),
+                    first_count: n,
+                }
+                .into())
             }
             _ => {}
         }
@@ -227,69 +212,67 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         let h = lines.next().unwrap_or("").to_string();
         match &header {
             None => header = Some(h),
-            Some(h0) if *h0 != h => {
-                return Err(Error::Merge(format!(
-                    "{}: results.csv header differs",
-                    d.display()
-                )))
-            }
+            Some(h0) if *h0 != h => return Err(MergeError::HeaderDiffers(d.clone()).into()),
             _ => {}
         }
         for l in lines {
             if !l.ends_with('\n') {
-                return Err(Error::Merge(format!("{}: results.csv ends with a partial row (interrupted shard? run it again with --resume)", d.display())));
+                return Err(MergeError::PartialRow(d.clone()).into());
             }
             let p = point_of_csv(l).ok_or_else(|| {
-                Error::Merge(format!("{}: row without a point index: {l}", d.display()))
+                Error::from(MergeError::NoPointIndex {
+                    dir: d.clone(),
+                    row: l.to_string(),
+                })
             })?;
             if !shard.contains(p) {
-                return Err(Error::Merge(format!(
-                    "{}: design point {p} does not belong to shard {}/{} (shard.json does not match the rows)",
-                    d.display(),
-                    shard.index + 1,
-                    shard.count
-                )));
+                return Err(MergeError::NotInShard {
+                    dir: d.clone(),
+                    point: p,
+                    index: shard.index + 1,
+                    count: shard.count,
+                }
+                .into());
             }
             if let Some((_, other)) = csv_rows.insert(p, (l.to_string(), di)) {
-                return Err(Error::Merge(format!(
-                    "design point {p} appears twice: in {} and {}",
-                    dirs[other].display(),
-                    d.display()
-                )));
+                return Err(MergeError::Twice {
+                    point: p,
+                    first: dirs[other].clone(),
+                    second: d.clone(),
+                }
+                .into());
             }
         }
         for l in read(&d.join(files::RESULTS_JSONL))?.split_inclusive('\n') {
             let p = serde_json::from_str::<serde_json::Value>(l)
                 .ok()
                 .and_then(|v| v["point"].as_u64())
-                .ok_or_else(|| Error::Merge(format!("{}: bad results.jsonl line", d.display())))?
+                .ok_or_else(|| Error::from(MergeError::BadJsonl(d.clone())))?
                 as usize;
             if json_rows.insert(p, l.to_string()).is_some() {
-                return Err(Error::Merge(format!(
-                    "design point {p} appears twice in results.jsonl files"
-                )));
+                return Err(MergeError::TwiceInJsonl(p).into());
             }
         }
     }
     let missing: Vec<usize> = (0..total).filter(|p| !csv_rows.contains_key(p)).collect();
     if !missing.is_empty() {
         let list: Vec<String> = missing.iter().take(10).map(|p| p.to_string()).collect();
-        return Err(Error::Merge(format!(
-            "{} of {total} design points missing ({}{}): a shard is absent, failed or was interrupted",
-            missing.len(),
-            list.join(", "),
-            if missing.len() > 10 { ", …" } else { "" }
-        )));
+        return Err(MergeError::Missing {
+            missing: missing.len(),
+            total,
+            list: format!(
+                "{}{}",
+                list.join(", "),
+                if missing.len() > 10 { ", …" } else { "" }
+            ),
+        }
+        .into());
     }
     if let Some(p) = csv_rows.keys().find(|&&p| p >= total) {
-        return Err(Error::Merge(format!(
-            "design point {p} is beyond the study's {total} points"
-        )));
+        return Err(MergeError::Beyond { point: *p, total }.into());
     }
     if json_rows.len() != total || json_rows.keys().ne(csv_rows.keys()) {
-        return Err(Error::Merge(
-            "results.jsonl and results.csv hold different design points".into(),
-        ));
+        return Err(MergeError::FilesDiffer.into());
     }
     // each row as --resume checks it: results.csv and results.jsonl say the same
     let names: Vec<String> = header
@@ -316,18 +299,16 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         .chain(std::iter::once("error".to_string()))
         .collect();
     if names != expected {
-        return Err(Error::Merge(format!(
-            "the results.csv header is not the columns of study.json ({})",
-            expected.join(",")
-        )));
+        return Err(MergeError::HeaderNotColumns(expected.join(",")).into());
     }
     for (p, (line, di)) in &csv_rows {
         crate::run::row_check::csv_json_agree(&names, &columns, line, &json_rows[p]).map_err(
             |why| {
-                Error::Merge(format!(
-                    "{}: results.csv and results.jsonl disagree at design point {p} ({why}); a file was edited or damaged: run the shard again",
-                    dirs[*di].display()
-                ))
+                Error::from(MergeError::RowsDisagree {
+                    dir: dirs[*di].clone(),
+                    point: *p,
+                    why,
+                })
             },
         )?;
     }

@@ -360,13 +360,14 @@ fn keep_prefix(
             break;
         }
         if let Err(why) = rows_agree(study, &p, rows[k], jlines[k]) {
-            return Err(Error::Inconsistent(format!(
-                "--resume: results.csv and results.jsonl disagree at design point {} ({why}); \
-                 a file was edited or damaged: restore it, or run again without --resume",
-                p.index
-            ))
-            .with_line(k + 2)
-            .with_path(csv_path));
+            return Err(
+                Error::Inconsistent(crate::error::Inconsistency::ResumeRowsDisagree {
+                    point: p.index,
+                    why,
+                })
+                .with_line(k + 2)
+                .with_path(csv_path),
+            );
         }
         k += 1;
     }

@@ -124,6 +124,7 @@ pub fn metrics_of(study: &Study, inp: &PointInputs) -> Result<Values, Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::model::metrics::Metric;
 
     fn study() -> Study {
         let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies");
@@ -148,5 +149,77 @@ mod tests {
         );
         let ok = evaluate(&s, &p);
         assert!(ok.error.is_none() && !ok.is_internal_error(), "{ok:?}");
+    }
+
+    /// A study of `metrics` on the underwater design (FEM fit, no dynamic model).
+    fn underwater_study(metrics: &[Metric]) -> Study {
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../studies");
+        let list: Vec<String> = metrics
+            .iter()
+            .map(|m| format!("\"{}\"", m.name()))
+            .collect();
+        let text = format!(
+            "name = \"groups\"\nbase_design = \"chocron2014_underwater.toml\"\n\
+             [models]\ncoupling = \"fem-fit\"\ndynamic = \"none\"\n\
+             [sweep]\nmode = \"grid\"\n\"operating.voltage_v\" = [9.0]\n\
+             [metrics]\ncompute = [{}]\nalpha_deg = [15]\n",
+            list.join(", ")
+        );
+        Study::from_source(&dir.join("groups.toml"), text).unwrap()
+    }
+
+    #[test]
+    fn each_group_computes_the_metrics_the_table_gives_it() {
+        use crate::model::metrics::METRICS;
+        let of = |g: Group| -> Vec<Metric> {
+            METRICS
+                .iter()
+                .filter(|i| i.group == g)
+                .map(|i| i.metric)
+                .collect()
+        };
+        let cases: [(Group, fn(&PointContext, &mut Values) -> Result<(), Error>); 3] = [
+            (Group::Statics, groups::statics),
+            (Group::Hydro, groups::hydro),
+            (Group::Health, groups::health),
+        ];
+        for (g, run) in cases {
+            let s = underwater_study(&of(g));
+            let ctx = PointContext::new(&s, s.point_inputs(&s.point(0)).unwrap()).unwrap();
+            let mut out = Values::new();
+            run(&ctx, &mut out).unwrap();
+            let got: Vec<Metric> = out.keys().copied().collect();
+            assert_eq!(got, of(g), "{g:?}");
+        }
+        // the table is in variant order, and its names are the files' (serde) names
+        for (i, info) in METRICS.iter().enumerate() {
+            assert_eq!(info.metric as usize, i);
+            assert_eq!(Metric::ALL[i], info.metric);
+            assert_eq!(rmct_core::names::variant_name(&info.metric), info.name);
+        }
+    }
+
+    #[test]
+    fn a_point_builds_its_statics_once_and_shares_them_with_its_runs() {
+        let s = underwater_study(&[Metric::SlipTorqueNm, Metric::SlipMargin]);
+        let ctx = PointContext::new(&s, s.point_inputs(&s.point(0)).unwrap()).unwrap();
+        assert!(ctx.dynamic_options().statics.known.is_none());
+        let a = ctx.statics().unwrap();
+        let law = ctx.law_statics().unwrap();
+        // the law's statics at the row's α are handed to its dynamic runs
+        let known = ctx.dynamic_options().statics.known.unwrap();
+        assert_eq!((known.alpha_rad, known.metrics), (ctx.alpha_rad(), law));
+        let direct = crate::model::metrics::static_metrics(
+            ctx.coupling().unwrap(),
+            ctx.alpha_rad(),
+            &s.static_options,
+        );
+        assert_eq!(law, direct);
+        assert_eq!(ctx.statics().unwrap(), a);
+        // the coupling law is built once
+        assert!(std::ptr::addr_eq(
+            ctx.coupling().unwrap(),
+            ctx.coupling().unwrap()
+        ));
     }
 }

@@ -5,7 +5,7 @@
 use crate::error::Error;
 use crate::optimize::batch::metric_value;
 use crate::optimize::record::Record;
-use crate::optimize::report::{metric_column, ConvergenceRow};
+use crate::optimize::record::{metric_column, ConvergenceRow};
 use crate::optimize::spec::OptimizeStudy;
 use crate::output::plot::{draw_panels, Panel, Series};
 use plotters::prelude::*;

@@ -1,6 +1,8 @@
-//! [`Record`]: one evaluated design of a search, as the driver keeps it and the reports read it.
+//! What the driver keeps and the reports and plots read: [`Record`] (one evaluated design),
+//! [`ConvergenceRow`], and the [`metric_column`] names.
 
 use crate::evaluate::PointResult;
+use crate::number::fmt_f64;
 use rmct_optimize::Evaluation;
 
 /// One evaluated design.
@@ -22,4 +24,22 @@ pub struct Record {
     pub crowding: f64,
     /// Whether it survived into its generation's population.
     pub survived: bool,
+}
+
+/// `<metric>@<α>deg`: a metric column of one angle.
+pub fn metric_column(metric: &str, alpha_deg: f64) -> String {
+    format!("{metric}@{}deg", fmt_f64(alpha_deg))
+}
+
+/// One row of `convergence.csv`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ConvergenceRow {
+    /// Generation.
+    pub generation: u64,
+    /// Evaluations up to and including it.
+    pub evaluations: usize,
+    /// Feasible ones among them.
+    pub feasible: usize,
+    /// Normalised hypervolume of the feasible evaluations so far (module doc).
+    pub hypervolume: f64,
 }

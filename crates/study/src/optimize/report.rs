@@ -58,10 +58,7 @@ fn quote(s: &str) -> String {
     }
 }
 
-/// `<metric>@<α>deg`: a metric column of one angle.
-pub fn metric_column(metric: &str, alpha_deg: f64) -> String {
-    format!("{metric}@{}deg", fmt_f64(alpha_deg))
-}
+pub use crate::optimize::record::{metric_column, ConvergenceRow};
 
 /// The variables' and metrics' columns of a record, and their header.
 fn design_columns(os: &OptimizeStudy) -> Vec<String> {
@@ -172,19 +169,6 @@ pub fn normalisation(records: &[Record], front: &[usize]) -> (Vec<f64>, Vec<f64>
         .map(|(l, h)| if h > l { h - l } else { 1.0 })
         .collect();
     (lo, range)
-}
-
-/// One row of `convergence.csv`.
-#[derive(Debug, Clone, PartialEq)]
-pub struct ConvergenceRow {
-    /// Generation.
-    pub generation: u64,
-    /// Evaluations up to and including it.
-    pub evaluations: usize,
-    /// Feasible ones among them.
-    pub feasible: usize,
-    /// Normalised hypervolume of the feasible evaluations so far (module doc).
-    pub hypervolume: f64,
 }
 
 /// The hypervolume after each generation (module doc).

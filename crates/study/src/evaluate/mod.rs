@@ -178,7 +178,8 @@ mod tests {
                 .map(|i| i.metric)
                 .collect()
         };
-        let cases: [(Group, fn(&PointContext, &mut Values) -> Result<(), Error>); 3] = [
+        type GroupFn = fn(&PointContext, &mut Values) -> Result<(), Error>;
+        let cases: [(Group, GroupFn); 3] = [
             (Group::Statics, groups::statics),
             (Group::Hydro, groups::hydro),
             (Group::Health, groups::health),

@@ -14,6 +14,7 @@ mod run;
 mod simulate;
 mod torque;
 
+use anyhow::Context;
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
 
@@ -71,6 +72,29 @@ pub fn main() -> ExitCode {
     }
 }
 
+/// `--set KEY=VALUE`: overrides of a design's values, shared by every command that loads a
+/// design or a study.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct SetOptions {
+    /// Override a design value: --set motor.resistance_ohm=1.6 (repeatable; in a study, of the
+    /// base design for every point, and a swept key cannot be set).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub overrides: Vec<String>,
+}
+
+/// `--out FILE` and `--plot FILE`: the CSV and the SVG of `simulate` and `torque`.
+#[derive(clap::Args, Debug, Clone, Default)]
+pub(crate) struct FileOutputs {
+    /// CSV output file (default: standard output; `simulate` on a terminal prints only its
+    /// summary).
+    #[arg(long)]
+    pub out: Option<std::path::PathBuf>,
+    /// SVG plot (simulate: speeds, current and torques; torque: the curves, with the FEM fit,
+    /// eq. 15, overlaid when the coupling is not the FEM fit).
+    #[arg(long)]
+    pub plot: Option<std::path::PathBuf>,
+}
+
 /// Parses a comma-separated list of numbers (`0,15,30`).
 pub(crate) fn parse_list(flag: &str, text: &str) -> anyhow::Result<Vec<f64>> {
     text.split(',')
@@ -91,10 +115,8 @@ pub(crate) fn write_output(
     match path {
         Some(path) => {
             ensure_parent(path)?;
-            let file = std::fs::File::create(path)
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-            write(&mut std::io::BufWriter::new(file))
-                .map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))
+            let file = std::fs::File::create(path).with_context(|| path.display().to_string())?;
+            write(&mut std::io::BufWriter::new(file)).with_context(|| path.display().to_string())
         }
         None => Ok(write(&mut std::io::stdout().lock())?),
     }
@@ -103,7 +125,7 @@ pub(crate) fn write_output(
 /// Creates the parent directory of an output file.
 pub(crate) fn ensure_parent(path: &std::path::Path) -> anyhow::Result<()> {
     if let Some(p) = path.parent().filter(|p| !p.as_os_str().is_empty()) {
-        std::fs::create_dir_all(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+        std::fs::create_dir_all(p).with_context(|| p.display().to_string())?;
     }
     Ok(())
 }

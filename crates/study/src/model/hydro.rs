@@ -11,8 +11,9 @@
 //! - `thrust_n`, `thrust_axial_n` (T·cos α), `thrust_lateral_n` (T·sin α), `hydro_torque_nm`:
 //!   at the steady state.
 
-use crate::model::metrics::{static_metrics, StaticOptions};
-use crate::Error;
+use crate::error::Error;
+use crate::model::data_files::DataFiles;
+use crate::model::metrics::LawStatics;
 use rmct_core::slip::{detect_slip, SlipEvent};
 use rmct_core::{CouplingLaw, Design, PropellerLoad, Scenario, TimeSeries};
 use rmct_hydro::{OpenWaterPropeller, OpenWaterTable};
@@ -30,36 +31,70 @@ pub fn read_table(path: &Path) -> Result<OpenWaterTable, Error> {
     parse_table(&text, path)
 }
 
-/// [`read_table`] on text (`path` for messages).
+/// [`read_table`] on text (`path` for messages), read with the csv crate (fields trimmed,
+/// quoted fields allowed); a `#` ends the row's data (a comment to the end of the line).
 pub fn parse_table(text: &str, path: &Path) -> Result<OpenWaterTable, Error> {
     let err = |line: usize, message: String| Error::DataFile {
         path: path.to_path_buf(),
         line: Some(line),
         message,
     };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .trim(csv::Trim::All)
+        .comment(Some(b'#'))
+        .terminator(csv::Terminator::Any(b'\n'))
+        .from_reader(text.as_bytes());
     let mut rows = Vec::new();
     let mut lines = Vec::new();
     let mut header_seen = false;
-    for (i, raw) in text.lines().enumerate() {
-        let l = raw.split('#').next().unwrap_or("").trim();
-        if l.is_empty() {
+    // the 1-based line where a record starts (the reader counts neither the blank lines it
+    // skips nor, in its position, the line breaks before the record)
+    let line_at = |p: Option<&csv::Position>| {
+        let bytes = text.as_bytes();
+        let mut byte = p.map_or(0, |p| p.byte() as usize).min(bytes.len());
+        while byte < bytes.len() && matches!(bytes[byte], b'\n' | b'\r') {
+            byte += 1;
+        }
+        1 + bytes[..byte].iter().filter(|&&b| b == b'\n').count()
+    };
+    for record in reader.records() {
+        let record = record.map_err(|e| err(line_at(e.position()), format!("not CSV: {e}")))?;
+        let line = line_at(record.position());
+        // the fields before a `#` (a comment after the data)
+        let mut fields: Vec<&str> = Vec::new();
+        for f in record.iter() {
+            match f.split_once('#') {
+                Some((data, _)) => {
+                    fields.push(data.trim());
+                    break;
+                }
+                None => fields.push(f),
+            }
+        }
+        if fields.len() == 1 && fields[0].is_empty() {
             continue;
         }
-        let fields: Vec<&str> = l.split(',').map(str::trim).collect();
         let nums: Result<Vec<f64>, _> = fields.iter().map(|f| f.parse::<f64>()).collect();
         match nums {
             Ok(v) if v.len() == 3 => {
                 rows.push((v[0], v[1], v[2]));
-                lines.push(i + 1);
+                lines.push(line);
             }
             Ok(v) => {
                 return Err(err(
-                    i + 1,
+                    line,
                     format!("expected 3 columns (J, K_T, K_Q), got {}", v.len()),
                 ))
             }
             Err(_) if rows.is_empty() && !header_seen => header_seen = true,
-            Err(_) => return Err(err(i + 1, format!("not three numbers: `{l}`"))),
+            Err(_) => {
+                return Err(err(
+                    line,
+                    format!("not three numbers: `{}`", fields.join(",")),
+                ))
+            }
         }
     }
     OpenWaterTable::new(&rows).map_err(|e| match e {
@@ -81,13 +116,22 @@ pub fn propeller_load(
     design: &Design,
     design_path: Option<&Path>,
 ) -> Result<Option<Arc<dyn PropellerLoad>>, Error> {
+    propeller_load_with(design, design_path, &DataFiles::default())
+}
+
+/// [`propeller_load`], the table file read through `data` (once per study).
+pub fn propeller_load_with(
+    design: &Design,
+    design_path: Option<&Path>,
+    data: &DataFiles,
+) -> Result<Option<Arc<dyn PropellerLoad>>, Error> {
     let Some(h) = &design.propeller.hydro else {
         return Ok(None);
     };
     let table = match (&h.table, design_path) {
         (Some(name), Some(p)) => {
             let dir = p.parent().unwrap_or(Path::new("."));
-            Some(read_table(&dir.join(name))?)
+            Some(OpenWaterTable::clone(&*data.open_water_table(&dir.join(name), read_table)?))
         }
         (Some(name), None) => {
             return Err(Error::Unavailable(format!(
@@ -106,6 +150,16 @@ pub fn pull_out_twist_fn(
     law: &dyn CouplingLaw,
     scenario: &Scenario,
 ) -> impl Fn(f64) -> f64 + use<> {
+    pull_out_twist_fn_with(law, scenario, &LawStatics::default())
+}
+
+/// [`pull_out_twist_fn`] with the run's static sampling and known static metrics
+/// ([`LawStatics::at`]).
+pub fn pull_out_twist_fn_with(
+    law: &dyn CouplingLaw,
+    scenario: &Scenario,
+    statics: &LawStatics,
+) -> impl Fn(f64) -> f64 + use<> {
     let a0 = scenario.alpha.at(0.0).alpha_rad;
     let a1 = scenario.alpha.at(scenario.duration_s).alpha_rad;
     let (lo, hi) = (a0.min(a1), a0.max(a1));
@@ -117,7 +171,7 @@ pub fn pull_out_twist_fn(
             } else {
                 lo + (hi - lo) * k as f64 / (n - 1) as f64
             };
-            let s = static_metrics(law, a, &StaticOptions::default());
+            let s = statics.at(law, a);
             (a, s.pullout_twist_deg.abs().to_radians())
         })
         .collect();
@@ -215,6 +269,20 @@ pub fn min_slip_margin_over(
     scenario: &Scenario,
     voltage_v: f64,
 ) -> Option<f64> {
+    let statics = LawStatics::default();
+    min_slip_margin_over_with(design, load, law, scenario, voltage_v, &statics)
+}
+
+/// [`min_slip_margin_over`] with the run's static sampling and known static metrics
+/// ([`LawStatics::at`]).
+pub fn min_slip_margin_over_with(
+    design: &Design,
+    load: Option<&dyn PropellerLoad>,
+    law: &dyn CouplingLaw,
+    scenario: &Scenario,
+    voltage_v: f64,
+    statics: &LawStatics,
+) -> Option<f64> {
     let a0 = scenario.alpha.at(0.0).alpha_rad;
     let a1 = scenario.alpha.at(scenario.duration_s).alpha_rad;
     let (lo, hi) = (a0.min(a1), a0.max(a1));
@@ -226,7 +294,7 @@ pub fn min_slip_margin_over(
         } else {
             lo + (hi - lo) * k as f64 / (n - 1) as f64
         };
-        let p = static_metrics(law, a, &StaticOptions::default()).slip_torque_nm;
+        let p = statics.at(law, a).slip_torque_nm;
         let m = hydro_metrics(design, load, law, a, voltage_v, scenario.load_torque_nm, p)
             .slip_margin?;
         worst = Some(worst.map_or(m, |w: f64| w.min(m)));
@@ -269,5 +337,14 @@ mod tests {
         assert!(e.to_string().starts_with("t.csv:4:"), "{e}");
         let t = parse_table("0,0.4,0.06 # bollard\n1,0.0,0.02\n", Path::new("t.csv")).unwrap();
         assert_eq!(t.coefficients(0.5), (0.2, 0.04));
+        // comments, blank lines, spaces and a quoted field; lines counted as in the file
+        let t = parse_table(
+            "# B4-70\n\nJ, K_T, K_Q\n  0 ,\"0.4\", 0.06\n# mid\n1,0.0,0.02 # end\n",
+            Path::new("t.csv"),
+        )
+        .unwrap();
+        assert_eq!(t.coefficients(0.5), (0.2, 0.04));
+        let e = parse_table("J,KT,KQ\n0,0.4,0.06\n\n1,x,0.02\n", Path::new("t.csv")).unwrap_err();
+        assert_eq!(e.to_string(), "t.csv:4: not three numbers: `1,x,0.02`");
     }
 }

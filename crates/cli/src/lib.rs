@@ -4,6 +4,7 @@
 //! The binary itself is the root package's `src/bin/studies.rs`, one line calling [`main`], so that
 //! `cargo run --release -- …` works from the repository root and the root `tests/` can run it.
 
+mod audit;
 mod check;
 mod compare;
 mod merge;
@@ -48,6 +49,9 @@ enum Command {
     /// Compare two coupling laws, or a law against a torque table (CSV): RMS, peak, stiffness,
     /// α ratio, θh variation, fork torque; CSV, markdown and an SVG overlay.
     Compare(compare::CompareArgs),
+    /// The fast reluctance network against its mesh level on a seeded Latin hypercube of
+    /// designs (studies/fidelity_audit.toml): per design and as error percentiles.
+    Audit(audit::AuditArgs),
 }
 
 /// Parses the command line and runs the command; the process exit code.
@@ -61,6 +65,7 @@ pub fn main() -> ExitCode {
         Command::Merge(a) => merge::execute(a),
         Command::Check(a) => check::execute(a),
         Command::Compare(a) => compare::execute(a),
+        Command::Audit(a) => audit::execute(a),
     };
     match result {
         Ok(code) => code,

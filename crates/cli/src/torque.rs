@@ -65,7 +65,17 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
         a.out.as_deref(),
         a.plot.as_deref(),
     )?;
-    let law = build_coupling(&loaded.design, a.coupling)?;
+    let law = match build_coupling(&loaded.design, a.coupling) {
+        // a valid design the fast network cannot represent: the mesh level can
+        Err(rmct_study::Error::Magnet(e @ rmct_magnet::Error::OutsideNetwork { .. })) => {
+            eprintln!("note: {e}; the curves come from the mesh level (medium mesh, seconds per pose)");
+            rmct_study::models::build_mesh_coupling(
+                &loaded.design,
+                rmct_study::models::MeshResolution::default_level(),
+            )?
+        }
+        law => law?,
+    };
     let rows = torque_curves(law.as_ref(), &alphas, &thetas, a.step_deg)?;
     crate::write_output(a.out.as_deref(), |w| csv_out::write_torque(w, &rows))?;
     for s in summarize(law.as_ref(), &rows) {

@@ -29,6 +29,15 @@ pub enum Error {
         /// Which quantity.
         what: String,
     },
+    /// A valid design the fast network cannot represent (the mesh level can,
+    /// [`crate::MeshModel`]): `key` names the design field.
+    #[error("the fast reluctance network cannot represent this design ({key}): {reason}")]
+    OutsideNetwork {
+        /// The design field.
+        key: String,
+        /// Why.
+        reason: String,
+    },
     /// A torque-map option is out of range.
     #[error("torque-map option `{key}`: {message}")]
     InvalidOption {

@@ -92,10 +92,34 @@ fn relative(tm: f64, th: f64, al: f64) -> Rotation3<f64> {
     motor_rotation(tm).inverse() * propeller_rotation(th, al)
 }
 
+/// Why the fast network cannot represent geometry `g`, if it cannot: a limb tip wider than the
+/// pole face (β_l > β_p). Each limb tip is one flux tube to one pole face and the magnet strips
+/// beside it (module doc); a tip wider than the face reaches over the magnets towards the
+/// neighbouring poles of opposite polarity, which that topology has no path for, and the
+/// network's stiffness at alignment then falls and turns negative. The design itself is valid
+/// (limbs narrower than the pitch) and the mesh level represents it.
+pub fn network_limit(g: &Geometry) -> Option<Error> {
+    (g.limb_span_rad > g.pole_face_span_rad * (1.0 + 1e-12)).then(|| Error::OutsideNetwork {
+        key: "magnetics.limb_span_deg".into(),
+        reason: format!(
+            "limb span {:.3} deg exceeds the pole-face span {:.3} deg (pitch 360/N minus the \
+             angle the magnet thickness subtends at the pole-face radius): the limb tip reaches \
+             over the magnets, which the network's flux tubes do not model",
+            g.limb_span_rad.to_degrees(),
+            g.pole_face_span_rad.to_degrees()
+        ),
+    })
+}
+
 impl ReluctanceNetwork {
-    /// Network of a `[magnetics]` section (validated).
+    /// Network of a `[magnetics]` section (validated); [`Error::OutsideNetwork`] for a limb tip
+    /// wider than the pole face ([`network_limit`]).
     pub fn new(m: &MagneticsDesign) -> Result<Self, Error> {
-        Ok(Self::from_geometry(Geometry::from_design(m)?))
+        let g = Geometry::from_design(m)?;
+        if let Some(e) = network_limit(&g) {
+            return Err(e);
+        }
+        Ok(Self::from_geometry(g))
     }
 
     /// Network of a design; [`Error::NoMagnetics`] without a `[magnetics]` section.

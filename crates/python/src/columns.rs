@@ -157,6 +157,7 @@ pub fn kept_rows(
             values: p.values,
             metrics,
             error: (!error.is_empty()).then(|| error.clone()),
+            note: None,
         });
     }
     Ok(rows)

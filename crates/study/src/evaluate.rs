@@ -2,10 +2,11 @@
 
 use crate::error::Error;
 use crate::model::dynamic::speed_metrics;
-use crate::model::metrics::{natural_freq_hz, static_metrics, static_metrics_refined, Metric};
+use crate::model::fidelity::{row_level, static_metrics_at, MeshLaw};
+use crate::model::metrics::{natural_freq_hz, Metric};
 use crate::model::models::{
     build_coupling_for_alpha, build_coupling_static, run_dynamic_with, CouplingKind,
-    DynamicOptions, NetworkLaw,
+    DynamicOptions,
 };
 use crate::spec::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
@@ -24,6 +25,9 @@ pub struct PointResult {
     pub metrics: Vec<Option<f64>>,
     /// Why the point failed (then every metric is `None`).
     pub error: Option<String>,
+    /// A remark on how the row was computed (`results.jsonl` only): the static metrics at the
+    /// mesh level for a design the fast network cannot represent ([`row_level`]).
+    pub note: Option<String>,
 }
 
 /// Evaluates design point `p` of `study`. Never panics on a bad design: errors (and panics of
@@ -32,15 +36,19 @@ pub fn evaluate(study: &Study, p: &DesignPoint) -> PointResult {
     let inputs = study.point_inputs(p);
     let outcome =
         std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| metrics_of(study, &inputs)));
+    let mut note = None;
     let (metrics, error) = match outcome {
-        Ok(Ok(m)) => (
-            study
-                .metrics
-                .iter()
-                .map(|k| m.get(k).copied().flatten())
-                .collect(),
-            None,
-        ),
+        Ok(Ok((m, n))) => {
+            note = n;
+            (
+                study
+                    .metrics
+                    .iter()
+                    .map(|k| m.get(k).copied().flatten())
+                    .collect(),
+                None,
+            )
+        }
         Ok(Err(e)) => (vec![None; study.metrics.len()], Some(one_line(&e.report()))),
         Err(panic) => {
             let msg = panic
@@ -59,6 +67,7 @@ pub fn evaluate(study: &Study, p: &DesignPoint) -> PointResult {
         values: p.values.clone(),
         metrics,
         error,
+        note,
     }
 }
 
@@ -66,11 +75,11 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
-/// Computes the requested metrics for one point.
+/// Computes the requested metrics for one point, and the row's note.
 pub fn metrics_of(
     study: &Study,
     inp: &PointInputs,
-) -> Result<BTreeMap<Metric, Option<f64>>, Error> {
+) -> Result<(BTreeMap<Metric, Option<f64>>, Option<String>), Error> {
     let mut design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
         .map_err(Error::InvalidDesign)?;
     crate::model::table_file::resolve_table_path(&mut design, &study.base_design_path);
@@ -88,8 +97,20 @@ pub fn metrics_of(
     let want = |m: Metric| study.metrics.contains(&m);
     let dynamic_slips = want(Metric::Slips) && inp.dynamic.model().is_some();
     let needs_dynamic = study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips;
+    // the level of the static metrics: the study's, or the mesh level for a design the fast
+    // network cannot represent (then the mesh level is the row's coupling law)
+    let level = row_level(study.models.fidelity, inp.coupling, &design, study.models.mesh);
+    let mesh_only = level.note.is_some();
     // a row without a dynamic run evaluates the coupling at ±α only: one α slice suffices
-    let coupling = if needs_dynamic {
+    let coupling: std::sync::Arc<dyn CouplingLaw> = if mesh_only {
+        if needs_dynamic {
+            return Err(Error::Unavailable(format!(
+                "{}; the dynamic models need the fast network's torque map",
+                level.note.unwrap_or_default()
+            )));
+        }
+        std::sync::Arc::new(MeshLaw::new(&design, study.models.mesh)?)
+    } else if needs_dynamic {
         build_coupling_for_alpha(&design, inp.coupling, alpha)?
     } else {
         build_coupling_static(&design, inp.coupling, alpha)?
@@ -109,28 +130,23 @@ pub fn metrics_of(
     let hydro_wanted = study.metrics.iter().any(|m| m.is_hydro());
     let mut pull_out_nm = None;
     if needs_static || hydro_wanted {
-        let raw = if inp.coupling == CouplingKind::Reluctance && !needs_dynamic {
-            // the map only finds the peaks; stiffness and pull-out come from the network
-            let direct = NetworkLaw::new(&design)?;
-            let s =
-                static_metrics_refined(coupling.as_ref(), &direct, alpha, &study.static_options);
-            if let Some(e) = direct.error() {
-                return Err(Error::Magnet(e));
-            }
-            s
-        } else {
-            static_metrics(coupling.as_ref(), alpha, &study.static_options)
-        };
-        let s = crate::model::precision::clean(raw);
-        crate::model::static_check::check_static(
+        // the map only finds the peaks; stiffness and pull-out come from the network
+        let refine = inp.coupling == CouplingKind::Reluctance && !needs_dynamic;
+        let s = static_metrics_at(
+            level.fidelity,
+            &design,
             coupling.as_ref(),
+            refine,
             alpha,
-            &s,
             &study.static_options,
+            study.models.mesh,
         )
-        .map_err(|reason| Error::Unphysical {
-            alpha_deg: inp.alpha_deg,
-            reason,
+        .map_err(|e| match e {
+            Error::Unphysical { reason, .. } => Error::Unphysical {
+                alpha_deg: inp.alpha_deg,
+                reason,
+            },
+            e => e,
         })?;
         pull_out_nm = Some(s.slip_torque_nm);
         out.insert(Metric::StiffnessNmPerRad, Some(s.stiffness_nm_per_rad));
@@ -152,7 +168,8 @@ pub fn metrics_of(
             pull_out_nm,
         )?);
     }
-    if want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT) {
+    // the mesh level reports no flux density per part: a mesh-only row has no health metrics
+    if (want(Metric::MagnetMinBT) || want(Metric::SteelMaxBT)) && !mesh_only {
         let h = crate::model::health::magnet_health(&design, inp.coupling, alpha)?;
         out.insert(Metric::MagnetMinBT, h.map(|h| h.magnet_min_b_t));
         out.insert(Metric::SteelMaxBT, h.map(|h| h.steel_max_b_t));
@@ -251,5 +268,5 @@ pub fn metrics_of(
         out.insert(Metric::ThrustLateralN, h.thrust_lateral_n);
         out.insert(Metric::HydroTorqueNm, h.hydro_torque_nm);
     }
-    Ok(out)
+    Ok((out, level.note))
 }

@@ -282,7 +282,8 @@ impl MagneticsDesign {
             return Err(Error::invalid(
                 "magnetics.limb_span_deg",
                 format!(
-                    "limbs wider than the pitch: {} deg >= 360/N = {pitch_deg} deg",
+                    "limbs wider than the pitch: {} deg >= 360/N = {pitch_deg} deg, so that \
+                     neighbouring limbs would touch and merge into one steel ring",
                     self.limb_span_deg.value
                 ),
             ));
@@ -342,8 +343,10 @@ impl MagneticsDesign {
     }
 
     /// Plausibility and validity ranges beyond positivity (docs/design-file.md, `[magnetics]`):
-    /// the scale of the sphere, the gap against the sphere radius, limbs no wider than the pole
-    /// faces, magnet data within what permanent magnets reach (docs/references.md §2).
+    /// the scale of the sphere, the gap against the sphere radius, magnet data within what
+    /// permanent magnets reach (docs/references.md §2). A limb tip may be wider than the pole
+    /// face (it then reaches over the magnets): the fast reluctance network cannot represent
+    /// that (`rmct_magnet::Error::OutsideNetwork`), the mesh level can.
     pub fn validate_ranges(&self) -> Result<(), Error> {
         let m = |k: &str| format!("magnetics.{k}");
         within(
@@ -368,20 +371,6 @@ impl MagneticsDesign {
                     GAP_MIN_PER_RADIUS * 100.0,
                     GAP_MAX_PER_RADIUS * 100.0,
                     shown(self.air_gap_mm.value)
-                ),
-            ));
-        }
-        let face_deg = self.pole_face_span_rad().to_degrees();
-        if self.limb_span_deg.value > face_deg {
-            return Err(Error::invalid(
-                m("limb_span_deg"),
-                format!(
-                    "must not exceed the pole-face span {face_deg:.3} deg (pitch 360/N minus the \
-                     angle the magnet thickness subtends at the pole-face radius), got {}: a limb \
-                     tip wider than the pole face reaches over the magnets towards the neighbouring \
-                     poles of opposite polarity, and the stiffness at alignment falls and turns \
-                     negative (the aligned state is then unstable)",
-                    self.limb_span_deg.value
                 ),
             ));
         }

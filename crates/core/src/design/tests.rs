@@ -183,11 +183,8 @@ fn magnetic_geometry_ranges() {
         "magnetics.remanence_t",
         "permanent magnet",
     );
-    refused(
-        "magnetics.limb_span_deg=89.999",
-        "magnetics.limb_span_deg",
-        "pole-face span",
-    );
+    // limbs wider than the pole face are physically valid (they reach over the magnets); only
+    // limbs as wide as the pitch, which would touch their neighbours, are refused
     let d = Design::from_toml_str(PROTO).unwrap();
     let face = d
         .magnetics
@@ -195,10 +192,11 @@ fn magnetic_geometry_ranges() {
         .unwrap()
         .pole_face_span_rad()
         .to_degrees();
-    accepted(&format!("magnetics.limb_span_deg={}", face - 1e-9));
+    accepted(&format!("magnetics.limb_span_deg={}", face + 1.0));
+    accepted("magnetics.limb_span_deg=89.999");
     refused(
-        &format!("magnetics.limb_span_deg={}", face + 1e-6),
+        "magnetics.limb_span_deg=90",
         "magnetics.limb_span_deg",
-        "negative",
+        "wider than the pitch",
     );
 }

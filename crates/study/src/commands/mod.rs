@@ -2,6 +2,7 @@
 //! reversal [`manoeuvre`] and its study file ([`manoeuvre_study`]), and the CSV writers of their
 //! output ([`csv_out`]).
 
+pub mod audit;
 pub mod compare;
 pub mod csv_out;
 pub mod manoeuvre;

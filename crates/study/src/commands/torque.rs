@@ -100,28 +100,35 @@ pub fn torque_curves(
         crate::model::models::check_alpha_range(law, deg_to_rad(a), "--alpha-deg")?;
     }
     let grid = twist_grid_deg(law.pole_count(), step_deg)?;
-    let mut rows = Vec::with_capacity(alphas_deg.len() * thetas_h_deg.len() * grid.len());
+    let mut poses = Vec::with_capacity(alphas_deg.len() * thetas_h_deg.len() * grid.len());
     for &alpha_deg in alphas_deg {
         for &theta_h_deg in thetas_h_deg {
             for &twist_deg in &grid {
-                let s = AngleState::from_twist(
-                    deg_to_rad(twist_deg),
-                    deg_to_rad(theta_h_deg),
-                    deg_to_rad(alpha_deg),
-                );
-                let t = law.torques(&s);
-                rows.push(TorqueRow {
-                    alpha_deg,
-                    theta_h_deg,
-                    twist_deg,
-                    motor_torque_nm: t.motor_nm,
-                    propeller_torque_nm: t.propeller_nm,
-                    fork_torque_nm: t.fork_nm,
-                });
+                poses.push((alpha_deg, theta_h_deg, twist_deg));
             }
         }
     }
-    Ok(rows)
+    // poses in parallel (a mesh-level law costs seconds per pose), collected in order
+    use rayon::prelude::*;
+    Ok(poses
+        .par_iter()
+        .map(|&(alpha_deg, theta_h_deg, twist_deg)| {
+            let s = AngleState::from_twist(
+                deg_to_rad(twist_deg),
+                deg_to_rad(theta_h_deg),
+                deg_to_rad(alpha_deg),
+            );
+            let t = law.torques(&s);
+            TorqueRow {
+                alpha_deg,
+                theta_h_deg,
+                twist_deg,
+                motor_torque_nm: t.motor_nm,
+                propeller_torque_nm: t.propeller_nm,
+                fork_torque_nm: t.fork_nm,
+            }
+        })
+        .collect())
 }
 
 /// Peak torques and stiffness of each curve in `rows` (in order of appearance).

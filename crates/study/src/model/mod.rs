@@ -7,6 +7,7 @@
 
 pub mod drive_bounds;
 pub mod dynamic;
+pub mod fidelity;
 pub mod health;
 pub mod hydro;
 pub mod input_file;

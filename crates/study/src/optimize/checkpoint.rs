@@ -124,6 +124,7 @@ mod tests {
             values: vec![],
             metrics: vec![Some(0.1 + 0.2), None],
             error: None,
+            note: None,
         };
         let s = StoredEvaluation::new(3, &[1.0 / 3.0], std::slice::from_ref(&row));
         assert_eq!(s.genes().unwrap(), vec![1.0 / 3.0]);

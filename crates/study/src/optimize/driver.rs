@@ -198,6 +198,7 @@ fn replay(
                     values: p.values,
                     metrics,
                     error: s.errors.get(k).cloned().flatten(),
+                    note: None,
                 });
             }
             rows.push(design_rows);

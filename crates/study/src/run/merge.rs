@@ -332,6 +332,8 @@ fn merge_into(inputs: &[PathBuf], out: &Path) -> Result<MergeSummary, Error> {
         )?;
     }
     let _ = std::fs::remove_dir_all(out.join(files::PLOTS_DIR));
+    // a `[verify]` step runs after the merge (`run --resume` on the merged directory)
+    crate::run::verify::clear_outputs(out, false);
     let csv_text: String = header
         .into_iter()
         .chain(csv_rows.into_values().map(|v| v.0))

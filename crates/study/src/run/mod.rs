@@ -7,3 +7,4 @@ pub mod merge;
 pub mod row_check;
 pub mod runner;
 pub mod shard;
+pub mod verify;

@@ -171,6 +171,7 @@ impl<'a> Runner<'a> {
         };
         // reports describe a complete table only: drop stale ones before rows change
         let _ = std::fs::remove_file(dir.join(files::SUMMARY_MD));
+        crate::run::verify::clear_outputs(&dir, self.resume);
         let _ = std::fs::remove_dir_all(dir.join(files::PLOTS_DIR));
         write_file(&sj_path, &sj)?;
         if let Some(s) = self.shard {
@@ -250,7 +251,7 @@ impl<'a> Runner<'a> {
         if let Some(e) = io_error {
             return Err(e);
         }
-        let summary = RunSummary {
+        let mut summary = RunSummary {
             out_dir: dir.clone(),
             points: len,
             resumed: kept,
@@ -259,7 +260,13 @@ impl<'a> Runner<'a> {
             interrupted: kept + written < len,
         };
         if summary.complete() && self.shard.is_none() {
-            write_reports(&dir, &self.study.name, &sj, &ResultsTable::read(&csv_path)?)?;
+            let table = ResultsTable::read(&csv_path)?;
+            // `[verify]`: the mesh level on the best rows, before the reports that show it
+            if crate::run::verify::run_verify(self.study, &dir, &table, self.jobs, &self.stop)? {
+                write_reports(&dir, &self.study.name, &sj, &table)?;
+            } else {
+                summary.interrupted = true;
+            }
         }
         self.observer.finished(&summary);
         Ok(summary)
@@ -413,6 +420,7 @@ fn rows_agree(study: &Study, p: &DesignPoint, csv_row: &str, json_row: &str) -> 
         values: p.values.clone(),
         metrics,
         error: (!error.is_empty()).then(|| error.clone()),
+        note: None,
     };
     let expected = csv_line(&row);
     if expected != csv_row {

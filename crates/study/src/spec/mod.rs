@@ -9,3 +9,4 @@ pub mod rng;
 pub mod study;
 pub mod study_file;
 pub mod sweep;
+pub mod verify;

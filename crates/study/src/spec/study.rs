@@ -85,6 +85,8 @@ pub struct Study {
     pub columns: Vec<String>,
     /// `run --set KEY=VALUE` overrides applied to the base design (before the sweep's).
     pub overrides: Vec<(String, toml::Value)>,
+    /// `[verify]`: the best designs re-evaluated at the mesh level after the run.
+    pub verify: Option<crate::spec::verify::Verify>,
     /// Number of design points.
     point_count: usize,
     /// α is not swept: each sweep point is evaluated at each `operating.alpha_deg`.
@@ -308,6 +310,7 @@ impl Study {
                 .filter(|x| !x.is_hydro() || base_design.propeller.hydro.is_some())
                 .collect(),
         };
+        let verify = crate::spec::verify::resolve(&file, &metrics, &swept, &err)?;
         let mut columns: Vec<String> = sweep.params.iter().map(|p| p.key.clone()).collect();
         let add_alpha = !swept(ALPHA_COLUMN);
         if add_alpha {
@@ -351,6 +354,7 @@ impl Study {
             },
             columns,
             overrides,
+            verify,
             point_count: point_count as usize,
             add_alpha,
             source,
@@ -409,6 +413,7 @@ impl Study {
             self.models.coupling.as_str(),
             self.models.dynamic.as_str()
         ));
+        s.push_str(&crate::spec::verify::describe(self));
         s.push_str(&format!(
             "sweep: {}, {} design points\n",
             self.sweep.mode.as_str(),

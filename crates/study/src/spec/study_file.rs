@@ -4,6 +4,7 @@
 //! documented in `docs/study-file.md`.
 
 use crate::error::Error;
+use crate::model::fidelity::{Fidelity, MeshLevel};
 use crate::model::metrics::Metric;
 use crate::model::models::{CouplingKind, DynamicKind};
 use rmct_core::design::{line_of_key, line_of_offset};
@@ -33,6 +34,9 @@ pub struct StudyFile {
     /// Metrics and their operating point.
     #[serde(default)]
     pub metrics: MetricsSection,
+    /// Re-evaluation of the best designs at the mesh level ([`crate::spec::verify`]).
+    #[serde(default)]
+    pub verify: Option<crate::spec::verify::VerifySection>,
 }
 
 /// `[models]`.
@@ -45,6 +49,15 @@ pub struct ModelsSection {
     /// Dynamic model for the dynamic metrics (default `none`).
     #[serde(default)]
     pub dynamic: DynamicChoice,
+    /// Level of the reluctance coupling for the static metrics (default `network`); written to
+    /// `study.json` only when not the default.
+    #[serde(default, skip_serializing_if = "Fidelity::is_default")]
+    pub fidelity: Fidelity,
+    /// Resolution of the mesh level (default `medium`), for `fidelity = "mesh"`, `[verify]` and
+    /// the designs only the mesh level represents; written to `study.json` only when not the
+    /// default.
+    #[serde(default, skip_serializing_if = "MeshLevel::is_default")]
+    pub mesh: MeshLevel,
 }
 
 /// Which dynamic model gives the dynamic metrics.
@@ -69,6 +82,8 @@ impl Default for ModelsSection {
         Self {
             coupling: CouplingKind::FemFit,
             dynamic: DynamicChoice::None,
+            fidelity: Fidelity::Network,
+            mesh: MeshLevel::Medium,
         }
     }
 }
@@ -341,6 +356,8 @@ mod tests {
         assert_names_round_trip::<DynamicKind>();
         assert_names_round_trip::<DynamicChoice>();
         assert_names_round_trip::<SweepMode>();
+        assert_names_round_trip::<Fidelity>();
+        assert_names_round_trip::<MeshLevel>();
         // and through the file formats the names appear in
         for m in Metric::ALL {
             assert_eq!(

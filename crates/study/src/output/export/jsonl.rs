@@ -54,11 +54,18 @@ pub fn json_line(study: &Study, row: &PointResult) -> String {
         .as_deref()
         .map(json_str)
         .unwrap_or_else(|| "null".into());
+    // a note only when there is one, so that other rows keep their bytes
+    let note = row
+        .note
+        .as_deref()
+        .map(|n| format!(",\"note\":{}", json_str(n)))
+        .unwrap_or_default();
     format!(
-        "{{\"point\":{},\"params\":{{{}}},\"metrics\":{{{}}},\"error\":{}}}\n",
+        "{{\"point\":{},\"params\":{{{}}},\"metrics\":{{{}}},\"error\":{}{}}}\n",
         row.point,
         params.join(","),
         metrics.join(","),
-        error
+        error,
+        note
     )
 }

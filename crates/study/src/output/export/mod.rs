@@ -11,6 +11,7 @@ pub mod study_json;
 pub mod summary;
 pub mod svg;
 pub mod table;
+pub mod verify;
 
 pub use rows::{csv_header, csv_line, fmt_f64, fmt_value};
 pub use table::ResultsTable;
@@ -32,15 +33,17 @@ pub mod files {
 }
 
 /// Writes the final reports (summary, plots, torque–twist curves) of a complete results table
-/// into `dir`; `study_json` is the text of its `study.json`.
+/// into `dir` (with the `[verify]` section when `dir` holds a `verify.csv`); `study_json` is the
+/// text of its `study.json`.
 pub fn write_reports(
     dir: &std::path::Path,
     study_name: &str,
     study_json: &str,
     table: &ResultsTable,
 ) -> Result<(), crate::Error> {
-    let md =
-        summary::summary_markdown(study_name, table) + &slip_boundary::boundary_markdown(table);
+    let md = summary::summary_markdown(study_name, table)
+        + &slip_boundary::boundary_markdown(table)
+        + &verify::verify_markdown(dir);
     let p = dir.join(files::SUMMARY_MD);
     std::fs::write(&p, md).map_err(|e| crate::Error::io(&p, e))?;
     svg::write_plots(&dir.join(files::PLOTS_DIR), table)?;

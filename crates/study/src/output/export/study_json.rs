@@ -44,6 +44,10 @@ pub fn study_json(study: &Study) -> String {
         "points": study.point_count(),
     });
     let mut v = v;
+    if let Some(verify) = &study.verify {
+        // only when given, so that other runs keep their bytes
+        v["verify"] = json!(verify);
+    }
     if !study.overrides.is_empty() {
         // `run --set`: only when given, so that other runs keep their bytes
         v["base_design"]["overrides"] = study

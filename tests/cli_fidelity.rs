@@ -1,0 +1,210 @@
+//! The mesh level in studies (coarse mesh, linear steel, a few points so that the default suite
+//! stays fast): `[models] fidelity = "mesh"` against the shared 3-D FEM table, `[verify]`'s
+//! outputs and ranks, the same bytes at `--jobs 1` and 2, `--resume` without recomputation, and
+//! `studies audit` on a small sample.
+use std::path::{Path, PathBuf};
+
+mod common;
+use common::{read, repo, studies};
+
+/// Writes `dir/NAME.toml` over the FEM geometry (linear steel): `name`, `base_design`, `body`.
+fn fem_study(dir: &Path, name: &str, body: &str) -> PathBuf {
+    let p = dir.join(format!("{name}.toml"));
+    let design = repo().join("geometry/fem_n4.toml");
+    std::fs::write(
+        &p,
+        format!(
+            "name = \"{name}\"\nbase_design = \"{}\"\n{body}",
+            design.display()
+        ),
+    )
+    .unwrap();
+    p
+}
+
+fn cell(csv: &str, row: usize, col: &str) -> String {
+    let mut lines = csv.lines();
+    let head: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let c = head.iter().position(|h| *h == col).unwrap_or_else(|| panic!("{col}: {head:?}"));
+    lines.nth(row).unwrap().split(',').nth(c).unwrap().to_string()
+}
+
+#[test]
+fn fidelity_mesh_rows_are_the_mesh_levels_and_near_the_fem() {
+    let tmp = tempfile::tempdir().unwrap();
+    let body = |fidelity: &str| {
+        format!("[models]\ncoupling = \"reluctance\"\nfidelity = \"{fidelity}\"\nmesh = \"coarse\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\", \"slip_torque_nm\", \"pullout_twist_deg\", \"magnet_min_b_t\"]\nalpha_deg = [0]\n")
+    };
+    let mesh = fem_study(tmp.path(), "mesh_rows", &body("mesh"));
+    let net = fem_study(tmp.path(), "net_rows", &body("network"));
+    for (s, out) in [(&mesh, "m"), (&net, "n")] {
+        studies()
+            .args(["run", "-q", "--out"])
+            .arg(tmp.path().join(out))
+            .arg(s)
+            .assert()
+            .success();
+    }
+    let m = read(&tmp.path().join("m/results.csv"));
+    let n = read(&tmp.path().join("n/results.csv"));
+    let num = |csv: &str, c: &str| cell(csv, 0, c).parse::<f64>().unwrap();
+    // the shared FEM table at α = 0: peak 0.2416 N·m at 18.6° (parabola through its samples);
+    // the coarse mesh is +7 % there (docs/models.md, mesh convergence)
+    let slip = num(&m, "slip_torque_nm");
+    assert!((slip - 0.2416).abs() < 0.12 * 0.2416, "{m}");
+    assert!((num(&m, "pullout_twist_deg") - 18.6).abs() < 4.0, "{m}");
+    // a stiffness at alignment of the FEM's order (secant 0–5°: 0.536 N·m/rad), not the
+    // network's value
+    let k = num(&m, "stiffness_nm_per_rad");
+    assert!(k > 0.3 && k < 0.8, "{m}");
+    assert_ne!(cell(&m, 0, "slip_torque_nm"), cell(&n, 0, "slip_torque_nm"));
+    // magnet health stays at the network level
+    assert_eq!(cell(&m, 0, "magnet_min_b_t"), cell(&n, 0, "magnet_min_b_t"));
+    let sj = read(&tmp.path().join("m/study.json"));
+    assert!(sj.contains("\"fidelity\": \"mesh\""), "{sj}");
+    // a study without the keys keeps its study.json bytes: no fidelity key written
+    assert!(!read(&tmp.path().join("n/study.json")).contains("fidelity"));
+}
+
+fn verify_study(dir: &Path) -> PathBuf {
+    fem_study(
+        dir,
+        "verify_rows",
+        "[models]\ncoupling = \"reluctance\"\nmesh = \"coarse\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.0, 1.5, 2.5]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\", \"slip_torque_nm\", \"pullout_twist_deg\"]\nalpha_deg = [0]\n[verify]\ntop = 2\nmetrics = [\"slip_torque_nm\"]\n",
+    )
+}
+
+#[test]
+fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputing() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = verify_study(tmp.path());
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, jobs) in [(&a, "1"), (&b, "2")] {
+        studies()
+            .args(["run", "-q", "--jobs", jobs, "--oversubscribe", "--out"])
+            .arg(dir)
+            .arg(&study)
+            .assert()
+            .success();
+    }
+    for f in ["results.csv", "verify.csv", "verify.jsonl", "summary.md", "study.json"] {
+        assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f}");
+    }
+    let v = read(&a.join("verify.csv"));
+    assert!(
+        v.starts_with("point,magnetics.air_gap_mm,operating.alpha_deg,metric,network,mesh,difference,difference_pct,rank_network,rank_mesh,error\n"),
+        "{v}"
+    );
+    // the two strongest by the network: the thinnest gaps, in order; both levels agree that a
+    // thinner gap is stronger (the same ranks), and the mesh values are the mesh level's
+    assert_eq!(v.lines().count(), 3, "{v}");
+    assert_eq!(cell(&v, 0, "point"), "0");
+    assert_eq!(cell(&v, 1, "point"), "1");
+    for r in 0..2 {
+        assert_eq!(cell(&v, r, "rank_network"), (r + 1).to_string());
+        assert_eq!(cell(&v, r, "rank_mesh"), (r + 1).to_string());
+        let (n, m, d) = (
+            cell(&v, r, "network").parse::<f64>().unwrap(),
+            cell(&v, r, "mesh").parse::<f64>().unwrap(),
+            cell(&v, r, "difference").parse::<f64>().unwrap(),
+        );
+        assert!((d - (m - n)).abs() < 1e-12, "{v}");
+        let results = read(&a.join("results.csv"));
+        assert_eq!(cell(&results, r, "slip_torque_nm").parse::<f64>().unwrap(), n);
+    }
+    let md = read(&a.join("summary.md"));
+    assert!(md.contains("## Verified at the mesh level"), "{md}");
+    assert!(md.contains("### `slip_torque_nm`: top 2, 0 change rank"), "{md}");
+    // --resume of a complete run: the verify is not recomputed (a value planted in
+    // verify.jsonl comes back in verify.csv), and it then names the rank change
+    let jl = read(&a.join("verify.jsonl"));
+    let first = jl.lines().next().unwrap().to_string();
+    let planted = {
+        let mut x: serde_json::Value = serde_json::from_str(&first).unwrap();
+        x["metrics"]["slip_torque_nm"] = serde_json::json!(1e-3);
+        x.to_string()
+    };
+    std::fs::write(a.join("verify.jsonl"), jl.replacen(&first, &planted, 1)).unwrap();
+    studies()
+        .args(["run", "-q", "--resume", "--out"])
+        .arg(&a)
+        .arg(&study)
+        .assert()
+        .success();
+    let v2 = read(&a.join("verify.csv"));
+    assert_eq!(cell(&v2, 0, "mesh"), "0.001", "{v2}");
+    assert_eq!(cell(&v2, 0, "rank_mesh"), "2", "{v2}");
+    let md = read(&a.join("summary.md"));
+    assert!(md.contains("top 2, 2 change rank"), "{md}");
+    // an interrupted verify (one point missing from verify.jsonl, no verify.csv) is completed by
+    // --resume with only that point, to the bytes of the complete run
+    let jl = read(&b.join("verify.jsonl"));
+    std::fs::write(b.join("verify.jsonl"), jl.lines().next().unwrap().to_string() + "\n").unwrap();
+    std::fs::remove_file(b.join("verify.csv")).unwrap();
+    studies()
+        .args(["run", "-q", "--resume", "--out"])
+        .arg(&b)
+        .arg(&study)
+        .assert()
+        .success();
+    assert_eq!(read(&b.join("verify.jsonl")), jl);
+    assert_eq!(read(&b.join("verify.csv")), v);
+}
+
+#[test]
+fn mesh_level_keys_are_checked_at_load() {
+    let tmp = tempfile::tempdir().unwrap();
+    for (body, key) in [
+        ("[models]\nfidelity = \"mesh\"\n[sweep]\n\"fem_fit.amplitude_nm\" = [0.1]\n", "models.fidelity"),
+        ("[models]\ncoupling = \"reluctance\"\nfidelity = \"mesh\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntop = 2\n", "verify"),
+        ("[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntop = 0\n", "verify.top"),
+        ("[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntop = 2\nmetrics = [\"pullout_twist_deg\"]\n", "verify.metrics"),
+        ("[models]\ncoupling = \"reluctance\"\nmesh = \"huge\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n", "models.mesh"),
+    ] {
+        let s = fem_study(tmp.path(), "bad", body);
+        let out = studies().args(["check"]).arg(&s).output().unwrap();
+        assert_eq!(out.status.code(), Some(2), "{body}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains(&format!("`{key}`")), "{body}: {err}");
+    }
+}
+
+#[test]
+fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
+    for (dir, jobs) in [(&a, "1"), (&b, "2")] {
+        studies()
+            .args(["audit", "studies/fidelity_audit.toml", "--samples", "2", "--seed", "7"])
+            .args(["--mesh", "coarse", "--jobs", jobs, "--out"])
+            .arg(dir)
+            .assert()
+            .success();
+    }
+    for f in ["audit.csv", "audit.md", "audit.jsonl"] {
+        assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f}");
+    }
+    let csv = read(&a.join("audit.csv"));
+    assert_eq!(csv.lines().count(), 3, "{csv}");
+    for r in 0..2 {
+        assert_eq!(cell(&csv, r, "error"), "", "{csv}");
+        for q in ["stiffness_a0_nm_per_rad", "slip_torque_nm", "fork_torque_a30_nm"] {
+            let n: f64 = cell(&csv, r, &format!("{q}__network")).parse().unwrap();
+            let m: f64 = cell(&csv, r, &format!("{q}__mesh")).parse().unwrap();
+            // the same quantity from two models of one coupling: the same sign and order
+            assert!(n * m > 0.0 && (n / m) > 0.4 && (n / m) < 2.5, "{q}: {csv}");
+        }
+    }
+    let md = read(&a.join("audit.md"));
+    assert!(md.contains("| `slip_torque_nm` | % |"), "{md}");
+    // --resume of a complete audit evaluates nothing and keeps the bytes
+    let out = studies()
+        .args(["audit", "studies/fidelity_audit.toml", "--samples", "2", "--seed", "7"])
+        .args(["--mesh", "coarse", "--resume", "--out"])
+        .arg(&a)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("0 evaluated now"));
+    assert_eq!(read(&a.join("audit.csv")), read(&b.join("audit.csv")));
+}

@@ -365,6 +365,7 @@ impl OptimizeStudy {
             models: file.models.clone(),
             sweep,
             metrics,
+            verify: None,
         };
         let study = Study::from_study_file(path, source.clone(), study_file, options)?;
         for (name, span, m) in &named {

@@ -160,6 +160,7 @@ fn mesh_level_keys_are_checked_at_load() {
         ("[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntop = 0\n", "verify.top"),
         ("[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntop = 2\nmetrics = [\"pullout_twist_deg\"]\n", "verify.metrics"),
         ("[models]\ncoupling = \"reluctance\"\nmesh = \"huge\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n", "models.mesh"),
+        ("[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.air_gap_mm\" = [1.5]\n[verify]\ntpo = 2\n", "tpo"),
     ] {
         let s = fem_study(tmp.path(), "bad", body);
         let out = studies().args(["check"]).arg(&s).output().unwrap();
@@ -207,4 +208,103 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
     assert!(out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("0 evaluated now"));
     assert_eq!(read(&a.join("audit.csv")), read(&b.join("audit.csv")));
+}
+
+/// The FEM geometry at N = 8 with its 8 mm magnets: the pole face spans
+/// 45° − 2·asin(8/43) = 23.56° at the pole-face radius 21.5 mm.
+const N8: &str = "\"magnetics.pole_count\" = [8, 8]\n\"magnetics.magnet_thickness_mm\" = [8.0, 8.0]\n";
+
+#[test]
+fn a_design_with_limbs_wider_than_the_pole_face_is_evaluated_at_the_mesh_level_with_a_note() {
+    let tmp = tempfile::tempdir().unwrap();
+    // limbs just inside (23.4°) and just outside (23.8°) the pole face: the first at
+    // fidelity = "mesh" by the study's choice, the second at the mesh level because the fast
+    // network cannot represent it
+    let body = |fidelity: &str, limbs: &str| {
+        format!("[models]\ncoupling = \"reluctance\"\nfidelity = \"{fidelity}\"\nmesh = \"coarse\"\n[sweep]\nmode = \"zip\"\n{N8}\"magnetics.limb_span_deg\" = [{limbs}]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\", \"slip_torque_nm\", \"pullout_twist_deg\", \"magnet_min_b_t\"]\nalpha_deg = [0]\n")
+    };
+    let net = fem_study(tmp.path(), "wide_net", &body("network", "23.4, 23.8"));
+    let mesh = fem_study(tmp.path(), "wide_mesh", &body("mesh", "23.4, 27.5"));
+    for (s, out) in [(&net, "n"), (&mesh, "m")] {
+        studies()
+            .args(["run", "-q", "--out"])
+            .arg(tmp.path().join(out))
+            .arg(s)
+            .assert()
+            .success();
+    }
+    let n = read(&tmp.path().join("n/results.csv"));
+    let m = read(&tmp.path().join("m/results.csv"));
+    let num = |csv: &str, r: usize, c: &str| cell(csv, r, c).parse::<f64>().unwrap();
+    // no error row: both designs get their metrics
+    for r in 0..2 {
+        assert_eq!(cell(&n, r, "error"), "", "{n}");
+        assert!(num(&n, r, "slip_torque_nm") > 0.0, "{n}");
+        assert!(num(&n, r, "stiffness_nm_per_rad") > 0.0, "{n}");
+    }
+    // the geometry changes by 0.4° of limb: the mesh-level torque changes by little, so the
+    // automatic switch is to the same level as fidelity = "mesh" (continuous across the limit)
+    let (inside, outside) = (num(&m, 0, "slip_torque_nm"), num(&n, 1, "slip_torque_nm"));
+    assert!((outside - inside).abs() < 0.03 * inside, "{m}\n{n}");
+    // the mesh level gives no flux density per part: that metric is empty, the row says why
+    assert_eq!(cell(&n, 1, "magnet_min_b_t"), "", "{n}");
+    let jl = read(&tmp.path().join("n/results.jsonl"));
+    let rows: Vec<serde_json::Value> = jl.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    assert!(rows[0].get("note").is_none(), "{jl}");
+    let note = rows[1]["note"].as_str().unwrap();
+    assert!(note.contains("mesh level") && note.contains("pole-face span"), "{note}");
+    // the wide limbs of the prototype's fraction of the pitch (27.5° at N = 8): a valid design
+    // whose mesh-level coupling is stiff and strong
+    assert!(num(&m, 1, "slip_torque_nm") > 0.5 * inside, "{m}");
+    assert!(num(&m, 1, "stiffness_nm_per_rad") > 0.0, "{m}");
+}
+
+#[test]
+fn torque_of_a_design_with_limbs_wider_than_the_pole_face_gives_mesh_level_curves() {
+    let out = studies()
+        .args(["torque", "geometry/fem_n4.toml", "--coupling", "reluctance"])
+        .args(["--set", "magnetics.pole_count=8", "--set", "magnetics.limb_span_deg=27.5"])
+        .args(["--step-deg", "11.25"])
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(out.status.success(), "{err}");
+    assert!(err.contains("mesh level"), "{err}");
+    let csv = String::from_utf8(out.stdout).unwrap();
+    let t: Vec<f64> = (0..5).map(|r| cell(&csv, r, "propeller_torque_nm").parse().unwrap()).collect();
+    // twists −22.5, −11.25, 0, 11.25, 22.5°: restoring (odd in the twist by the mirror symmetry,
+    // zero at alignment and at half a period)
+    assert!(t[3] > 0.05 && t[1] < -0.05, "{csv}");
+    assert!((t[3] + t[1]).abs() < 1e-3 * t[3], "{csv}");
+    assert!(t[2].abs() < 1e-3 * t[3] && t[0].abs() < 1e-3 * t[3], "{csv}");
+}
+
+#[test]
+fn a_sharded_verify_run_merged_then_resumed_gives_the_unsharded_bytes() {
+    let tmp = tempfile::tempdir().unwrap();
+    let study = verify_study(tmp.path());
+    let whole = tmp.path().join("whole");
+    studies().args(["run", "-q", "--out"]).arg(&whole).arg(&study).assert().success();
+    let sharded = tmp.path().join("s");
+    for s in ["1/2", "2/2"] {
+        studies()
+            .args(["run", "-q", "--shard", s, "--out"])
+            .arg(&sharded)
+            .arg(&study)
+            .assert()
+            .success();
+    }
+    let merged = tmp.path().join("merged");
+    studies().args(["merge", "-q"]).arg(&sharded).arg("--out").arg(&merged).assert().success();
+    // the merge writes the rows; the verify step runs on the merged directory
+    assert!(!merged.join("verify.csv").exists());
+    studies()
+        .args(["run", "-q", "--resume", "--out"])
+        .arg(&merged)
+        .arg(&study)
+        .assert()
+        .success();
+    for f in ["results.csv", "verify.csv", "verify.jsonl", "summary.md"] {
+        assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
+    }
 }

@@ -89,8 +89,19 @@ fn implausible_flux_leakage_factor_is_refused_with_the_reason() {
 }
 
 #[test]
-fn limbs_wider_than_the_pole_faces_are_refused() {
-    check_refuses("limb_span_deg", "89.999", "pole-face span");
+fn limbs_as_wide_as_the_pitch_are_refused_and_wider_than_the_pole_faces_are_valid() {
+    // neighbouring limbs would touch: a physical reason
+    check_refuses("limb_span_deg", "90", "wider than the pitch");
+    // a limb tip over the magnets is a valid design (the mesh level evaluates it)
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("design.toml");
+    std::fs::write(&path, with_value(&original(), "limb_span_deg", "75")).unwrap();
+    Command::cargo_bin("studies")
+        .unwrap()
+        .arg("check")
+        .arg(&path)
+        .assert()
+        .success();
 }
 
 #[test]

@@ -1,7 +1,9 @@
-//! The validity range of `magnetics.limb_span_deg` (docs/design-file.md): up to the pole-face
-//! span the reluctance network's stiffness at alignment is never negative (the aligned state is
-//! stable, or neutral in the dead band of narrow limbs); limbs as wide as the pitch (89.999° at
-//! N = 4), which the validation refuses, give a negative one.
+//! The fast network's range of `magnetics.limb_span_deg` (docs/design-file.md): up to the
+//! pole-face span its stiffness at alignment is never negative (the aligned state is stable, or
+//! neutral in the dead band of narrow limbs); beyond it, where the limb tip overhangs the magnets,
+//! its flux tubes give a stiffness that falls and turns negative (89.999° at N = 4). Those designs
+//! are valid (limbs narrower than the pitch): the network refuses them with
+//! `Error::OutsideNetwork`, and the studies evaluate them at the mesh level.
 
 use rmct_core::{AngleState, Design};
 use rmct_magnet::{Geometry, ReluctanceNetwork};
@@ -70,7 +72,19 @@ fn stiffness_at_alignment_is_never_negative_up_to_the_pole_face_span_only() {
     assert!(rows[5].1 < k_face && rows[6].1 < rows[5].1, "{rows:?}");
     let at_pitch = rows.last().unwrap().1;
     assert!(at_pitch < 0.0, "89.999 deg: stiffness {at_pitch}");
-    // and the validation refuses what the network cannot make stable
-    let o = rmct_core::design::parse_override("magnetics.limb_span_deg=89.999").unwrap();
-    assert!(Design::from_toml_str_with(PROTO, &[o]).is_err());
+    // the design is valid; the network refuses what it cannot represent instead of giving that
+    // stiffness, from just beyond the pole-face span
+    for deg in [face_deg + 1e-3, 89.999] {
+        let o = rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={deg}")).unwrap();
+        let wide = Design::from_toml_str_with(PROTO, &[o]).unwrap();
+        assert!(
+            matches!(
+                ReluctanceNetwork::from_design(&wide),
+                Err(rmct_magnet::Error::OutsideNetwork { .. })
+            ),
+            "{deg}"
+        );
+    }
+    let o = rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={}", face_deg - 1e-6)).unwrap();
+    assert!(ReluctanceNetwork::from_design(&Design::from_toml_str_with(PROTO, &[o]).unwrap()).is_ok());
 }

@@ -189,14 +189,16 @@ pub struct RowLevel {
 
 /// The level of a row of coupling `kind`: `asked` (`[models] fidelity`), except that a design
 /// the fast network cannot represent (`rmct_magnet::torque::network_limit`: a limb tip wider
-/// than the pole face) is evaluated at the mesh level `mesh`, with a note saying why. Other
-/// couplings have one level (`asked` is checked to be `network` for them when the study loads).
+/// than the pole face) is evaluated at the mesh level `mesh` whatever `asked`, with a note saying
+/// why (and that the network's quantities, magnet health and the torque map, are not
+/// available). Other couplings have one level (`asked` is checked to be `network` for them when
+/// the study loads).
 pub fn row_level(asked: Fidelity, kind: CouplingKind, design: &Design, mesh: MeshLevel) -> RowLevel {
     let as_asked = RowLevel {
         fidelity: asked,
         note: None,
     };
-    if kind != CouplingKind::Reluctance || asked == Fidelity::Mesh {
+    if kind != CouplingKind::Reluctance {
         return as_asked;
     }
     let Some(g) = design
@@ -210,7 +212,10 @@ pub fn row_level(asked: Fidelity, kind: CouplingKind, design: &Design, mesh: Mes
     match rmct_magnet::torque::network_limit(&g) {
         Some(e) => RowLevel {
             fidelity: Fidelity::Mesh,
-            note: Some(format!("static metrics at the {} mesh level: {e}", mesh.name())),
+            note: Some(format!(
+                "static metrics at the {} mesh level, no magnet health: {e}",
+                mesh.name()
+            )),
         },
         None => as_asked,
     }

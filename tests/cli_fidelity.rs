@@ -53,10 +53,10 @@ fn fidelity_mesh_rows_are_the_mesh_levels_and_near_the_fem() {
     let slip = num(&m, "slip_torque_nm");
     assert!((slip - 0.2416).abs() < 0.12 * 0.2416, "{m}");
     assert!((num(&m, "pullout_twist_deg") - 18.6).abs() < 4.0, "{m}");
-    // a stiffness at alignment of the FEM's order (secant 0–5°: 0.536 N·m/rad), not the
-    // network's value
+    // the mesh level's stiffness at N = 4 is the secant 0–5°, which the FEM table measures:
+    // 0.536 N·m/rad (the coarse mesh +5 %; the network is −20 % there, docs/models.md)
     let k = num(&m, "stiffness_nm_per_rad");
-    assert!(k > 0.3 && k < 0.8, "{m}");
+    assert!((k - 0.536).abs() < 0.10 * 0.536, "{m}");
     assert_ne!(cell(&m, 0, "slip_torque_nm"), cell(&n, 0, "slip_torque_nm"));
     // magnet health stays at the network level
     assert_eq!(cell(&m, 0, "magnet_min_b_t"), cell(&n, 0, "magnet_min_b_t"));

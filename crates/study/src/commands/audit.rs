@@ -10,7 +10,7 @@
 //! Per design, on both levels with the same poses (so that they differ by the model only; the
 //! estimators of [`crate::model::fidelity`]):
 //! - `stiffness_a0_nm_per_rad`, `stiffness_a30_nm_per_rad`: central difference at twist 0,
-//!   θh = 0, α = 0 and 30° (step P/72);
+//!   θh = 0, α = 0 and 30° (step P/18, the secant 0–5° at N = 4);
 //! - `slip_torque_nm`, `pullout_twist_deg`: the pose-budget static metrics at the design's α;
 //! - `theta_h_ripple_a30_nm`: max − min over θh ∈ {0, P/4, P/2, 3P/4} of T_h at twist P/9
 //!   (10° at N = 4, the shared FEM table's θh points), α = 30°;
@@ -202,10 +202,21 @@ impl Audit {
         t.insert("mode".into(), "latin-hypercube".into());
         t.insert("seed".into(), toml::Value::Integer(seed as i64));
         t.insert("samples".into(), toml::Value::Integer(samples as i64));
+        // the sweep's parameters are dotted keys: `audit.<key>`, named back as
+        // `audit.ranges.<key>` in its errors
         for k in AUDIT_KEYS {
-            t.insert(k.into(), file.audit.ranges[k].clone());
+            t.insert(format!("audit.{k}"), file.audit.ranges[k].clone());
         }
-        let sweep = Sweep::parse(&t, &source, path)?;
+        let sweep = Sweep::parse(&t, &source, path).map_err(|e| match e {
+            Error::StudyFile {
+                key: Some(k),
+                message,
+                ..
+            } if k.starts_with("sweep.audit.") => {
+                err(&format!("audit.ranges.{}", &k["sweep.audit.".len()..]), message)
+            }
+            e => e,
+        })?;
         Ok(Self {
             name: file.name,
             base_source,
@@ -250,10 +261,17 @@ impl Audit {
 
 /// The design overrides and [`DESIGN_COLUMNS`] values of sample point `i`.
 fn design_of(a: &Audit, i: usize) -> Result<(Design, Vec<f64>), Error> {
-    let v: BTreeMap<&str, f64> = AUDIT_KEYS
+    // by the sweep's own parameter order (its keys `audit.<key>`)
+    let v: BTreeMap<&str, f64> = a
+        .sweep
+        .params
         .iter()
         .zip(a.sweep.point(i))
-        .map(|(k, x)| (*k, as_f64(&x).unwrap_or(f64::NAN)))
+        .map(|(p, x)| {
+            let k = p.key.strip_prefix("audit.").unwrap_or(&p.key);
+            let k = AUDIT_KEYS.iter().find(|a| **a == k).copied().unwrap_or("");
+            (k, as_f64(&x).unwrap_or(f64::NAN))
+        })
         .collect();
     let base = Design::from_toml_str_with(&a.base_source, &[]).map_err(Error::InvalidDesign)?;
     let m = base.magnetics.as_ref().expect("checked at load");

@@ -10,7 +10,7 @@
 //!   θh ∈ {0, P/4, P/2}, which with the mirror stand for the four equally spaced angles
 //!   0, P/4, P/2, 3P/4 of a pitch;
 //! - stiffness K = mean over those four angles of (T_h(h) − T_h(−h))/(2h), h = P/[`STIFFNESS_STEPS`]
-//!   (truncation −T_h‴·h²/6: −0.2 % on a sinusoid), the weights 1, 2, 1 over θh = 0, P/4, P/2
+//!   (a secant: −2.0 % on a sinusoid), the weights 1, 2, 1 over θh = 0, P/4, P/2
 //!   (K is even in θh);
 //! - pull-out torque at θh: the scan of T_h over one period ([`SCAN_STEPS`] samples at cell
 //!   centres), then [`GOLDEN_EVALUATIONS`] golden-section evaluations on the bracket of the best
@@ -33,8 +33,13 @@ use rmct_core::{AngleState, CouplingLaw, CouplingTorques, Design, Named};
 use serde::{Deserialize, Serialize};
 use std::sync::Mutex;
 
-/// Stiffness step h = P / `STIFFNESS_STEPS` (1.25° at N = 4).
-pub const STIFFNESS_STEPS: f64 = 72.0;
+/// Stiffness step h = P / `STIFFNESS_STEPS` (5° at N = 4): at θh = 0 the central difference is
+/// then T_h(h)/h, the secant 0–5° the shared 3-D FEM table measures (tests/data/fem). A shorter
+/// step would differentiate the mesh's cell-scale ripple (a limb edge crossing cells of 3° on the
+/// medium mesh, 6° on the coarse one): on the coarse mesh of the FEM geometry a step of 1.25°
+/// gives 0.80 N·m/rad where the FEM's torque, convex near alignment, bounds the tangent by its
+/// secant 0.536.
+pub const STIFFNESS_STEPS: f64 = 18.0;
 /// Twist samples of the pull-out scan over one period (half of them over half a period).
 pub const SCAN_STEPS: usize = 12;
 /// Golden-section evaluations per pull-out refinement (bracket 2P/12 shrunk to 9 % of it).

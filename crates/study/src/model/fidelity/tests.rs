@@ -39,7 +39,11 @@ fn the_budget_agrees_with_the_fine_estimator_at_thirty_degrees() {
         let fine = static_metrics(&law, a, &StaticOptions::default());
         let b = budget_static_metrics(&law, a);
         let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
-        assert!(rel(b.stiffness_nm_per_rad, fine.stiffness_nm_per_rad) < 0.01, "{n}: {b:?} {fine:?}");
+        // T_h is sinusoidal in the twist: the budget's secant over ±P/18 is the tangent times
+        // sin(Nh)/(Nh)
+        let x = 2.0 * std::f64::consts::PI / STIFFNESS_STEPS;
+        let k = fine.stiffness_nm_per_rad * x.sin() / x;
+        assert!(rel(b.stiffness_nm_per_rad, k) < 0.01, "{n}: {b:?} {fine:?}");
         assert!(rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.01, "{n}: {b:?} {fine:?}");
         assert!(b.torque_ripple_pct > 0.0, "{n}: {b:?}");
         // the ripple is a difference of pull-out torques, each found to ~0.1 % of the peak by
@@ -61,8 +65,6 @@ fn the_budget_agrees_with_the_fine_estimator_on_the_reluctance_network() {
     let design = rmct_core::Design::from_toml_str_with(&text, &[]).unwrap();
     let law = crate::model::models::NetworkLaw::new(&design).unwrap();
     for alpha_deg in [0.0f64, 30.0] {
-        // (the FEM's own secant 0–5° at α = 30° is 0.714 N·m/rad, tests/data/fem: both are the
-        // network's, which is low there)
         let a = alpha_deg.to_radians();
         let fine = static_metrics(
             &law,
@@ -74,11 +76,20 @@ fn the_budget_agrees_with_the_fine_estimator_on_the_reluctance_network() {
         );
         let b = budget_static_metrics(&law, a);
         let rel = |x: f64, y: f64| (x - y).abs() / y.abs();
-        // the budget's stiffness is a secant over ±P/72 (±1.25°), the fine one a tangent: the
-        // network's torque curves near alignment at α = 30° (its dead band), and the secant is
-        // 3.4 % lower there; 0.01 % at α = 0
-        let tol = if alpha_deg == 0.0 { 0.002 } else { 0.05 };
-        assert!(rel(b.stiffness_nm_per_rad, fine.stiffness_nm_per_rad) < tol, "{alpha_deg}: {b:?} {fine:?}");
+        // the budget's stiffness is a secant over ±P/18; its four θh per pitch (two by the
+        // mirror) against the mean secant over 16 θh per pitch
+        let p = law.twist_period_rad();
+        let h = p / STIFFNESS_STEPS;
+        let m = 16;
+        let secant = (0..m)
+            .map(|j| {
+                let th = p * j as f64 / m as f64;
+                let t = |d: f64| law.propeller_torque_nm(&AngleState::from_twist(d, th, a));
+                (t(h) - t(-h)) / (2.0 * h)
+            })
+            .sum::<f64>()
+            / m as f64;
+        assert!(rel(b.stiffness_nm_per_rad, secant) < 0.01, "{alpha_deg}: {b:?} {secant}");
         assert!(rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.005, "{alpha_deg}: {b:?} {fine:?}");
         assert!((b.pullout_twist_deg - fine.pullout_twist_deg).abs() < 1.0, "{alpha_deg}: {b:?} {fine:?}");
     }

@@ -25,8 +25,17 @@ fn fem_study(dir: &Path, name: &str, body: &str) -> PathBuf {
 fn cell(csv: &str, row: usize, col: &str) -> String {
     let mut lines = csv.lines();
     let head: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let c = head.iter().position(|h| *h == col).unwrap_or_else(|| panic!("{col}: {head:?}"));
-    lines.nth(row).unwrap().split(',').nth(c).unwrap().to_string()
+    let c = head
+        .iter()
+        .position(|h| *h == col)
+        .unwrap_or_else(|| panic!("{col}: {head:?}"));
+    lines
+        .nth(row)
+        .unwrap()
+        .split(',')
+        .nth(c)
+        .unwrap()
+        .to_string()
 }
 
 #[test]
@@ -87,7 +96,13 @@ fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputin
             .assert()
             .success();
     }
-    for f in ["results.csv", "verify.csv", "verify.jsonl", "summary.md", "study.json"] {
+    for f in [
+        "results.csv",
+        "verify.csv",
+        "verify.jsonl",
+        "summary.md",
+        "study.json",
+    ] {
         assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f}");
     }
     let v = read(&a.join("verify.csv"));
@@ -110,11 +125,17 @@ fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputin
         );
         assert!((d - (m - n)).abs() < 1e-12, "{v}");
         let results = read(&a.join("results.csv"));
-        assert_eq!(cell(&results, r, "slip_torque_nm").parse::<f64>().unwrap(), n);
+        assert_eq!(
+            cell(&results, r, "slip_torque_nm").parse::<f64>().unwrap(),
+            n
+        );
     }
     let md = read(&a.join("summary.md"));
     assert!(md.contains("## Verified at the mesh level"), "{md}");
-    assert!(md.contains("### `slip_torque_nm`: top 2, 0 change rank"), "{md}");
+    assert!(
+        md.contains("### `slip_torque_nm`: top 2, 0 change rank"),
+        "{md}"
+    );
     // --resume of a complete run: the verify is not recomputed (a value planted in
     // verify.jsonl comes back in verify.csv), and it then names the rank change
     let jl = read(&a.join("verify.jsonl"));
@@ -139,7 +160,11 @@ fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputin
     // an interrupted verify (one point missing from verify.jsonl, no verify.csv) is completed by
     // --resume with only that point, to the bytes of the complete run
     let jl = read(&b.join("verify.jsonl"));
-    std::fs::write(b.join("verify.jsonl"), jl.lines().next().unwrap().to_string() + "\n").unwrap();
+    std::fs::write(
+        b.join("verify.jsonl"),
+        jl.lines().next().unwrap().to_string() + "\n",
+    )
+    .unwrap();
     std::fs::remove_file(b.join("verify.csv")).unwrap();
     studies()
         .args(["run", "-q", "--resume", "--out"])
@@ -176,7 +201,14 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
     let (a, b) = (tmp.path().join("a"), tmp.path().join("b"));
     for (dir, jobs) in [(&a, "1"), (&b, "2")] {
         studies()
-            .args(["audit", "studies/fidelity_audit.toml", "--samples", "2", "--seed", "7"])
+            .args([
+                "audit",
+                "studies/fidelity_audit.toml",
+                "--samples",
+                "2",
+                "--seed",
+                "7",
+            ])
             .args(["--mesh", "coarse", "--jobs", jobs, "--out"])
             .arg(dir)
             .assert()
@@ -189,7 +221,11 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
     assert_eq!(csv.lines().count(), 3, "{csv}");
     for r in 0..2 {
         assert_eq!(cell(&csv, r, "error"), "", "{csv}");
-        for q in ["stiffness_a0_nm_per_rad", "slip_torque_nm", "fork_torque_a30_nm"] {
+        for q in [
+            "stiffness_a0_nm_per_rad",
+            "slip_torque_nm",
+            "fork_torque_a30_nm",
+        ] {
             let n: f64 = cell(&csv, r, &format!("{q}__network")).parse().unwrap();
             let m: f64 = cell(&csv, r, &format!("{q}__mesh")).parse().unwrap();
             // the same quantity from two models of one coupling: the same sign and order
@@ -200,7 +236,14 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
     assert!(md.contains("| `slip_torque_nm` | % |"), "{md}");
     // --resume of a complete audit evaluates nothing and keeps the bytes
     let out = studies()
-        .args(["audit", "studies/fidelity_audit.toml", "--samples", "2", "--seed", "7"])
+        .args([
+            "audit",
+            "studies/fidelity_audit.toml",
+            "--samples",
+            "2",
+            "--seed",
+            "7",
+        ])
         .args(["--mesh", "coarse", "--resume", "--out"])
         .arg(&a)
         .output()
@@ -212,7 +255,8 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
 
 /// The FEM geometry at N = 8 with its 8 mm magnets: the pole face spans
 /// 45° − 2·asin(8/43) = 23.56° at the pole-face radius 21.5 mm.
-const N8: &str = "\"magnetics.pole_count\" = [8, 8]\n\"magnetics.magnet_thickness_mm\" = [8.0, 8.0]\n";
+const N8: &str =
+    "\"magnetics.pole_count\" = [8, 8]\n\"magnetics.magnet_thickness_mm\" = [8.0, 8.0]\n";
 
 #[test]
 fn a_design_with_limbs_wider_than_the_pole_face_is_evaluated_at_the_mesh_level_with_a_note() {
@@ -249,10 +293,16 @@ fn a_design_with_limbs_wider_than_the_pole_face_is_evaluated_at_the_mesh_level_w
     // the mesh level gives no flux density per part: that metric is empty, the row says why
     assert_eq!(cell(&n, 1, "magnet_min_b_t"), "", "{n}");
     let jl = read(&tmp.path().join("n/results.jsonl"));
-    let rows: Vec<serde_json::Value> = jl.lines().map(|l| serde_json::from_str(l).unwrap()).collect();
+    let rows: Vec<serde_json::Value> = jl
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
     assert!(rows[0].get("note").is_none(), "{jl}");
     let note = rows[1]["note"].as_str().unwrap();
-    assert!(note.contains("mesh level") && note.contains("pole-face span"), "{note}");
+    assert!(
+        note.contains("mesh level") && note.contains("pole-face span"),
+        "{note}"
+    );
     // the wide limbs of the prototype's fraction of the pitch (27.5° at N = 8): a valid design
     // whose mesh-level coupling is stiff and strong
     assert!(num(&m, 1, "slip_torque_nm") > 0.5 * inside, "{m}");
@@ -263,7 +313,12 @@ fn a_design_with_limbs_wider_than_the_pole_face_is_evaluated_at_the_mesh_level_w
 fn torque_of_a_design_with_limbs_wider_than_the_pole_face_gives_mesh_level_curves() {
     let out = studies()
         .args(["torque", "geometry/fem_n4.toml", "--coupling", "reluctance"])
-        .args(["--set", "magnetics.pole_count=8", "--set", "magnetics.limb_span_deg=27.5"])
+        .args([
+            "--set",
+            "magnetics.pole_count=8",
+            "--set",
+            "magnetics.limb_span_deg=27.5",
+        ])
         .args(["--step-deg", "11.25"])
         .output()
         .unwrap();
@@ -271,12 +326,17 @@ fn torque_of_a_design_with_limbs_wider_than_the_pole_face_gives_mesh_level_curve
     assert!(out.status.success(), "{err}");
     assert!(err.contains("mesh level"), "{err}");
     let csv = String::from_utf8(out.stdout).unwrap();
-    let t: Vec<f64> = (0..5).map(|r| cell(&csv, r, "propeller_torque_nm").parse().unwrap()).collect();
+    let t: Vec<f64> = (0..5)
+        .map(|r| cell(&csv, r, "propeller_torque_nm").parse().unwrap())
+        .collect();
     // twists −22.5, −11.25, 0, 11.25, 22.5°: restoring (odd in the twist by the mirror symmetry,
     // zero at alignment and at half a period)
     assert!(t[3] > 0.05 && t[1] < -0.05, "{csv}");
     assert!((t[3] + t[1]).abs() < 1e-3 * t[3], "{csv}");
-    assert!(t[2].abs() < 1e-3 * t[3] && t[0].abs() < 1e-3 * t[3], "{csv}");
+    assert!(
+        t[2].abs() < 1e-3 * t[3] && t[0].abs() < 1e-3 * t[3],
+        "{csv}"
+    );
 }
 
 #[test]
@@ -284,7 +344,12 @@ fn a_sharded_verify_run_merged_then_resumed_gives_the_unsharded_bytes() {
     let tmp = tempfile::tempdir().unwrap();
     let study = verify_study(tmp.path());
     let whole = tmp.path().join("whole");
-    studies().args(["run", "-q", "--out"]).arg(&whole).arg(&study).assert().success();
+    studies()
+        .args(["run", "-q", "--out"])
+        .arg(&whole)
+        .arg(&study)
+        .assert()
+        .success();
     let sharded = tmp.path().join("s");
     for s in ["1/2", "2/2"] {
         studies()
@@ -295,7 +360,13 @@ fn a_sharded_verify_run_merged_then_resumed_gives_the_unsharded_bytes() {
             .success();
     }
     let merged = tmp.path().join("merged");
-    studies().args(["merge", "-q"]).arg(&sharded).arg("--out").arg(&merged).assert().success();
+    studies()
+        .args(["merge", "-q"])
+        .arg(&sharded)
+        .arg("--out")
+        .arg(&merged)
+        .assert()
+        .success();
     // the merge writes the rows; the verify step runs on the merged directory
     assert!(!merged.join("verify.csv").exists());
     studies()

@@ -75,7 +75,8 @@ fn stiffness_at_alignment_is_never_negative_up_to_the_pole_face_span_only() {
     // the design is valid; the network refuses what it cannot represent instead of giving that
     // stiffness, from just beyond the pole-face span
     for deg in [face_deg + 1e-3, 89.999] {
-        let o = rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={deg}")).unwrap();
+        let o =
+            rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={deg}")).unwrap();
         let wide = Design::from_toml_str_with(PROTO, &[o]).unwrap();
         assert!(
             matches!(
@@ -85,6 +86,10 @@ fn stiffness_at_alignment_is_never_negative_up_to_the_pole_face_span_only() {
             "{deg}"
         );
     }
-    let o = rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={}", face_deg - 1e-6)).unwrap();
-    assert!(ReluctanceNetwork::from_design(&Design::from_toml_str_with(PROTO, &[o]).unwrap()).is_ok());
+    let o =
+        rmct_core::design::parse_override(&format!("magnetics.limb_span_deg={}", face_deg - 1e-6))
+            .unwrap();
+    assert!(
+        ReluctanceNetwork::from_design(&Design::from_toml_str_with(PROTO, &[o]).unwrap()).is_ok()
+    );
 }

@@ -68,7 +68,9 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
     let law = match build_coupling(&loaded.design, a.coupling) {
         // a valid design the fast network cannot represent: the mesh level can
         Err(rmct_study::Error::Magnet(e @ rmct_magnet::Error::OutsideNetwork { .. })) => {
-            eprintln!("note: {e}; the curves come from the mesh level (medium mesh, seconds per pose)");
+            eprintln!(
+                "note: {e}; the curves come from the mesh level (medium mesh, seconds per pose)"
+            );
             rmct_study::models::build_mesh_coupling(
                 &loaded.design,
                 rmct_study::models::MeshResolution::default_level(),

@@ -5,8 +5,7 @@ use crate::model::dynamic::speed_metrics;
 use crate::model::fidelity::{row_level, static_metrics_at, MeshLaw};
 use crate::model::metrics::{natural_freq_hz, Metric};
 use crate::model::models::{
-    build_coupling_for_alpha, build_coupling_static, run_dynamic_with, CouplingKind,
-    DynamicOptions,
+    build_coupling_for_alpha, build_coupling_static, run_dynamic_with, CouplingKind, DynamicOptions,
 };
 use crate::spec::study::{DesignPoint, PointInputs, Study};
 use rmct_core::scenario::Scenario;
@@ -75,11 +74,11 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
+/// A row's metric values by metric (`None`: not defined for this point).
+pub type RowMetrics = BTreeMap<Metric, Option<f64>>;
+
 /// Computes the requested metrics for one point, and the row's note.
-pub fn metrics_of(
-    study: &Study,
-    inp: &PointInputs,
-) -> Result<(BTreeMap<Metric, Option<f64>>, Option<String>), Error> {
+pub fn metrics_of(study: &Study, inp: &PointInputs) -> Result<(RowMetrics, Option<String>), Error> {
     let mut design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
         .map_err(Error::InvalidDesign)?;
     crate::model::table_file::resolve_table_path(&mut design, &study.base_design_path);
@@ -99,7 +98,12 @@ pub fn metrics_of(
     let needs_dynamic = study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips;
     // the level of the static metrics: the study's, or the mesh level for a design the fast
     // network cannot represent (then the mesh level is the row's coupling law)
-    let level = row_level(study.models.fidelity, inp.coupling, &design, study.models.mesh);
+    let level = row_level(
+        study.models.fidelity,
+        inp.coupling,
+        &design,
+        study.models.mesh,
+    );
     let mesh_only = level.note.is_some();
     // a row without a dynamic run evaluates the coupling at ±α only: one α slice suffices
     let coupling: std::sync::Arc<dyn CouplingLaw> = if mesh_only {

@@ -181,13 +181,21 @@ impl Audit {
         if base.magnetics.is_none() {
             return Err(err("base_design", "has no [magnetics] section".into()));
         }
-        if let Some(k) = file.audit.ranges.keys().find(|k| !AUDIT_KEYS.contains(&k.as_str())) {
+        if let Some(k) = file
+            .audit
+            .ranges
+            .keys()
+            .find(|k| !AUDIT_KEYS.contains(&k.as_str()))
+        {
             return Err(err(
                 &format!("audit.ranges.{k}"),
                 format!("unknown key (expected one of {})", AUDIT_KEYS.join(", ")),
             ));
         }
-        if let Some(k) = AUDIT_KEYS.iter().find(|k| !file.audit.ranges.contains_key(**k)) {
+        if let Some(k) = AUDIT_KEYS
+            .iter()
+            .find(|k| !file.audit.ranges.contains_key(**k))
+        {
             return Err(err("audit.ranges", format!("`{k}` is missing")));
         }
         let samples = o.samples.unwrap_or(file.audit.samples);
@@ -212,9 +220,10 @@ impl Audit {
                 key: Some(k),
                 message,
                 ..
-            } if k.starts_with("sweep.audit.") => {
-                err(&format!("audit.ranges.{}", &k["sweep.audit.".len()..]), message)
-            }
+            } if k.starts_with("sweep.audit.") => err(
+                &format!("audit.ranges.{}", &k["sweep.audit.".len()..]),
+                message,
+            ),
             e => e,
         })?;
         Ok(Self {
@@ -297,7 +306,10 @@ fn design_of(a: &Audit, i: usize) -> Result<(Design, Vec<f64>), Error> {
     ];
     let f = toml::Value::Float;
     let overrides = vec![
-        ("magnetics.pole_count".into(), toml::Value::Integer(n as i64)),
+        (
+            "magnetics.pole_count".into(),
+            toml::Value::Integer(n as i64),
+        ),
         ("magnetics.sphere_radius_mm".into(), f(rs)),
         ("magnetics.core_radius_mm".into(), f(core)),
         ("magnetics.air_gap_mm".into(), f(gap)),
@@ -308,7 +320,10 @@ fn design_of(a: &Audit, i: usize) -> Result<(Design, Vec<f64>), Error> {
             "magnetics.magnet_radial_length_mm".into(),
             f(v["magnet_radial_length_mm"]),
         ),
-        ("magnetics.magnet_height_mm".into(), f(v["magnet_height_mm"])),
+        (
+            "magnetics.magnet_height_mm".into(),
+            f(v["magnet_height_mm"]),
+        ),
     ];
     let design =
         Design::from_toml_str_with(&a.base_source, &overrides).map_err(Error::InvalidDesign)?;
@@ -552,7 +567,13 @@ fn audit_csv(rows: &[AuditRow]) -> String {
     head.push("error".into());
     let mut w = csv::Writer::from_writer(Vec::new());
     w.write_record(&head).expect("in memory");
-    let f = |x: f64| if x.is_finite() { fmt_f64(x) } else { String::new() };
+    let f = |x: f64| {
+        if x.is_finite() {
+            fmt_f64(x)
+        } else {
+            String::new()
+        }
+    };
     for r in rows {
         let mut cells = vec![r.point.to_string()];
         cells.extend(r.design.iter().map(|&x| f(x)));

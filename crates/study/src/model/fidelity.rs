@@ -198,7 +198,12 @@ pub struct RowLevel {
 /// why (and that the network's quantities, magnet health and the torque map, are not
 /// available). Other couplings have one level (`asked` is checked to be `network` for them when
 /// the study loads).
-pub fn row_level(asked: Fidelity, kind: CouplingKind, design: &Design, mesh: MeshLevel) -> RowLevel {
+pub fn row_level(
+    asked: Fidelity,
+    kind: CouplingKind,
+    design: &Design,
+    mesh: MeshLevel,
+) -> RowLevel {
     let as_asked = RowLevel {
         fidelity: asked,
         note: None,
@@ -379,7 +384,10 @@ pub fn budget_static_metrics(law: &dyn CouplingLaw, alpha_rad: f64) -> StaticMet
         let best = |sign: f64| {
             scan.iter()
                 .map(|&(d, v)| (d, sign * v))
-                .fold((0.0, f64::NEG_INFINITY), |a, b| if b.1 > a.1 { b } else { a })
+                .fold(
+                    (0.0, f64::NEG_INFINITY),
+                    |a, b| if b.1 > a.1 { b } else { a },
+                )
         };
         let search = |sign: f64, (centre, best): (f64, f64)| Search {
             theta_h: th,

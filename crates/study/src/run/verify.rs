@@ -28,6 +28,9 @@ use std::path::Path;
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
 use std::sync::mpsc;
 
+/// Per verified metric: the selected rows (point index, table row, network value), best first.
+type Selection = BTreeMap<Metric, Vec<(usize, usize, f64)>>;
+
 /// One design point at the mesh level: its verified metrics, or why it failed.
 type MeshRow = Result<BTreeMap<Metric, Option<f64>>, String>;
 
@@ -64,7 +67,13 @@ pub fn run_verify(
         .filter(|p| !done.contains_key(p))
         .collect();
     // the cache as kept, then every new point appended as it finishes
-    write(&jsonl, &done.iter().map(|(p, r)| line(*p, level, r)).collect::<String>())?;
+    write(
+        &jsonl,
+        &done
+            .iter()
+            .map(|(p, r)| line(*p, level, r))
+            .collect::<String>(),
+    )?;
     let mut file = std::fs::OpenOptions::new()
         .append(true)
         .open(&jsonl)
@@ -112,16 +121,22 @@ pub fn run_verify(
     if done.len() < needed.len() {
         return Ok(false);
     }
-    write(&jsonl, &done.iter().map(|(p, r)| line(*p, level, r)).collect::<String>())?;
-    write(&dir.join(VERIFY_CSV), &verify_csv(study, table, &selected, &done))?;
+    write(
+        &jsonl,
+        &done
+            .iter()
+            .map(|(p, r)| line(*p, level, r))
+            .collect::<String>(),
+    )?;
+    write(
+        &dir.join(VERIFY_CSV),
+        &verify_csv(study, table, &selected, &done),
+    )?;
     Ok(true)
 }
 
 /// Per verified metric: the selected rows (point index, table row, network value), best first.
-fn select(
-    study: &Study,
-    table: &ResultsTable,
-) -> Result<BTreeMap<Metric, Vec<(usize, usize, f64)>>, Error> {
+fn select(study: &Study, table: &ResultsTable) -> Result<Selection, Error> {
     let v = study.verify.as_ref().expect("verify");
     let err = table.column("error");
     let mut out = BTreeMap::new();
@@ -224,7 +239,7 @@ fn parse_line(l: &str, level: &str, metrics: &[Metric]) -> Option<(usize, MeshRo
 fn verify_csv(
     study: &Study,
     table: &ResultsTable,
-    selected: &BTreeMap<Metric, Vec<(usize, usize, f64)>>,
+    selected: &Selection,
     done: &BTreeMap<usize, MeshRow>,
 ) -> String {
     let params = table.param_columns();
@@ -248,10 +263,15 @@ fn verify_csv(
     let v = study.verify.as_ref().expect("verify");
     for m in &v.metrics {
         let rows = &selected[m];
-        let mesh = |p: usize| done.get(&p).and_then(|r| r.as_ref().ok()?.get(m).copied().flatten());
+        let mesh = |p: usize| {
+            done.get(&p)
+                .and_then(|r| r.as_ref().ok()?.get(m).copied().flatten())
+        };
         let larger = m.larger_is_better().unwrap_or(true);
-        let mut by_mesh: Vec<(usize, f64)> =
-            rows.iter().filter_map(|r| Some((r.0, mesh(r.0)?))).collect();
+        let mut by_mesh: Vec<(usize, f64)> = rows
+            .iter()
+            .filter_map(|r| Some((r.0, mesh(r.0)?)))
+            .collect();
         by_mesh.sort_by(|a, b| {
             let o = a.1.total_cmp(&b.1);
             (if larger { o.reverse() } else { o }).then(a.0.cmp(&b.0))
@@ -265,7 +285,9 @@ fn verify_csv(
             let f = |o: Option<f64>| o.map_or(String::new(), fmt_f64);
             cells.push(f(x));
             cells.push(f(x.map(|x| x - net)));
-            cells.push(f(x.filter(|_| net != 0.0).map(|x| 100.0 * (x - net) / net.abs())));
+            cells.push(f(x
+                .filter(|_| net != 0.0)
+                .map(|x| 100.0 * (x - net) / net.abs())));
             cells.push((rank + 1).to_string());
             cells.push(
                 by_mesh

@@ -89,10 +89,16 @@ pub(crate) fn resolve(
             if let Some(x) = list.iter().find(|x| !metrics.contains(x)) {
                 return Err(err(
                     "verify.metrics",
-                    format!("`{}` is not among the study's metrics (metrics.compute)", x.name()),
+                    format!(
+                        "`{}` is not among the study's metrics (metrics.compute)",
+                        x.name()
+                    ),
                 ));
             }
-            VERIFIABLE.into_iter().filter(|x| list.contains(x)).collect()
+            VERIFIABLE
+                .into_iter()
+                .filter(|x| list.contains(x))
+                .collect()
         }
         None => VERIFIABLE
             .into_iter()
@@ -128,7 +134,11 @@ pub(crate) fn describe(study: &crate::spec::study::Study) -> String {
         study.verify.as_ref().map_or(String::new(), |v| format!(
             ", verify top {} by {}",
             v.top,
-            v.metrics.iter().map(|x| x.name()).collect::<Vec<_>>().join(", ")
+            v.metrics
+                .iter()
+                .map(|x| x.name())
+                .collect::<Vec<_>>()
+                .join(", ")
         ))
     )
 }

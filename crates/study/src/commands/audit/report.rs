@@ -19,7 +19,10 @@ pub fn percentile(sorted: &[f64], p: f64) -> f64 {
 }
 
 /// (unit of the error, tolerance test on (network, mesh)) of quantity `q`.
-fn rule(q: &str) -> (&'static str, Option<fn(f64, f64) -> bool>) {
+/// A tolerance test on (network, mesh).
+type Tolerance = fn(f64, f64) -> bool;
+
+fn rule(q: &str) -> (&'static str, Option<Tolerance>) {
     fn rel(n: f64, m: f64) -> f64 {
         (n - m).abs() / m.abs()
     }
@@ -29,10 +32,7 @@ fn rule(q: &str) -> (&'static str, Option<fn(f64, f64) -> bool>) {
         }
         "slip_torque_nm" => ("%", Some(|n, m| rel(n, m) <= 0.10)),
         "fork_torque_a30_nm" => ("%", Some(|n, m| rel(n, m) <= 0.20)),
-        "theta_h_ripple_a30_nm" => (
-            "%",
-            Some(|n, m| (n - m).abs() <= 0.02 || rel(n, m) <= 0.20),
-        ),
+        "theta_h_ripple_a30_nm" => ("%", Some(|n, m| (n - m).abs() <= 0.02 || rel(n, m) <= 0.20)),
         "pullout_twist_deg" => ("deg", None),
         _ => ("", None),
     }
@@ -71,8 +71,15 @@ pub fn audit_markdown(a: &Audit, rows: &[AuditRow]) -> String {
             .collect();
         errs.sort_by(f64::total_cmp);
         let pass = tol.map_or("–".to_string(), |t| {
-            let k = ok.iter().filter(|r| t(r.values[qi].0, r.values[qi].1)).count();
-            format!("{k} / {} ({:.1} %)", ok.len(), 100.0 * k as f64 / ok.len().max(1) as f64)
+            let k = ok
+                .iter()
+                .filter(|r| t(r.values[qi].0, r.values[qi].1))
+                .count();
+            format!(
+                "{k} / {} ({:.1} %)",
+                ok.len(),
+                100.0 * k as f64 / ok.len().max(1) as f64
+            )
         });
         s.push_str(&format!(
             "| `{q}` | {unit} | {:.1} | {:.1} | {:.1} | {:.1} | {pass} |\n",
@@ -82,7 +89,10 @@ pub fn audit_markdown(a: &Audit, rows: &[AuditRow]) -> String {
             percentile(&errs, 100.0),
         ));
     }
-    let qi = QUANTITIES.iter().position(|q| *q == "one_sign_a0").expect("listed");
+    let qi = QUANTITIES
+        .iter()
+        .position(|q| *q == "one_sign_a0")
+        .expect("listed");
     let net = ok.iter().filter(|r| r.values[qi].0 == 1.0).count();
     let mesh = ok.iter().filter(|r| r.values[qi].1 == 1.0).count();
     s.push_str(&format!(

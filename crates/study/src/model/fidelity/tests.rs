@@ -26,7 +26,10 @@ fn closed_forms_of_the_fem_fit_at_alpha_zero() {
             (s.slip_torque_nm - 0.115 * nf / 2.0).abs() < 1e-3 * 0.115 * nf / 2.0,
             "{n}: {s:?}"
         );
-        assert!((s.pullout_twist_deg - 90.0 / nf).abs() < 0.03 * 90.0 / nf, "{n}: {s:?}");
+        assert!(
+            (s.pullout_twist_deg - 90.0 / nf).abs() < 0.03 * 90.0 / nf,
+            "{n}: {s:?}"
+        );
         assert_eq!(s.torque_ripple_pct, 0.0);
     }
 }
@@ -44,7 +47,10 @@ fn the_budget_agrees_with_the_fine_estimator_at_thirty_degrees() {
         let x = 2.0 * std::f64::consts::PI / STIFFNESS_STEPS;
         let k = fine.stiffness_nm_per_rad * x.sin() / x;
         assert!(rel(b.stiffness_nm_per_rad, k) < 0.01, "{n}: {b:?} {fine:?}");
-        assert!(rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.01, "{n}: {b:?} {fine:?}");
+        assert!(
+            rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.01,
+            "{n}: {b:?} {fine:?}"
+        );
         assert!(b.torque_ripple_pct > 0.0, "{n}: {b:?}");
         // the ripple is a difference of pull-out torques, each found to ~0.1 % of the peak by
         // both searches: within 0.1 percentage points
@@ -89,8 +95,17 @@ fn the_budget_agrees_with_the_fine_estimator_on_the_reluctance_network() {
             })
             .sum::<f64>()
             / m as f64;
-        assert!(rel(b.stiffness_nm_per_rad, secant) < 0.01, "{alpha_deg}: {b:?} {secant}");
-        assert!(rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.005, "{alpha_deg}: {b:?} {fine:?}");
-        assert!((b.pullout_twist_deg - fine.pullout_twist_deg).abs() < 1.0, "{alpha_deg}: {b:?} {fine:?}");
+        assert!(
+            rel(b.stiffness_nm_per_rad, secant) < 0.01,
+            "{alpha_deg}: {b:?} {secant}"
+        );
+        assert!(
+            rel(b.slip_torque_nm, fine.slip_torque_nm) < 0.005,
+            "{alpha_deg}: {b:?} {fine:?}"
+        );
+        assert!(
+            (b.pullout_twist_deg - fine.pullout_twist_deg).abs() < 1.0,
+            "{alpha_deg}: {b:?} {fine:?}"
+        );
     }
 }

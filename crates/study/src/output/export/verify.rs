@@ -38,7 +38,10 @@ pub fn verify_markdown(dir: &Path) -> String {
         let rows: Vec<&Vec<String>> = t.rows.iter().filter(|r| r[metric] == m).collect();
         let changed: Vec<&&Vec<String>> = rows.iter().filter(|r| r[rn] != r[rm]).collect();
         let failed = rows.iter().filter(|r| r[mesh].is_empty()).count();
-        let pcts: Vec<f64> = rows.iter().filter_map(|r| r[pct].parse::<f64>().ok()).collect();
+        let pcts: Vec<f64> = rows
+            .iter()
+            .filter_map(|r| r[pct].parse::<f64>().ok())
+            .collect();
         let mean_abs = pcts.iter().map(|x| x.abs()).sum::<f64>() / pcts.len().max(1) as f64;
         s.push_str(&format!(
             "\n### `{m}`: top {}, {} change rank{}\n\n",
@@ -63,14 +66,21 @@ pub fn verify_markdown(dir: &Path) -> String {
         }
         let mut head = vec!["point".to_string()];
         head.extend(params.iter().map(|&c| format!("`{}`", t.headers[c])));
-        head.extend(
-            ["network", "mesh", "rank network", "rank mesh"].map(|x| x.to_string()),
-        );
-        s.push_str(&format!("\n| {} |\n|{}\n", head.join(" | "), "---|".repeat(head.len())));
+        head.extend(["network", "mesh", "rank network", "rank mesh"].map(|x| x.to_string()));
+        s.push_str(&format!(
+            "\n| {} |\n|{}\n",
+            head.join(" | "),
+            "---|".repeat(head.len())
+        ));
         for r in changed {
             let mut cells = vec![r[0].clone()];
             cells.extend(params.iter().map(|&c| r[c].clone()));
-            cells.extend([r[net].clone(), r[mesh].clone(), r[rn].clone(), r[rm].clone()]);
+            cells.extend([
+                r[net].clone(),
+                r[mesh].clone(),
+                r[rn].clone(),
+                r[rm].clone(),
+            ]);
             s.push_str(&format!("| {} |\n", cells.join(" | ")));
         }
     }

@@ -6,8 +6,9 @@
 
 use crate::error::Error;
 use crate::model::data_files::DataFiles;
+use crate::model::fidelity::{row_level, static_metrics_at, Fidelity, MeshLaw, RowLevel};
 use crate::model::metrics::{
-    static_metrics, static_metrics_refined, Group, KnownStatics, LawStatics, Metric, StaticMetrics,
+    static_metrics, Group, KnownStatics, LawStatics, Metric, StaticMetrics,
 };
 use crate::model::models::{
     build_coupling_with, map_for_alpha, map_static, CouplingKind, DynamicKind, DynamicOptions,
@@ -26,6 +27,7 @@ pub struct PointContext<'s> {
     design: Design,
     alpha_rad: f64,
     needs_dynamic: bool,
+    level: RowLevel,
     network: OnceCell<Result<NetworkLaw, rmct_magnet::Error>>,
     coupling: OnceCell<Arc<dyn CouplingLaw>>,
     law_statics: OnceCell<StaticMetrics>,
@@ -54,12 +56,21 @@ impl<'s> PointContext<'s> {
         let dynamic_slips =
             study.metrics.contains(&Metric::Slips) && inputs.dynamic.model().is_some();
         let needs_dynamic = study.metrics.iter().any(|m| m.is_dynamic()) || dynamic_slips;
+        // the level of the static metrics: the study's, or the mesh level for a design the fast
+        // network cannot represent (then the mesh level is the row's coupling law)
+        let level = row_level(
+            study.models.fidelity,
+            inputs.coupling,
+            &design,
+            study.models.mesh,
+        );
         Ok(Self {
             study,
             inputs,
             design,
             alpha_rad,
             needs_dynamic,
+            level,
             network: OnceCell::new(),
             coupling: OnceCell::new(),
             law_statics: OnceCell::new(),
@@ -87,6 +98,17 @@ impl<'s> PointContext<'s> {
     /// α [rad].
     pub fn alpha_rad(&self) -> f64 {
         self.alpha_rad
+    }
+
+    /// Why the row's static metrics come from another level than the study's (`None`: as
+    /// asked): a design the fast network cannot represent, evaluated at the mesh level.
+    pub fn note(&self) -> Option<&str> {
+        self.level.note.as_deref()
+    }
+
+    /// The row is evaluated at the mesh level only (its coupling law is [`MeshLaw`]).
+    pub fn mesh_only(&self) -> bool {
+        self.level.note.is_some()
     }
 
     /// The study's data files.
@@ -145,6 +167,17 @@ impl<'s> PointContext<'s> {
         if let Some(c) = self.coupling.get() {
             return Ok(c.as_ref());
         }
+        if self.mesh_only() {
+            if self.needs_dynamic {
+                return Err(Error::Unavailable(format!(
+                    "{}; the dynamic models need the fast network's torque map",
+                    self.note().unwrap_or_default()
+                )));
+            }
+            let law: Arc<dyn CouplingLaw> =
+                Arc::new(MeshLaw::new(&self.design, self.study.models.mesh)?);
+            return Ok(self.coupling.get_or_init(|| law).as_ref());
+        }
         let kind = self.inputs.coupling;
         let net = match kind {
             CouplingKind::Reluctance => self.network().ok(),
@@ -184,42 +217,36 @@ impl<'s> PointContext<'s> {
         Ok(*self.law_statics.get_or_init(|| s))
     }
 
-    /// The point's static metrics (once): the one place they are computed. For the
-    /// reluctance network without a dynamic run, refined on the network
-    /// ([`static_metrics_refined`]); else the law's ([`PointContext::law_statics`]). Cleaned
-    /// of noise ([`crate::model::precision::clean`]) and physically checked
-    /// ([`crate::model::static_check`]): a failed check is [`Error::Unphysical`].
+    /// The point's static metrics (once): the one place they are computed, at the row's level
+    /// ([`static_metrics_at`]: the network's, refined on the direct network for the reluctance
+    /// network without a dynamic run, or the mesh level's), cleaned of noise and physically
+    /// checked: a failed check is [`Error::Unphysical`].
     pub fn statics(&self) -> Result<StaticMetrics, Error> {
         if let Some(s) = self.statics.get() {
             return Ok(*s);
         }
         let coupling = self.coupling()?;
-        let raw = if self.inputs.coupling == CouplingKind::Reluctance && !self.needs_dynamic {
-            // the map only finds the peaks; stiffness and pull-out come from the network
-            let direct = self.network()?;
-            let s = static_metrics_refined(
-                coupling,
-                direct,
-                self.alpha_rad,
-                &self.study.static_options,
-            );
-            if let Some(e) = direct.error() {
-                return Err(Error::Magnet(e));
-            }
-            s
-        } else {
-            self.law_statics()?
-        };
-        let s = crate::model::precision::clean(raw);
-        crate::model::static_check::check_static(
+        let fidelity = self.level.fidelity;
+        // the map only finds the peaks; stiffness and pull-out come from the network
+        let refine = fidelity == Fidelity::Network
+            && self.inputs.coupling == CouplingKind::Reluctance
+            && !self.needs_dynamic;
+        let direct = if refine { Some(self.network()?) } else { None };
+        let s = static_metrics_at(
+            fidelity,
+            &self.design,
             coupling,
+            direct,
             self.alpha_rad,
-            &s,
             &self.study.static_options,
+            self.study.models.mesh,
         )
-        .map_err(|reason| Error::Unphysical {
-            alpha_deg: self.inputs.alpha_deg,
-            reason,
+        .map_err(|e| match e {
+            Error::Unphysical { reason, .. } => Error::Unphysical {
+                alpha_deg: self.inputs.alpha_deg,
+                reason,
+            },
+            e => e,
         })?;
         Ok(*self.statics.get_or_init(|| s))
     }

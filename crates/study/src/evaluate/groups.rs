@@ -47,10 +47,11 @@ pub fn mass(ctx: &PointContext, out: &mut Values) -> Result<(), Error> {
 }
 
 /// [`Group::Health`]: magnet and steel flux densities on the reluctance network (empty for the
-/// other laws).
+/// other laws, and for a row evaluated at the mesh level only, which reports no flux density
+/// per part).
 pub fn health(ctx: &PointContext, out: &mut Values) -> Result<(), Error> {
     let h = match ctx.inputs().coupling {
-        crate::model::models::CouplingKind::Reluctance => Some(
+        crate::model::models::CouplingKind::Reluctance if !ctx.mesh_only() => Some(
             crate::model::health::magnet_health_of(ctx.network()?.network(), ctx.alpha_rad())?,
         ),
         _ => None,

@@ -22,6 +22,10 @@ pub struct PointResult {
     pub metrics: Vec<Option<f64>>,
     /// Why the point failed (then every metric is `None`).
     pub error: Option<String>,
+    /// A remark on how the row was computed (`results.jsonl` only): the static metrics at the
+    /// mesh level for a design the fast network cannot represent
+    /// ([`crate::model::fidelity::row_level`]).
+    pub note: Option<String>,
 }
 
 /// Evaluates design point `p` of `study`. Never panics on a bad design: errors (and panics of
@@ -39,22 +43,26 @@ pub const INTERNAL_ERROR: &str = "internal error (a bug; please report it):";
 fn evaluate_with(
     study: &Study,
     p: &DesignPoint,
-    metrics: impl FnOnce(&Study, &PointInputs) -> Result<Values, Error>,
+    metrics: impl FnOnce(&Study, &PointInputs) -> Result<(Values, Option<String>), Error>,
 ) -> PointResult {
     let outcome = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| {
         study
             .point_inputs(p)
             .and_then(|inputs| metrics(study, &inputs))
     }));
+    let mut note = None;
     let (metrics, error) = match outcome {
-        Ok(Ok(m)) => (
-            study
-                .metrics
-                .iter()
-                .map(|k| m.get(k).copied().flatten())
-                .collect(),
-            None,
-        ),
+        Ok(Ok((m, n))) => {
+            note = n;
+            (
+                study
+                    .metrics
+                    .iter()
+                    .map(|k| m.get(k).copied().flatten())
+                    .collect(),
+                None,
+            )
+        }
         Ok(Err(e)) => (vec![None; study.metrics.len()], Some(one_line(&e.report()))),
         Err(panic) => {
             let msg = panic
@@ -73,6 +81,7 @@ fn evaluate_with(
         values: p.values.clone(),
         metrics,
         error,
+        note,
     }
 }
 
@@ -91,8 +100,9 @@ fn one_line(s: &str) -> String {
 }
 
 /// Computes the requested metrics for one point: its [`PointContext`], then each wanted
-/// group of the metric table in turn ([`groups`]).
-pub fn metrics_of(study: &Study, inp: &PointInputs) -> Result<Values, Error> {
+/// group of the metric table in turn ([`groups`]); and the row's note
+/// ([`PointContext::note`]).
+pub fn metrics_of(study: &Study, inp: &PointInputs) -> Result<(Values, Option<String>), Error> {
     let ctx = PointContext::new(study, inp.clone())?;
     let coupling = ctx.coupling()?;
     crate::model::models::check_alpha_range(coupling, ctx.alpha_rad(), "operating.alpha_deg")?;
@@ -118,7 +128,7 @@ pub fn metrics_of(study: &Study, inp: &PointInputs) -> Result<Values, Error> {
     if ctx.wants_group(Group::Hydro) {
         groups::hydro(&ctx, &mut out)?;
     }
-    Ok(out)
+    Ok((out, ctx.note().map(str::to_string)))
 }
 
 #[cfg(test)]

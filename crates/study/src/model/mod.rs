@@ -9,6 +9,7 @@
 pub mod data_files;
 pub mod drive_bounds;
 pub mod dynamic;
+pub mod fidelity;
 pub mod health;
 pub mod hydro;
 pub mod input_file;

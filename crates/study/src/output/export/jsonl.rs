@@ -58,6 +58,9 @@ struct Line<'a, P: Serialize, M: Serialize> {
     params: P,
     metrics: M,
     error: Option<&'a str>,
+    /// Only when there is one, so that other rows keep their bytes.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    note: Option<&'a str>,
 }
 
 /// The row as one JSON line (with the newline).
@@ -73,6 +76,7 @@ pub fn json_line(study: &Study, row: &PointResult) -> String {
                 .zip(row.metrics.iter()),
         ),
         error: row.error.as_deref(),
+        note: row.note.as_deref(),
     };
     let mut out = Vec::with_capacity(256);
     let mut ser = serde_json::Serializer::with_formatter(&mut out, ShortestFloats);

@@ -1,4 +1,4 @@
-//! Criterion benches of the reluctance network (issues 3, 9): one evaluation (linear and
+//! Criterion benches of the reluctance network: one evaluation (linear and
 //! saturating steel) for N = 4 and N = 12, a 4 α × 361 twist map of direct evaluations, the
 //! default TorqueMap build and the one-α slice a static study row builds (36 × 4 nodes at 30°).
 //! Instruction counts (load-independent): `benches/magnet_instructions.rs`.

@@ -1,15 +1,14 @@
 //! Criterion benches of the reduced model: 20 s of simulated time at α = 30°, 6.44 V step
 //! from rest, FEM-fit law with the paper's projection, output every 1 ms.
 //!
-//! - `reduced_20s_alpha30`: the integration alone (issue 2, item 8), with Dormand–Prince 5(4)
+//! - `reduced_20s_alpha30`: the integration alone, with Dormand–Prince 5(4)
 //!   (default tolerances 1e-8, and 1e-6), DOP853 as `studies simulate` runs it
 //!   (`Integrator::DOP853_SIMULATE`: rtol 1e-7, steps ≤ 4 ms) and RK4 at dt = 1e-4.
-//! - `simulate_20s_alpha30_csv` (issue 9, last row): integration and the 20 001-line CSV of
-//!   `studies simulate` written to a buffer, old integrator (Dormand–Prince 5(4) at 1e-8) and new
-//!   (DOP853) side by side, and the whole request path of `studies simulate` (scenario, law,
-//!   run, slip check, CSV), formatted after the run on two threads (`studies_simulate_request`,
-//!   before issue 9's last changes) or while the model integrates (`…_pipelined`: samples and
-//!   CSV on a second thread, what `studies simulate` runs). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
+//! - `simulate_20s_alpha30_csv`: integration and the 20 001-line CSV of `studies simulate`
+//!   written to a buffer, Dormand–Prince 5(4) at 1e-8 and DOP853 side by side, and the whole
+//!   request path of `studies simulate` (scenario, law, run, slip check, CSV), formatted after
+//!   the run (`studies_simulate_request`) or while the model integrates (`…_pipelined`: samples
+//!   and CSV on a second thread, what `studies simulate` runs). The scipy comparison is `benches/scipy_reduced.py`; the accuracy of
 //!   each integrator against a tight reference is `cargo run --release -p rmct-reduced --example
 //!   accuracy` (crates/reduced/README.md).
 use criterion::{criterion_group, criterion_main, Criterion};

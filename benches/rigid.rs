@@ -1,4 +1,4 @@
-//! Criterion bench of the rigid-body model (issue 4): 2 s of simulated time at dt = 1e-4 s,
+//! Criterion bench of the rigid-body model: 2 s of simulated time at dt = 1e-4 s,
 //! α = 30°, FEM-fit coupling, 6.44 V from the steady state, bushing load friction on.
 //! Prints the real-time factor and the split between Rapier's step and the model's own
 //! per-step code (from one profiled run).

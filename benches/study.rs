@@ -5,8 +5,8 @@
 //! - `fem_fit_1000`: FEM-fit law, 1000 points (10 × 10 × 10 grid over amplitude, exponent, I_z3).
 //! - `reluctance_100`: the reluctance network (torque map per point + magnet health), 10 gaps ×
 //!   10 limb spans at α = 30°.
-//! - `gap_limb_magnet_1000_jobs2`: `studies/gap_limb_magnet_1000.toml` (issue 9's 1 000-design
-//!   reluctance sweep; about 10–25 s an iteration, so `cargo bench --bench study -- gap_limb`
+//! - `gap_limb_magnet_1000_jobs2`: `studies/gap_limb_magnet_1000.toml` (the 1 000-design
+//!   reluctance sweep; `cargo bench --bench study -- gap_limb`
 //!   takes minutes); `magnet_count_jobs2`: `studies/magnet_count.toml` (12 rows).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_study::{Runner, Study};

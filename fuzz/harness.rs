@@ -63,7 +63,7 @@ pub fn set_overrides(data: &[u8]) {
 }
 
 /// The largest sweep the study target expands: bigger requests are a size limit of the runner
-/// (issue 12, "Size and resource limits"), not a parser property.
+/// (docs/study-file.md, "Size limits"), not a parser property.
 const MAX_POINTS: f64 = 1e4;
 
 /// A rough upper bound on the number of points a study text asks for (`steps`, `samples`,

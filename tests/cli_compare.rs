@@ -219,9 +219,9 @@ fn compare_command_prints_and_writes_csv_markdown_and_svg() {
     );
 }
 
-/// Issue 8's acceptance, through `studies compare` (the command users run on their own FEM
+/// The network against the FEM, through `studies compare` (the command users run on their own FEM
 /// results): the uncalibrated reluctance network of the FEM's geometry (`geometry/fem_n4.toml`,
-/// constant μr 1000, no leakage factor) against the 3-D FEM table, at the issue's bounds for the
+/// constant μr 1000, no leakage factor) against the 3-D FEM table, at the bounds of docs/models.md for the
 /// items the network meets (docs/models.md says why the other three miss).
 #[test]
 fn reluctance_network_of_the_fem_geometry_against_the_fem_table() {

@@ -1,6 +1,6 @@
 //! `studies compare --fidelity`: the mesh level of the reluctance coupling beside the fast
 //! network (docs/models.md, "Mesh reluctance network"), on the coarse mesh so that the default
-//! suite stays fast; issue 8's acceptance of the mesh level is asserted in
+//! suite stays fast; the mesh level's agreement with the FEM is asserted in
 //! crates/magnet/tests/mesh.rs (RMCT_LONG=1).
 
 use assert_cmd::Command;

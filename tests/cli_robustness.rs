@@ -1,4 +1,4 @@
-//! Results a user could lose or get wrong, size limits and command-line polish (issue 12),
+//! Results a user could lose or get wrong, size limits and command-line polish,
 //! through the built `studies` binary: a refused request is one line and exit 2.
 use std::path::{Path, PathBuf};
 use std::process::Output;

@@ -227,7 +227,7 @@ fn physically_invalid_points_become_error_rows_and_exit_1() {
 #[test]
 fn reluctance_row_stiffness_matches_studies_torque() {
     // the N = 4 prototype row of a reluctance study against the slope of `studies torque`'s
-    // curve at twist 0 (central difference over ±0.01°), within 1 % (issue 5 acceptance)
+    // curve at twist 0 (central difference over ±0.01°), within 1 %
     let tmp = tempfile::tempdir().unwrap();
     let p = study_file(tmp.path(), "rel", "[models]\ncoupling = \"reluctance\"\n[sweep]\n\"magnetics.pole_count\" = [4]\n[metrics]\ncompute = [\"stiffness_nm_per_rad\"]\n");
     let out = tmp.path().join("o");

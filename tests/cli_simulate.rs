@@ -138,7 +138,7 @@ fn rigid_model_same_columns_plus_bushing_and_agrees_at_alpha_0() {
         .col("bushing_radial_load_n")
         .iter()
         .all(|x| x.is_finite()));
-    // issue 4: final speeds within 0.5 %, currents within 1 % (same physics at α = 0)
+    // final speeds within 0.5 %, currents within 1 % (same physics at α = 0)
     let t = rigid.col("t_s");
     let (wr, wd) = (
         mean_over_last(&t, &rigid.col("omega_m_rpm"), 0.5),
@@ -155,7 +155,7 @@ fn rigid_model_same_columns_plus_bushing_and_agrees_at_alpha_0() {
     assert_eq!(bytes, simulate(&args).1, "rigid model is deterministic");
 }
 
-/// Issue 10 on the prototype's own coupling (the uncalibrated reluctance network and its fork
+/// The servo torque on the prototype's own coupling (the uncalibrated reluctance network and its fork
 /// torque): on the α move 0 → 30° at the servo's 316 °/s, started at t = 2 s with the propeller
 /// at its steady ≈ 885 r/min, the rigid model's servo torque (what its position loop delivers)
 /// and the reduced model's (I_y23·α̈ + Γ_Ff − T_α on the prescribed profile) agree within 10 % at

@@ -113,7 +113,7 @@ fn check_prints_resolved_values_with_sources() {
 
 #[test]
 fn reluctance_curves_are_restoring_and_near_the_fit_peak() {
-    // The network is not calibrated (issue 8): with the prototype's estimated dimensions its
+    // The network is not calibrated: with the prototype's estimated dimensions its
     // peak (0.162 N·m) is within a third of eq. 15's 0.23 N·m; the curve must be restoring and odd.
     let out = studies()
         .args([

@@ -79,7 +79,7 @@ fn air_gap_out_of_range_against_the_sphere_is_refused_by_check() {
 
 #[test]
 fn implausible_flux_leakage_factor_is_refused_with_the_reason() {
-    // the prototype no longer sets the factor (nothing is calibrated, issue 8): a user adds it
+    // the prototype no longer sets the factor (nothing is calibrated): a user adds it
     let text = original().replacen(
         "[magnetics]\n",
         "[magnetics]\nflux_leakage_factor = { value = 1.0, source = \"user\" }\n",

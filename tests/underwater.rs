@@ -1,4 +1,4 @@
-//! The propeller in water (issue 11): the open-water load in both dynamic models, the closed
+//! The propeller in water: the open-water load in both dynamic models, the closed
 //! form of the steady state, slip detection, and the thrust vector.
 //!
 //! Prototype design (geometry/chocron2014.toml, FEM-fit law eq. 15: pull-out 0.23 N·m at

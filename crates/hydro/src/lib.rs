@@ -1,5 +1,5 @@
 //! Open-water propeller model of the RMCT in water: the hydrodynamic torque and thrust that
-//! load the coupling (issue: underwater operation; the paper's prototype ran in air).
+//! load the coupling when the thruster runs underwater (the paper's prototype ran in air).
 //!
 //! - [`bseries`]: the Wageningen B-series regression of K_T(J), K_Q(J) (Oosterveld & van
 //!   Oossanen 1975: 39 K_T and 47 K_Q terms, and the Reynolds correction);

@@ -1,6 +1,5 @@
-//! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh, and issue
-//! 8's acceptance against the 3-D FEM table at the default (medium) mesh (24 poses, about 2.5 s
-//! each, on two threads).
+//! The mesh level (second fidelity, `rmct_magnet::mesh`): physics on the coarse mesh, and the
+//! agreement with the 3-D FEM table at the default (medium) mesh (24 poses, on two threads).
 use rmct_core::design::Design;
 use rmct_core::AngleState;
 use rmct_magnet::{Geometry, MeshModel, MeshResolution, MeshSolver};
@@ -275,7 +274,7 @@ fn parabola_peak(c: &[(f64, f64)]) -> (f64, f64) {
 /// The acceptance bounds of the mesh level at its default resolution, against the 24 FEM poses
 /// (no calibration).
 #[test]
-fn mesh_level_meets_issue_8_acceptance_against_the_fem() {
+fn mesh_level_meets_its_bounds_against_the_fem() {
     let m = model(MeshResolution::default_level());
     let table = fem_table();
     let rows: Vec<_> = std::thread::scope(|s| {

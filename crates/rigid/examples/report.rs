@@ -1,4 +1,4 @@
-//! Numbers for the issue report: the rigid-vs-reduced table, the servo move, the ripple after
+//! Numbers of the rigid model: the rigid-vs-reduced table, the servo move, the ripple after
 //! ring-down. Run with `cargo run --release -p rmct-rigid --example report` (about 1 minute;
 //! `-- identify` for the bushing identification only).
 #[path = "../tests/common/mod.rs"]

@@ -102,7 +102,7 @@ impl rmct_core::CouplingLaw for NoField {
     }
 }
 
-/// The servo move of the issue: α from `from_deg` to `to_deg` at the servo's speed and
+/// A servo move: α from `from_deg` to `to_deg` at the servo's speed and
 /// acceleration limits, starting at `start_s`.
 pub fn servo_move(d: &Design, from_deg: f64, to_deg: f64, start_s: f64) -> rmct_core::AlphaProfile {
     rmct_core::AlphaProfile::servo_move(

@@ -15,8 +15,10 @@
 //! - [`mass`]: volumes, masses, the rotor's inertia and the envelope of the bodies;
 //! - [`material`]: steel μr(B) (constant or Roschke AISI 430), co-energy density;
 //! - [`flux_tube`]: 3-D air-gap permeances between the stator faces (pole faces and the magnets'
-//!   inner faces) and the limb tips (overlap by clipping,
-//!   fringe tubes over the edge-to-edge distances), so α enters through the geometry;
+//!   inner faces) and the limb tips (overlap by clipping, fringe tubes over the edge-to-edge
+//!   distances), so α enters through the geometry; its parts: [`dual`] (forward-mode
+//!   differentiation: numbers and chart points carrying their derivatives), `clip` (areas and
+//!   clipping in a face chart) and `fringe` (the fringe tubes' closed-form integral);
 //! - [`network`], [`solve`]: the circuit and its solution (skyline Cholesky in reverse
 //!   Cuthill–McKee order; saturation by Newton steps, each one nodal solve of the network at the
 //!   steel's differential permeance);
@@ -29,8 +31,11 @@
 //! equilibrium; positive twist gives `propeller_nm > 0` and `motor_nm < 0`.
 #![warn(missing_docs)]
 
+mod clip;
+pub mod dual;
 pub mod error;
 pub mod flux_tube;
+mod fringe;
 pub mod geometry;
 pub mod mass;
 pub mod material;

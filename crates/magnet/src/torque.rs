@@ -6,7 +6,7 @@
 //! the elements whose permeance depends on that angle (the node potentials are stationary,
 //! Tellegen), the air gaps: T_m = ∂W′/∂θm = ½·Σ u²·∂G/∂θm and T_h = ∂W′/∂θh = ½·Σ u²·∂G/∂θh,
 //! valid with saturating steel too. ∂G/∂θm, ∂G/∂θh and ∂G/∂α are exact derivatives
-//! (forward-mode differentiation, [`crate::flux_tube::Dual`]) of the geometric permeance of
+//! (forward-mode differentiation, [`crate::dual::Dual`]) of the geometric permeance of
 //! [`crate::flux_tube`], one evaluation per element instead of five; at the measure-zero poses
 //! where a branch of the construction is decided on a tie (a corner on a side, two fringe
 //! breakpoints coinciding: symmetric poses, which grid nodes hit) the exact derivative is
@@ -18,14 +18,15 @@
 //! permeances, so for δ > 0 ∂G/∂θm < 0 and the motor torque is negative, the propeller's
 //! positive. The energy of [`rmct_core::CouplingLaw::energy_j`] is U = −W′.
 
+use crate::dual::DVec;
+use crate::dual::Point2;
 use crate::error::Error;
-use crate::flux_tube::{DVec, GapModel};
+use crate::flux_tube::GapModel;
 use crate::geometry::Geometry;
 use crate::material::MU0;
 use crate::network::{BranchKind, FixedNetwork};
 use crate::solve::{solve_network, SolveOptions};
 use nalgebra::{Rotation3, Vector3};
-use parry3d_f64::math::Vector2;
 use rmct_core::design::{Design, MagneticsDesign};
 use rmct_core::frames::{motor_rotation, propeller_rotation};
 use rmct_core::units::wrap_pi;
@@ -124,7 +125,7 @@ impl ReluctanceNetwork {
     }
 
     /// The air-gap elements at `s` with their permeance derivatives ∂G/∂θm, ∂G/∂θh, ∂G/∂α,
-    /// exact (forward-mode differentiation of the geometric permeance, [`crate::flux_tube::Dual`]); the limb quad
+    /// exact (forward-mode differentiation of the geometric permeance, [`crate::dual::Dual`]); the limb quad
     /// of each pole–limb pair is computed once and shifted in u for the other faces of the pitch
     /// (a face at azimuth offset Δ sees it shifted by −R_g·Δ).
     ///
@@ -192,8 +193,8 @@ impl ReluctanceNetwork {
                         // a symmetric pose where the exact derivative is one-sided: central
                         // differences (step 10⁻⁶ rad), as the earlier all-finite-difference network did everywhere
                         let buf = std::cell::RefCell::new(Vec::with_capacity(8));
-                        let perm = |q: &[Vector2; 4], du: f64| {
-                            let q = q.map(|v| Vector2::new(v.x + du, v.y));
+                        let perm = |q: &[Point2; 4], du: f64| {
+                            let q = q.map(|v| Point2::new(v.x + du, v.y));
                             self.gap
                                 .quad_permeance(f, &q, &mut buf.borrow_mut())
                                 .permeance
@@ -444,7 +445,7 @@ mod tests {
             net.gap
                 .limb_quad(&relative(tm, th, al), pa, la)
                 .map_or(0.0, |q| {
-                    let q = q.map(|v| Vector2::new(v.x + d0, v.y));
+                    let q = q.map(|v| Point2::new(v.x + d0, v.y));
                     net.gap.quad_permeance(f, &q, &mut buf).permeance
                 })
         };

@@ -7,6 +7,7 @@ use crate::dual::{DVec, Dual, Point2};
 use std::cell::Cell;
 
 /// Area of the polygon `poly` (shoelace formula).
+#[inline]
 pub(crate) fn area<const K: usize>(poly: &[DVec<K>]) -> Dual<K> {
     let n = poly.len();
     if n < 3 {
@@ -22,6 +23,7 @@ pub(crate) fn area<const K: usize>(poly: &[DVec<K>]) -> Dual<K> {
 
 /// Length of the segment p0→p1 inside the convex counter-clockwise polygon `poly`
 /// (Cyrus–Beck clipping).
+#[inline]
 pub(crate) fn inside_length<const K: usize>(
     p0: DVec<K>,
     p1: DVec<K>,
@@ -45,6 +47,7 @@ pub(crate) fn inside_length<const K: usize>(
 
 /// [`inside_length`] for the rectangle |x| ≤ a, |y| ≤ b (Liang–Barsky: each side's half-plane
 /// is one coordinate bound), with the same tie flags.
+#[inline]
 pub(crate) fn inside_length_rect<const K: usize>(
     p0: DVec<K>,
     p1: DVec<K>,
@@ -112,6 +115,7 @@ pub(crate) fn inside_length_f(p0: Point2, p1: Point2, poly: &[Point2]) -> f64 {
 
 /// The part of the convex polygon `q` inside the rectangle |x| ≤ a, |y| ≤ b (Sutherland–Hodgman
 /// against the rectangle's four sides): up to 8 vertices and their count.
+#[inline]
 pub(crate) fn clip_to_rect<const K: usize>(
     q: &[DVec<K>; 4],
     a: f64,

@@ -4,15 +4,15 @@
 //! first stage), an error estimate that blends an embedded 5th- and 3rd-order solution, and a
 //! 7th-order continuous extension (3 more stages, only for steps that hold a sample).
 //!
-//! Same interface as [`crate::dopri`]: [`Tolerances`], [`StepState`], a [`SampleCursor`] and an
-//! `out(t, y)` callback; only the method differs. On smooth problems the local error is
+//! The same [`SegmentIntegrator`] as [`crate::dopri::DormandPrince`] ([`Tolerances`],
+//! [`StepState`], [`Samples`]); only the method differs. On smooth problems the local error is
 //! O(h⁹) against O(h⁶) for Dormand–Prince 5(4), so at a tight tolerance the steps are several
 //! times longer and each costs 12 (+3) evaluations instead of 6.
 #![allow(clippy::excessive_precision)]
 
 use crate::dopri::{StepState, Tolerances};
 use crate::error::Error;
-use crate::ode::{all_finite, SampleCursor, SolverStats};
+use crate::ode::{all_finite, Samples, SegmentIntegrator};
 
 /// Nodes c_i of the 12 stages, the FSAL stage (c = 1) and the 3 dense-output stages.
 const C: [f64; 16] = [
@@ -100,154 +100,167 @@ fn combine<const N: usize, const S: usize>(y: &[f64; N], h: f64, k: &[[f64; N]; 
     })
 }
 
-/// Integrates y' = f(t, y) from (t0, y0) to t1 (f smooth on [t0, t1]) with DOP853, calling
-/// `out(t, y)` at each sample time of `cursor` in (t0, t1] from the 7th-order dense output.
-///
-/// Error norm (dop853.f): with e5_i = h·Σ ER_j k_ji, e3_i = h·(Σ b_j k_ji − Σ b̃_j k_ji) and
-/// sc_i = `atol` (angles) or `atol + rtol·max(|y0_i|, |y1_i|)`,
-/// err = Σ(e5_i/sc_i)² / √(N·(Σ(e5_i/sc_i)² + 0.01·Σ(e3_i/sc_i)²)) (the 5th-order estimate,
-/// damped where the 3rd-order one says it is too optimistic at large steps). PI step control
-/// of dop853.f with β = 0.04: h_new = h·min(6, max(1/3, 0.9·err^(−(1/8 − 0.2β))·err_prev^β))
-/// after an accepted step (no growth right after a rejection), h·max(1/3, 0.9·err^(−(1/8 −
-/// 0.2β))) after a rejected one; the derivative at the step end is evaluated only once the
-/// step is accepted. Returns y(t1).
-#[allow(clippy::too_many_arguments)]
-pub fn integrate_segment<const N: usize>(
-    f: &impl Fn(f64, &[f64; N]) -> [f64; N],
-    t0: f64,
-    t1: f64,
-    y0: [f64; N],
-    tol: &Tolerances<N>,
-    step: &mut StepState,
-    cursor: &mut SampleCursor<'_>,
-    out: &mut impl FnMut(f64, &[f64; N]),
-    stats: &mut SolverStats,
-) -> Result<[f64; N], Error> {
-    const SAFE: f64 = 0.9;
-    const SHRINK_MIN: f64 = 1.0 / 3.0;
-    const GROW_MAX: f64 = 6.0;
-    // PI control (Gustafsson), β = 0.04 as in dopri5.f: on this model it halves the rejected
-    // steps of dop853.f's default β = 0 where the step sits at the stability boundary
-    const BETA: f64 = 0.04;
-    const EXPO: f64 = 1.0 / 8.0 - 0.2 * BETA;
-    let mut t = t0;
-    let mut y = y0;
-    let mut k = [[0.0; N]; 16];
-    k[0] = f(t, &y);
-    stats.rhs_evals += 1;
-    if !all_finite(&k[0]) {
-        return Err(Error::NonFinite { t_s: t });
-    }
-    let mut h = step.h.min(tol.h_max);
-    let mut rejected_last = false;
-    while t < t1 {
-        step.charge(stats, t)?;
-        let h_min = 1e-14 * t.abs().max(1.0);
-        let last = t + h >= t1 - h_min;
-        let h_try = if last { t1 - t } else { h };
-        macro_rules! stages {
-            ($($s:literal)*) => {$(
-                k[$s] = f(t + C[$s] * h_try, &combine::<N, $s>(&y, h_try, &k));
-            )*};
-        }
-        stages!(1 2 3 4 5 6 7 8 9 10 11);
-        stats.rhs_evals += 11;
-        let y1 = combine::<N, 12>(&y, h_try, &k);
-        let mut sum5 = 0.0;
-        let mut sum3 = 0.0;
-        for i in 0..N {
-            let mut e5 = 0.0;
-            let mut b = 0.0;
-            for j in 0..12 {
-                e5 += ER[j] * k[j][i];
-                b += A[12][j] * k[j][i];
-            }
-            let e3 = b - BHH[0] * k[0][i] - BHH[1] * k[8][i] - BHH[2] * k[11][i];
-            let sc = if tol.absolute_only[i] {
-                tol.atol
-            } else {
-                tol.atol + tol.rtol * y[i].abs().max(y1[i].abs())
-            };
-            sum5 += (e5 / sc) * (e5 / sc);
-            sum3 += (e3 / sc) * (e3 / sc);
-        }
-        let deno = sum5 + 0.01 * sum3;
-        let deno = if deno > 0.0 { deno } else { 1.0 };
-        let err = h_try.abs() * sum5 / (N as f64 * deno).sqrt();
-        if !err.is_finite() || !all_finite(&y1) {
-            stats.rejected += 1;
-            h = 0.2 * h_try;
-            rejected_last = true;
-            if h < h_min {
-                return Err(Error::NonFinite { t_s: t });
-            }
-            continue;
-        }
-        let fac11 = err.max(1e-300).powf(EXPO);
-        let fac = SAFE / fac11;
-        if err > 1.0 {
-            stats.rejected += 1;
-            h = h_try * fac.clamp(SHRINK_MIN, 1.0);
-            rejected_last = true;
-            if h < h_min {
-                return Err(Error::StepSizeTooSmall { t_s: t, step_s: h });
-            }
-            continue;
-        }
-        let t_new = if last { t1 } else { t + h_try };
-        k[12] = f(t_new, &y1);
+/// DOP853 as a [`SegmentIntegrator`]: its tolerances, and the step state carried from one
+/// segment to the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dop853<const N: usize> {
+    /// Tolerances and the largest step.
+    pub tol: Tolerances<N>,
+    /// The step to try next, the PI controller's memory and the step budget.
+    pub step: StepState,
+}
+
+impl<const N: usize> SegmentIntegrator<N> for Dop853<N> {
+    /// Integrates y' = f(t, y) from (t0, y0) to t1 (f smooth on [t0, t1]) with DOP853, calling
+    /// `out(t, y)` at each sample time of `cursor` in (t0, t1] from the 7th-order dense output.
+    ///
+    /// Error norm (dop853.f): with e5_i = h·Σ ER_j k_ji, e3_i = h·(Σ b_j k_ji − Σ b̃_j k_ji) and
+    /// sc_i = `atol` (angles) or `atol + rtol·max(|y0_i|, |y1_i|)`,
+    /// err = Σ(e5_i/sc_i)² / √(N·(Σ(e5_i/sc_i)² + 0.01·Σ(e3_i/sc_i)²)) (the 5th-order estimate,
+    /// damped where the 3rd-order one says it is too optimistic at large steps). PI step control
+    /// of dop853.f with β = 0.04: h_new = h·min(6, max(1/3, 0.9·err^(−(1/8 − 0.2β))·err_prev^β))
+    /// after an accepted step (no growth right after a rejection), h·max(1/3, 0.9·err^(−(1/8 −
+    /// 0.2β))) after a rejected one; the derivative at the step end is evaluated only once the
+    /// step is accepted. Returns y(t1).
+    fn integrate_segment(
+        &mut self,
+        f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+        t0: f64,
+        t1: f64,
+        y0: [f64; N],
+        samples: &mut Samples<'_, '_, N>,
+    ) -> Result<[f64; N], Error> {
+        let (tol, step) = (&self.tol, &mut self.step);
+        let Samples {
+            cursor, out, stats, ..
+        } = samples;
+
+        const SAFE: f64 = 0.9;
+        const SHRINK_MIN: f64 = 1.0 / 3.0;
+        const GROW_MAX: f64 = 6.0;
+        // PI control (Gustafsson), β = 0.04 as in dopri5.f: on this model it halves the rejected
+        // steps of dop853.f's default β = 0 where the step sits at the stability boundary
+        const BETA: f64 = 0.04;
+        const EXPO: f64 = 1.0 / 8.0 - 0.2 * BETA;
+        let mut t = t0;
+        let mut y = y0;
+        let mut k = [[0.0; N]; 16];
+        k[0] = f(t, &y);
         stats.rhs_evals += 1;
-        if !all_finite(&k[12]) {
-            stats.rejected += 1;
-            h = 0.2 * h_try;
-            rejected_last = true;
-            if h < h_min {
-                return Err(Error::NonFinite { t_s: t });
+        if !all_finite(&k[0]) {
+            return Err(Error::NonFinite { t_s: t });
+        }
+        let mut h = step.h.min(tol.h_max);
+        let mut rejected_last = false;
+        while t < t1 {
+            step.charge(stats, t)?;
+            let h_min = 1e-14 * t.abs().max(1.0);
+            let last = t + h >= t1 - h_min;
+            let h_try = if last { t1 - t } else { h };
+            macro_rules! stages {
+                ($($s:literal)*) => {$(
+                    k[$s] = f(t + C[$s] * h_try, &combine::<N, $s>(&y, h_try, &k));
+                )*};
             }
-            continue;
-        }
-        stats.steps += 1;
-        // dense output for samples in (t, t_new]: 3 more stages, then the 7th-order polynomial
-        // y(s) = y0 + s(F0 + (1−s)(F1 + s(F2 + (1−s)(F3 + s(F4 + (1−s)(F5 + s·F6)))))).
-        let mut dense: Option<[[f64; N]; 7]> = None;
-        while let Some(ts) = cursor.pop_until(t_new) {
-            let r = dense.get_or_insert_with(|| {
-                stages!(13 14 15);
-                stats.rhs_evals += 3;
-                let f0: [f64; N] = std::array::from_fn(|i| y1[i] - y[i]);
-                let f1: [f64; N] = std::array::from_fn(|i| h_try * k[0][i] - f0[i]);
-                let f2: [f64; N] =
-                    std::array::from_fn(|i| 2.0 * f0[i] - h_try * (k[12][i] + k[0][i]));
-                let d = |r: usize| -> [f64; N] {
-                    std::array::from_fn(|i| {
-                        let mut acc = 0.0;
-                        for j in 0..16 {
-                            acc += D[r][j] * k[j][i];
-                        }
-                        h_try * acc
-                    })
+            stages!(1 2 3 4 5 6 7 8 9 10 11);
+            stats.rhs_evals += 11;
+            let y1 = combine::<N, 12>(&y, h_try, &k);
+            let mut sum5 = 0.0;
+            let mut sum3 = 0.0;
+            for i in 0..N {
+                let mut e5 = 0.0;
+                let mut b = 0.0;
+                for j in 0..12 {
+                    e5 += ER[j] * k[j][i];
+                    b += A[12][j] * k[j][i];
+                }
+                let e3 = b - BHH[0] * k[0][i] - BHH[1] * k[8][i] - BHH[2] * k[11][i];
+                let sc = if tol.absolute_only[i] {
+                    tol.atol
+                } else {
+                    tol.atol + tol.rtol * y[i].abs().max(y1[i].abs())
                 };
-                [f0, f1, f2, d(0), d(1), d(2), d(3)]
-            });
-            let s = ((ts - t) / h_try).clamp(0.0, 1.0);
-            let s1 = 1.0 - s;
-            let v: [f64; N] = std::array::from_fn(|i| {
-                let inner = r[3][i] + s * (r[4][i] + s1 * (r[5][i] + s * r[6][i]));
-                y[i] + s * (r[0][i] + s1 * (r[1][i] + s * (r[2][i] + s1 * inner)))
-            });
-            out(ts, &v);
+                sum5 += (e5 / sc) * (e5 / sc);
+                sum3 += (e3 / sc) * (e3 / sc);
+            }
+            let deno = sum5 + 0.01 * sum3;
+            let deno = if deno > 0.0 { deno } else { 1.0 };
+            let err = h_try.abs() * sum5 / (N as f64 * deno).sqrt();
+            if !err.is_finite() || !all_finite(&y1) {
+                stats.rejected += 1;
+                h = 0.2 * h_try;
+                rejected_last = true;
+                if h < h_min {
+                    return Err(Error::NonFinite { t_s: t });
+                }
+                continue;
+            }
+            let fac11 = err.max(1e-300).powf(EXPO);
+            let fac = SAFE / fac11;
+            if err > 1.0 {
+                stats.rejected += 1;
+                h = h_try * fac.clamp(SHRINK_MIN, 1.0);
+                rejected_last = true;
+                if h < h_min {
+                    return Err(Error::StepSizeTooSmall { t_s: t, step_s: h });
+                }
+                continue;
+            }
+            let t_new = if last { t1 } else { t + h_try };
+            k[12] = f(t_new, &y1);
+            stats.rhs_evals += 1;
+            if !all_finite(&k[12]) {
+                stats.rejected += 1;
+                h = 0.2 * h_try;
+                rejected_last = true;
+                if h < h_min {
+                    return Err(Error::NonFinite { t_s: t });
+                }
+                continue;
+            }
+            stats.steps += 1;
+            // dense output for samples in (t, t_new]: 3 more stages, then the 7th-order polynomial
+            // y(s) = y0 + s(F0 + (1−s)(F1 + s(F2 + (1−s)(F3 + s(F4 + (1−s)(F5 + s·F6)))))).
+            let mut dense: Option<[[f64; N]; 7]> = None;
+            while let Some(ts) = cursor.pop_until(t_new) {
+                let r = dense.get_or_insert_with(|| {
+                    stages!(13 14 15);
+                    stats.rhs_evals += 3;
+                    let f0: [f64; N] = std::array::from_fn(|i| y1[i] - y[i]);
+                    let f1: [f64; N] = std::array::from_fn(|i| h_try * k[0][i] - f0[i]);
+                    let f2: [f64; N] =
+                        std::array::from_fn(|i| 2.0 * f0[i] - h_try * (k[12][i] + k[0][i]));
+                    let d = |r: usize| -> [f64; N] {
+                        std::array::from_fn(|i| {
+                            let mut acc = 0.0;
+                            for j in 0..16 {
+                                acc += D[r][j] * k[j][i];
+                            }
+                            h_try * acc
+                        })
+                    };
+                    [f0, f1, f2, d(0), d(1), d(2), d(3)]
+                });
+                let s = ((ts - t) / h_try).clamp(0.0, 1.0);
+                let s1 = 1.0 - s;
+                let v: [f64; N] = std::array::from_fn(|i| {
+                    let inner = r[3][i] + s * (r[4][i] + s1 * (r[5][i] + s * r[6][i]));
+                    y[i] + s * (r[0][i] + s1 * (r[1][i] + s * (r[2][i] + s1 * inner)))
+                });
+                out(ts, &v);
+            }
+            let grow = (SAFE / (fac11 / step.err_prev.powf(BETA))).clamp(SHRINK_MIN, GROW_MAX);
+            let grow = if rejected_last { grow.min(1.0) } else { grow };
+            step.err_prev = err.max(1e-4);
+            rejected_last = false;
+            if !last {
+                h = (h_try * grow).min(tol.h_max);
+            }
+            t = t_new;
+            y = y1;
+            k[0] = k[12];
         }
-        let grow = (SAFE / (fac11 / step.err_prev.powf(BETA))).clamp(SHRINK_MIN, GROW_MAX);
-        let grow = if rejected_last { grow.min(1.0) } else { grow };
-        step.err_prev = err.max(1e-4);
-        rejected_last = false;
-        if !last {
-            h = (h_try * grow).min(tol.h_max);
-        }
-        t = t_new;
-        y = y1;
-        k[0] = k[12];
+        step.h = h;
+        Ok(y)
     }
-    step.h = h;
-    Ok(y)
 }

@@ -3,7 +3,7 @@
 //! `dopri5.f` for samples between steps.
 
 use crate::error::Error;
-use crate::ode::{all_finite, SampleCursor, SolverStats};
+use crate::ode::{all_finite, Samples, SegmentIntegrator, SolverStats};
 
 const C2: f64 = 1.0 / 5.0;
 const C3: f64 = 3.0 / 10.0;
@@ -97,126 +97,142 @@ impl StepState {
     }
 }
 
-/// Integrates y' = f(t, y) from (t0, y0) to t1 (f must be smooth on [t0, t1]; discontinuities
-/// belong at segment ends), calling `out(t, y)` at each sample time of `cursor` in (t0, t1]
-/// from the dense output. Step control is Hairer's PI controller of `dopri5.f` (β = 0.04):
-/// h_new = h·clamp(0.9·err^(−(0.2 − 0.75β))·err_prev^β, 0.2, 5) after an accepted step
-/// (no growth right after a rejection), h·max(0.9·err^(−(0.2 − 0.75β)), 0.2) after a rejected
-/// one, with the RMS error norm err = √(mean((h·Σ e_j k_j / sc_i)²)). Returns y(t1).
-#[allow(clippy::too_many_arguments)]
-pub fn integrate_segment<const N: usize>(
-    f: &impl Fn(f64, &[f64; N]) -> [f64; N],
-    t0: f64,
-    t1: f64,
-    y0: [f64; N],
-    tol: &Tolerances<N>,
-    step: &mut StepState,
-    cursor: &mut SampleCursor<'_>,
-    out: &mut impl FnMut(f64, &[f64; N]),
-    stats: &mut SolverStats,
-) -> Result<[f64; N], Error> {
-    let mut t = t0;
-    let mut y = y0;
-    let mut k1 = f(t, &y);
-    stats.rhs_evals += 1;
-    if !all_finite(&k1) {
-        return Err(Error::NonFinite { t_s: t });
-    }
-    let mut h = step.h.min(tol.h_max);
-    let mut rejected_last = false;
-    const BETA: f64 = 0.04;
-    const EXPO: f64 = 0.2 - 0.75 * BETA;
-    while t < t1 {
-        step.charge(stats, t)?;
-        let h_min = 1e-14 * t.abs().max(1.0);
-        let last = t + h >= t1 - h_min;
-        let h_try = if last { t1 - t } else { h };
-        let lin = |terms: &[(f64, &[f64; N])]| -> [f64; N] {
-            std::array::from_fn(|i| y[i] + h_try * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
-        };
-        let k2 = f(t + C2 * h_try, &lin(&[(A21, &k1)]));
-        let k3 = f(t + C3 * h_try, &lin(&[(A31, &k1), (A32, &k2)]));
-        let k4 = f(t + C4 * h_try, &lin(&[(A41, &k1), (A42, &k2), (A43, &k3)]));
-        let k5 = f(
-            t + C5 * h_try,
-            &lin(&[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
-        );
-        let k6 = f(
-            t + h_try,
-            &lin(&[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
-        );
-        let y1 = lin(&[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
-        let t_new = if last { t1 } else { t + h_try };
-        let k7 = f(t_new, &y1);
-        stats.rhs_evals += 6;
-        let mut sum = 0.0;
-        for i in 0..N {
-            let e = h_try
-                * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
-            let sc = if tol.absolute_only[i] {
-                tol.atol
-            } else {
-                tol.atol + tol.rtol * y[i].abs().max(y1[i].abs())
+/// Dormand–Prince 5(4) as a [`SegmentIntegrator`]: its tolerances, and the step state carried
+/// from one segment to the next.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DormandPrince<const N: usize> {
+    /// Tolerances and the largest step.
+    pub tol: Tolerances<N>,
+    /// The step to try next, the PI controller's memory and the step budget.
+    pub step: StepState,
+}
+
+impl<const N: usize> SegmentIntegrator<N> for DormandPrince<N> {
+    /// Integrates y' = f(t, y) from (t0, y0) to t1 (f must be smooth on [t0, t1]; discontinuities
+    /// belong at segment ends), calling `out(t, y)` at each sample time of `cursor` in (t0, t1]
+    /// from the dense output. Step control is Hairer's PI controller of `dopri5.f` (β = 0.04):
+    /// h_new = h·clamp(0.9·err^(−(0.2 − 0.75β))·err_prev^β, 0.2, 5) after an accepted step
+    /// (no growth right after a rejection), h·max(0.9·err^(−(0.2 − 0.75β)), 0.2) after a rejected
+    /// one, with the RMS error norm err = √(mean((h·Σ e_j k_j / sc_i)²)). Returns y(t1).
+    fn integrate_segment(
+        &mut self,
+        f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+        t0: f64,
+        t1: f64,
+        y0: [f64; N],
+        samples: &mut Samples<'_, '_, N>,
+    ) -> Result<[f64; N], Error> {
+        let (tol, step) = (&self.tol, &mut self.step);
+        let Samples {
+            cursor, out, stats, ..
+        } = samples;
+
+        let mut t = t0;
+        let mut y = y0;
+        let mut k1 = f(t, &y);
+        stats.rhs_evals += 1;
+        if !all_finite(&k1) {
+            return Err(Error::NonFinite { t_s: t });
+        }
+        let mut h = step.h.min(tol.h_max);
+        let mut rejected_last = false;
+        const BETA: f64 = 0.04;
+        const EXPO: f64 = 0.2 - 0.75 * BETA;
+        while t < t1 {
+            step.charge(stats, t)?;
+            let h_min = 1e-14 * t.abs().max(1.0);
+            let last = t + h >= t1 - h_min;
+            let h_try = if last { t1 - t } else { h };
+            let lin = |terms: &[(f64, &[f64; N])]| -> [f64; N] {
+                std::array::from_fn(|i| {
+                    y[i] + h_try * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>()
+                })
             };
-            sum += (e / sc) * (e / sc);
-        }
-        let err = (sum / N as f64).sqrt();
-        if !err.is_finite() || !all_finite(&y1) || !all_finite(&k7) {
-            stats.rejected += 1;
-            h = 0.2 * h_try;
-            rejected_last = true;
-            if h < h_min {
-                return Err(Error::NonFinite { t_s: t });
+            let k2 = f(t + C2 * h_try, &lin(&[(A21, &k1)]));
+            let k3 = f(t + C3 * h_try, &lin(&[(A31, &k1), (A32, &k2)]));
+            let k4 = f(t + C4 * h_try, &lin(&[(A41, &k1), (A42, &k2), (A43, &k3)]));
+            let k5 = f(
+                t + C5 * h_try,
+                &lin(&[(A51, &k1), (A52, &k2), (A53, &k3), (A54, &k4)]),
+            );
+            let k6 = f(
+                t + h_try,
+                &lin(&[(A61, &k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]),
+            );
+            let y1 = lin(&[(A71, &k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+            let t_new = if last { t1 } else { t + h_try };
+            let k7 = f(t_new, &y1);
+            stats.rhs_evals += 6;
+            let mut sum = 0.0;
+            for i in 0..N {
+                let e = h_try
+                    * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+                let sc = if tol.absolute_only[i] {
+                    tol.atol
+                } else {
+                    tol.atol + tol.rtol * y[i].abs().max(y1[i].abs())
+                };
+                sum += (e / sc) * (e / sc);
             }
-            continue;
-        }
-        if err > 1.0 {
-            stats.rejected += 1;
-            h = h_try * (0.9 * err.powf(-EXPO)).clamp(0.2, 1.0);
-            rejected_last = true;
-            if h < h_min {
-                return Err(Error::StepSizeTooSmall { t_s: t, step_s: h });
+            let err = (sum / N as f64).sqrt();
+            if !err.is_finite() || !all_finite(&y1) || !all_finite(&k7) {
+                stats.rejected += 1;
+                h = 0.2 * h_try;
+                rejected_last = true;
+                if h < h_min {
+                    return Err(Error::NonFinite { t_s: t });
+                }
+                continue;
             }
-            continue;
-        }
-        stats.steps += 1;
-        // dense output coefficients for samples in (t, t_new]
-        let mut dense: Option<[[f64; N]; 5]> = None;
-        while let Some(ts) = cursor.pop_until(t_new) {
-            let r = dense.get_or_insert_with(|| {
-                let r1 = y;
-                let r2: [f64; N] = std::array::from_fn(|i| y1[i] - y[i]);
-                let r3: [f64; N] = std::array::from_fn(|i| h_try * k1[i] - r2[i]);
-                let r4: [f64; N] = std::array::from_fn(|i| r2[i] - h_try * k7[i] - r3[i]);
-                let r5: [f64; N] = std::array::from_fn(|i| {
-                    h_try
-                        * (D1 * k1[i]
-                            + D3 * k3[i]
-                            + D4 * k4[i]
-                            + D5 * k5[i]
-                            + D6 * k6[i]
-                            + D7 * k7[i])
+            if err > 1.0 {
+                stats.rejected += 1;
+                h = h_try * (0.9 * err.powf(-EXPO)).clamp(0.2, 1.0);
+                rejected_last = true;
+                if h < h_min {
+                    return Err(Error::StepSizeTooSmall { t_s: t, step_s: h });
+                }
+                continue;
+            }
+            stats.steps += 1;
+            // dense output coefficients for samples in (t, t_new]
+            let mut dense: Option<[[f64; N]; 5]> = None;
+            while let Some(ts) = cursor.pop_until(t_new) {
+                let r = dense.get_or_insert_with(|| {
+                    let r1 = y;
+                    let r2: [f64; N] = std::array::from_fn(|i| y1[i] - y[i]);
+                    let r3: [f64; N] = std::array::from_fn(|i| h_try * k1[i] - r2[i]);
+                    let r4: [f64; N] = std::array::from_fn(|i| r2[i] - h_try * k7[i] - r3[i]);
+                    let r5: [f64; N] = std::array::from_fn(|i| {
+                        h_try
+                            * (D1 * k1[i]
+                                + D3 * k3[i]
+                                + D4 * k4[i]
+                                + D5 * k5[i]
+                                + D6 * k6[i]
+                                + D7 * k7[i])
+                    });
+                    [r1, r2, r3, r4, r5]
                 });
-                [r1, r2, r3, r4, r5]
-            });
-            let s = ((ts - t) / h_try).clamp(0.0, 1.0);
-            let s1 = 1.0 - s;
-            let v: [f64; N] = std::array::from_fn(|i| {
-                r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])))
-            });
-            out(ts, &v);
+                let s = ((ts - t) / h_try).clamp(0.0, 1.0);
+                let s1 = 1.0 - s;
+                let v: [f64; N] = std::array::from_fn(|i| {
+                    r[0][i] + s * (r[1][i] + s1 * (r[2][i] + s * (r[3][i] + s1 * r[4][i])))
+                });
+                out(ts, &v);
+            }
+            let grow =
+                (0.9 * err.max(1e-10).powf(-EXPO) * step.err_prev.powf(BETA)).clamp(0.2, 5.0);
+            step.err_prev = err.max(1e-4);
+            let grow = if rejected_last { grow.min(1.0) } else { grow };
+            rejected_last = false;
+            if !last {
+                h = (h_try * grow).min(tol.h_max);
+            }
+            t = t_new;
+            y = y1;
+            k1 = k7;
         }
-        let grow = (0.9 * err.max(1e-10).powf(-EXPO) * step.err_prev.powf(BETA)).clamp(0.2, 5.0);
-        step.err_prev = err.max(1e-4);
-        let grow = if rejected_last { grow.min(1.0) } else { grow };
-        rejected_last = false;
-        if !last {
-            h = (h_try * grow).min(tol.h_max);
-        }
-        t = t_new;
-        y = y1;
-        k1 = k7;
+        step.h = h;
+        Ok(y)
     }
-    step.h = h;
-    Ok(y)
 }

@@ -4,8 +4,9 @@
 //!   implementing [`rmct_core::Simulator`]; samples at the scenario's fixed interval. Built
 //!   from a design or from plain [`ReducedParams`] (no design file needed).
 //! - [`options`]: [`ReducedOptions`], [`Integrator`] (RK4, Dormand–Prince 5(4) or 8(5,3)), locked motor.
-//! - [`rk4`], [`dopri`], [`dop853`], [`ode`]: the three deterministic integrators and what they
-//!   share.
+//! - [`rk4`], [`dopri`], [`dop853`], [`ode`]: the three deterministic integrators
+//!   ([`rk4::Rk4`], [`dopri::DormandPrince`], [`dop853::Dop853`]) and what they share, the
+//!   [`ode::SegmentIntegrator`] trait they implement.
 //! - [`identify`]: identification of a prototype from measurements — least squares on steady
 //!   states (eqs. 16–17) and inertia from the step-response rise time (§IV-C).
 #![warn(missing_docs)]

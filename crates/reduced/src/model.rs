@@ -17,12 +17,12 @@
 //! carries the torque the servo must deliver, τ_s = I_y23·α̈ + Γ_Ff(α̇) − T_α (the law's fork
 //! torque T_α: the magnetic holding torque), and eq. 11 as printed as a separate column.
 
-use crate::dop853;
-use crate::dopri::{self, StepState, Tolerances};
+use crate::dop853::Dop853;
+use crate::dopri::{DormandPrince, StepState, Tolerances};
 use crate::error::Error;
-use crate::ode::{SampleCursor, SolverStats};
+use crate::ode::{Samples, SegmentIntegrator, SolverStats};
 use crate::options::{Integrator, ReducedOptions};
-use crate::rk4;
+use crate::rk4::{self, Rk4};
 use rmct_core::drive::DriveParams;
 use rmct_core::journal::{quasi_static_moment_nm, JournalParams};
 use rmct_core::propeller_load::thrust_components_n;
@@ -374,7 +374,7 @@ impl ReducedModel {
         &self,
         coupling: &dyn CouplingLaw,
         scenario: &Scenario,
-        mut out: &mut dyn FnMut(f64, &State),
+        out: &mut dyn FnMut(f64, &State),
     ) -> Result<SolverStats, Error> {
         scenario.validate()?;
         if let Integrator::Rk4 { dt_s } = self.options.integrator {
@@ -385,61 +385,83 @@ impl ReducedModel {
             .map(|k| k as f64 * scenario.sample_interval_s)
             .collect();
         let t_end = times[n];
-        let mut y = self.initial_state(scenario);
+        let y = self.initial_state(scenario);
         out(0.0, &y);
-        let mut stats = SolverStats::default();
         if n == 0 {
-            return Ok(stats);
+            return Ok(SolverStats::default());
         }
-        let mut cursor = SampleCursor::new(&times[1..]);
-        let mut step = StepState::new(1e-5).with_budget(crate::ode::step_budget(t_end));
-        let breaks = breakpoints(scenario, t_end);
+        let mut samples = Samples::new(&times[1..], out);
+        let step = StepState::new(1e-5).with_budget(crate::ode::step_budget(t_end));
+        let tol = |rtol, atol, h_max| Tolerances {
+            rtol,
+            atol,
+            h_max,
+            absolute_only: [true, true, false, false, false],
+        };
+        match self.options.integrator {
+            Integrator::Rk4 { dt_s } => self.integrate_segments(
+                &mut Rk4 { dt_s },
+                coupling,
+                scenario,
+                y,
+                t_end,
+                &mut samples,
+            ),
+            Integrator::DormandPrince {
+                rtol,
+                atol,
+                h_max_s,
+            } => self.integrate_segments(
+                &mut DormandPrince {
+                    tol: tol(rtol, atol, h_max_s),
+                    step,
+                },
+                coupling,
+                scenario,
+                y,
+                t_end,
+                &mut samples,
+            ),
+            Integrator::Dop853 {
+                rtol,
+                atol,
+                h_max_s,
+            } => self.integrate_segments(
+                &mut Dop853 {
+                    tol: tol(rtol, atol, h_max_s),
+                    step,
+                },
+                coupling,
+                scenario,
+                y,
+                t_end,
+                &mut samples,
+            ),
+        }?;
+        debug_assert!(samples.cursor.done());
+        Ok(samples.stats)
+    }
+
+    /// Integrates from the initial state `y` to `t_end` over the segments between the
+    /// scenario's breakpoints (voltage steps, α-profile corners) with `integrator`, writing the
+    /// samples.
+    fn integrate_segments(
+        &self,
+        integrator: &mut impl SegmentIntegrator<STATE_LEN>,
+        coupling: &dyn CouplingLaw,
+        scenario: &Scenario,
+        mut y: State,
+        t_end: f64,
+        samples: &mut Samples<'_, '_, STATE_LEN>,
+    ) -> Result<(), Error> {
         let mut t0 = 0.0;
-        for &t1 in &breaks {
+        for &t1 in &breakpoints(scenario, t_end) {
             let u = scenario.voltage.at(0.5 * (t0 + t1));
             let f = |t: f64, y: &State| self.derivatives(coupling, scenario, u, t, y);
-            y = match self.options.integrator {
-                Integrator::Rk4 { dt_s } => {
-                    rk4::integrate_segment(&f, t0, t1, y, dt_s, &mut cursor, &mut out, &mut stats)?
-                }
-                Integrator::DormandPrince {
-                    rtol,
-                    atol,
-                    h_max_s,
-                }
-                | Integrator::Dop853 {
-                    rtol,
-                    atol,
-                    h_max_s,
-                } => {
-                    let tol = Tolerances {
-                        rtol,
-                        atol,
-                        h_max: h_max_s,
-                        absolute_only: [true, true, false, false, false],
-                    };
-                    let pair = if matches!(self.options.integrator, Integrator::Dop853 { .. }) {
-                        dop853::integrate_segment
-                    } else {
-                        dopri::integrate_segment
-                    };
-                    pair(
-                        &f,
-                        t0,
-                        t1,
-                        y,
-                        &tol,
-                        &mut step,
-                        &mut cursor,
-                        &mut out,
-                        &mut stats,
-                    )?
-                }
-            };
+            y = integrator.integrate_segment(&f, t0, t1, y, samples)?;
             t0 = t1;
         }
-        debug_assert!(cursor.done());
-        Ok(stats)
+        Ok(())
     }
 }
 

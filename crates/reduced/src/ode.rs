@@ -1,5 +1,50 @@
-//! What both integrators share: solver statistics, the sampling cursor and cubic Hermite
+//! What the three integrators share: the [`SegmentIntegrator`] trait they implement
+//! ([`crate::rk4::Rk4`], [`crate::dopri::DormandPrince`], [`crate::dop853::Dop853`]), where a
+//! segment's samples go ([`Samples`]), solver statistics, the step budget and cubic Hermite
 //! interpolation between step ends.
+
+use crate::error::Error;
+
+/// An explicit Runge–Kutta method that integrates one smooth segment of an N-component ODE.
+///
+/// The method's own settings (a fixed step, or tolerances and the step size carried from
+/// segment to segment) live in the implementing value, so that a run is a loop over the
+/// segments between breakpoints with one call each.
+pub trait SegmentIntegrator<const N: usize> {
+    /// Integrates y' = f(t, y) from (t0, y0) to t1 (f smooth on [t0, t1]; discontinuities
+    /// belong at segment ends), calling `samples.out(t, y)` at each sample time of
+    /// `samples.cursor` in (t0, t1] and adding the work to `samples.stats`. Returns y(t1).
+    fn integrate_segment(
+        &mut self,
+        f: &impl Fn(f64, &[f64; N]) -> [f64; N],
+        t0: f64,
+        t1: f64,
+        y0: [f64; N],
+        samples: &mut Samples<'_, '_, N>,
+    ) -> Result<[f64; N], Error>;
+}
+
+/// Where an integration's output goes: the sample times not yet written, the callback that
+/// receives each sample, and the work done so far.
+pub struct Samples<'t, 'o, const N: usize> {
+    /// Sample times not yet written.
+    pub cursor: SampleCursor<'t>,
+    /// Receives (t, y) at each sample time, in order.
+    pub out: &'o mut dyn FnMut(f64, &[f64; N]),
+    /// Steps, rejections and right-hand-side evaluations.
+    pub stats: SolverStats,
+}
+
+impl<'t, 'o, const N: usize> Samples<'t, 'o, N> {
+    /// Samples at `times` (increasing) into `out`, with zero statistics.
+    pub fn new(times: &'t [f64], out: &'o mut dyn FnMut(f64, &[f64; N])) -> Self {
+        Self {
+            cursor: SampleCursor::new(times),
+            out,
+            stats: SolverStats::default(),
+        }
+    }
+}
 
 /// Work done by an integration.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -6,9 +6,10 @@ mod common;
 use common::{prototype, rpm};
 use rmct_core::slip::detect_slip;
 use rmct_core::{Scenario, TimeSeries};
-use rmct_reduced::dopri::{self, StepState, Tolerances};
-use rmct_reduced::ode::{SampleCursor, SolverStats};
-use rmct_reduced::{dop853, Integrator, ReducedModel, ReducedOptions};
+use rmct_reduced::dop853::Dop853;
+use rmct_reduced::dopri::{DormandPrince, StepState, Tolerances};
+use rmct_reduced::ode::{Samples, SegmentIntegrator, SolverStats};
+use rmct_reduced::{Integrator, ReducedModel, ReducedOptions};
 use std::f64::consts::PI;
 
 /// y' = y·cos t, y(0) = 1: y = exp(sin t) (non-autonomous, nonlinear solution).
@@ -28,27 +29,23 @@ fn dop853_errors<const N: usize>(
     let times: Vec<f64> = (1..=(t1 * 100.0).round() as usize)
         .map(|k| k as f64 * 0.01)
         .collect();
-    let mut cursor = SampleCursor::new(&times);
-    let mut stats = SolverStats::default();
     let mut sample_err: f64 = 0.0;
-    let y1 = dop853::integrate_segment(
-        f,
-        0.0,
-        t1,
-        exact(0.0),
-        tol,
-        &mut StepState::new(h0),
-        &mut cursor,
-        &mut |t, y: &[f64; N]| {
-            let e = exact(t);
-            for i in 0..N {
-                sample_err = sample_err.max((y[i] - e[i]).abs());
-            }
-        },
-        &mut stats,
-    )
-    .unwrap();
-    assert!(cursor.done());
+    let mut out = |t, y: &[f64; N]| {
+        let e = exact(t);
+        for i in 0..N {
+            sample_err = sample_err.max((y[i] - e[i]).abs());
+        }
+    };
+    let mut samples = Samples::new(&times, &mut out);
+    let mut dop = Dop853 {
+        tol: *tol,
+        step: StepState::new(h0),
+    };
+    let y1 = dop
+        .integrate_segment(f, 0.0, t1, exact(0.0), &mut samples)
+        .unwrap();
+    assert!(samples.cursor.done());
+    let stats = samples.stats;
     let e = exact(t1);
     let end_err = (0..N).map(|i| (y1[i] - e[i]).abs()).fold(0.0, f64::max);
     (end_err, sample_err, stats)
@@ -126,20 +123,15 @@ fn dop853_meets_tolerance_with_fewer_steps_than_dormand_prince() {
     let per_decade = (steps[2] / steps[0]).powf(0.25);
     assert!((1.15..1.5).contains(&per_decade), "{steps:?}");
     let times: Vec<f64> = (1..=2000).map(|k| k as f64 * 0.01).collect();
-    let mut cursor = SampleCursor::new(&times);
-    let mut dp = SolverStats::default();
-    dopri::integrate_segment(
-        &growth,
-        0.0,
-        20.0,
-        [1.0],
-        &tol(1e-10),
-        &mut StepState::new(1e-3),
-        &mut cursor,
-        &mut |_, _| {},
-        &mut dp,
-    )
+    let mut ignore = |_, _: &[f64; 1]| {};
+    let mut samples = Samples::new(&times, &mut ignore);
+    DormandPrince {
+        tol: tol(1e-10),
+        step: StepState::new(1e-3),
+    }
+    .integrate_segment(&growth, 0.0, 20.0, [1.0], &mut samples)
     .unwrap();
+    let dp = samples.stats;
     assert!(dp.steps as f64 > 3.0 * steps[2], "{dp:?} vs {steps:?}");
 }
 

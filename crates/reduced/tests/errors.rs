@@ -5,8 +5,9 @@ mod common;
 use common::prototype;
 use rmct_core::scenario::VoltageProfile;
 use rmct_core::{Scenario, Simulator};
-use rmct_reduced::dopri::{self, StepState, Tolerances};
-use rmct_reduced::ode::{SampleCursor, SolverStats};
+use rmct_reduced::dop853::Dop853;
+use rmct_reduced::dopri::{DormandPrince, StepState, Tolerances};
+use rmct_reduced::ode::{Samples, SegmentIntegrator};
 use rmct_reduced::{Error, Integrator, ReducedModel, ReducedOptions};
 
 #[test]
@@ -54,16 +55,16 @@ fn blow_up_stops_with_an_error_at_the_singularity() {
         absolute_only: [false],
     };
     let times = [2.0];
-    let r = dopri::integrate_segment(
+    let r = DormandPrince {
+        tol,
+        step: StepState::new(1e-3),
+    }
+    .integrate_segment(
         &|_t, y: &[f64; 1]| [y[0] * y[0]],
         0.0,
         2.0,
         [1.0],
-        &tol,
-        &mut StepState::new(1e-3),
-        &mut SampleCursor::new(&times),
-        &mut |_, _| {},
-        &mut SolverStats::default(),
+        &mut Samples::new(&times, &mut |_, _| {}),
     );
     match r {
         Err(Error::StepSizeTooSmall { t_s, .. }) | Err(Error::NonFinite { t_s }) => {
@@ -122,22 +123,16 @@ fn the_step_budget_ends_an_integration_that_needs_too_many_steps() {
     let w = 1e5;
     let f = |_t: f64, y: &[f64; 2]| [w * y[1], -w * y[0]];
     let times = [10.0];
-    for pair in [
-        dopri::integrate_segment,
-        rmct_reduced::dop853::integrate_segment,
-    ] {
-        let mut stats = SolverStats::default();
-        let r = pair(
-            &f,
-            0.0,
-            10.0,
-            [1.0, 0.0],
-            &tol,
-            &mut StepState::new(1e-6).with_budget(1000),
-            &mut SampleCursor::new(&times),
-            &mut |_, _| {},
-            &mut stats,
-        );
+    let step = StepState::new(1e-6).with_budget(1000);
+    for dop853 in [false, true] {
+        let mut ignore = |_, _: &[f64; 2]| {};
+        let mut samples = Samples::new(&times, &mut ignore);
+        let r = if dop853 {
+            Dop853 { tol, step }.integrate_segment(&f, 0.0, 10.0, [1.0, 0.0], &mut samples)
+        } else {
+            DormandPrince { tol, step }.integrate_segment(&f, 0.0, 10.0, [1.0, 0.0], &mut samples)
+        };
+        let stats = samples.stats;
         match r {
             Err(Error::StepBudget { t_s, steps }) => {
                 assert_eq!(steps, 1000);

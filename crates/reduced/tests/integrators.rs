@@ -7,9 +7,10 @@ use rmct_core::scenario::InitialState;
 use rmct_core::{
     AlphaProfile, AngleState, CouplingLaw, FemFit, Projection, Scenario, Simulator, TimeSeries,
 };
-use rmct_reduced::dopri::{self, StepState, Tolerances};
-use rmct_reduced::ode::{SampleCursor, SolverStats};
-use rmct_reduced::{rk4, Integrator, ReducedModel, ReducedOptions};
+use rmct_reduced::dopri::{DormandPrince, StepState, Tolerances};
+use rmct_reduced::ode::{Samples, SegmentIntegrator, SolverStats};
+use rmct_reduced::rk4::Rk4;
+use rmct_reduced::{Integrator, ReducedModel, ReducedOptions};
 
 /// y'' = −y, y(0) = 1, y'(0) = 0: y = cos t. Max error over samples every 0.05 s up to 10 s.
 fn oscillator_error(
@@ -33,20 +34,11 @@ fn osc(_t: f64, y: &[f64; 2]) -> [f64; 2] {
 fn rk4_is_fourth_order() {
     let run = |dt: f64| {
         oscillator_error(|times, out| {
-            let mut c = SampleCursor::new(times);
-            let mut s = SolverStats::default();
-            rk4::integrate_segment(
-                &osc,
-                0.0,
-                10.0,
-                [1.0, 0.0],
-                dt,
-                &mut c,
-                &mut |t, y| out(t, y),
-                &mut s,
-            )
-            .unwrap();
-            s
+            let mut samples = Samples::new(times, out);
+            Rk4 { dt_s: dt }
+                .integrate_segment(&osc, 0.0, 10.0, [1.0, 0.0], &mut samples)
+                .unwrap();
+            samples.stats
         })
         .0
     };
@@ -61,27 +53,20 @@ fn rk4_is_fourth_order() {
 fn dormand_prince_meets_tolerance() {
     let run = |tol: f64| {
         oscillator_error(|times, out| {
-            let mut c = SampleCursor::new(times);
-            let mut s = SolverStats::default();
             let t = Tolerances {
                 rtol: tol,
                 atol: tol,
                 h_max: 1.0,
                 absolute_only: [false; 2],
             };
-            dopri::integrate_segment(
-                &osc,
-                0.0,
-                10.0,
-                [1.0, 0.0],
-                &t,
-                &mut StepState::new(1e-3),
-                &mut c,
-                &mut |t, y| out(t, y),
-                &mut s,
-            )
+            let mut samples = Samples::new(times, out);
+            DormandPrince {
+                tol: t,
+                step: StepState::new(1e-3),
+            }
+            .integrate_segment(&osc, 0.0, 10.0, [1.0, 0.0], &mut samples)
             .unwrap();
-            s
+            samples.stats
         })
     };
     let (e6, s6) = run(1e-6);

@@ -2,7 +2,7 @@
 //! table), and 4 s of the reduced model with a B4-70 of 80 mm at 9 V (one row of
 //! `studies/underwater.toml`), against the same run in air.
 use criterion::{criterion_group, criterion_main, Criterion};
-use rmct_core::{Design, PropellerLoad, Scenario, Simulator};
+use rmct_core::{Design, DynamicModel, PropellerLoad, Scenario, Simulator};
 use rmct_hydro::{BSeries, OpenWaterCurves, OpenWaterPropeller, OpenWaterTable};
 use rmct_reduced::{ReducedModel, ReducedOptions};
 use std::sync::Arc;

@@ -6,7 +6,7 @@
 
 use rmct_core::drive::DriveParams;
 use rmct_core::slip::detect_slip;
-use rmct_core::{Design, Projection, PropellerLoad, Scenario, Simulator};
+use rmct_core::{Design, DynamicModel, Projection, PropellerLoad, Scenario, Simulator};
 use rmct_hydro::operating::{max_speed_before_slip, steady_state};
 use rmct_hydro::{BSeries, OpenWaterCurves, OpenWaterPropeller};
 use rmct_reduced::{ReducedModel, ReducedOptions};

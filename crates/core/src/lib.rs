@@ -7,8 +7,9 @@
 //! - [`fem_fit`]: the paper's FEM-fit coupling law (eq. 15) with a restoring sign.
 //! - [`design`]: the design file (`geometry/*.toml`): serde types, validation, overrides.
 //! - [`scenario`], [`drive`], [`timeseries`]: what the dynamic models share — scenarios (voltage,
-//!   α profile), the motor / friction / servo laws (eqs. 8–11), the output samples and the
-//!   [`timeseries::Simulator`] trait.
+//!   α profile), the motor / friction / servo laws (eqs. 8–11), the output samples, the
+//!   [`timeseries::Simulator`] trait and the [`timeseries::DynamicModel`] trait (how a model is
+//!   built: from parameters or a design, with a propeller load).
 //! - [`toml_lines`]: locating a key or a byte offset in TOML text (a leaf module: the errors and
 //!   the design both use it).
 //! - [`propeller_load`]: the [`PropellerLoad`] trait (hydrodynamic torque and thrust) the
@@ -46,4 +47,4 @@ pub use fem_fit::FemFit;
 pub use names::Named;
 pub use propeller_load::{HydroLoad, PropellerLoad, SharedPropellerLoad};
 pub use scenario::{AlphaProfile, Scenario};
-pub use timeseries::{Sample, Simulator, TimeSeries};
+pub use timeseries::{DynamicModel, ModelParams, Sample, Simulator, TimeSeries};

@@ -1,7 +1,10 @@
-//! The time series every dynamic model writes, and the measurements taken on it.
+//! The time series every dynamic model writes, the measurements taken on it, and the traits
+//! every dynamic model implements ([`Simulator`], [`DynamicModel`]).
 
 use crate::coupling::CouplingLaw;
+use crate::propeller_load::{PropellerLoad, SharedPropellerLoad};
 use crate::scenario::Scenario;
+use std::sync::Arc;
 
 /// One output sample (SI). Bushing fields are `None` for models that do not compute them.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -128,6 +131,50 @@ pub trait Simulator {
         coupling: &dyn CouplingLaw,
         scenario: &Scenario,
     ) -> Result<TimeSeries, Self::Error>;
+}
+
+/// The parameters of a dynamic model, read from a design (once, without validation: the model
+/// checks them).
+pub trait ModelParams: Sized {
+    /// The parameters of `design`.
+    fn from_design(design: &crate::Design) -> Self;
+}
+
+impl ModelParams for crate::drive::DriveParams {
+    fn from_design(design: &crate::Design) -> Self {
+        Self::from_design(design)
+    }
+}
+
+/// How a dynamic model is built, the same for the reduced and the rigid model: from plain
+/// parameters and options, or from a design, optionally with a hydrodynamic propeller load.
+/// The model crates implement it; neither depends on the other.
+pub trait DynamicModel: Sized {
+    /// The plain parameters the model runs on (no design file needed).
+    type Params: ModelParams;
+    /// The model's numerical options (integrator, step).
+    type Options;
+    /// The model's error; a design's validation error converts into it.
+    type Error: From<crate::Error>;
+
+    /// Builds the model from `params` and `options`, both checked.
+    fn from_params(params: Self::Params, options: Self::Options) -> Result<Self, Self::Error>;
+
+    /// Where the model keeps its propeller load (`None`: no hydrodynamic load).
+    fn propeller_load_slot(&mut self) -> &mut Option<SharedPropellerLoad>;
+
+    /// Builds the model of `design` (validated first) with `options`.
+    fn from_design(design: &crate::Design, options: Self::Options) -> Result<Self, Self::Error> {
+        design.validate()?;
+        Self::from_params(Self::Params::from_design(design), options)
+    }
+
+    /// The same model with a hydrodynamic propeller load Q(ω_h), T(ω_h) (rmct-hydro): the
+    /// model subtracts its torque from the propeller's balance and samples torque and thrust.
+    fn with_propeller_load(mut self, load: Arc<dyn PropellerLoad>) -> Self {
+        *self.propeller_load_slot() = Some(SharedPropellerLoad(load));
+        self
+    }
 }
 
 #[cfg(test)]

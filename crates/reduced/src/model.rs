@@ -28,10 +28,9 @@ use rmct_core::journal::{quasi_static_moment_nm, JournalParams};
 use rmct_core::propeller_load::thrust_components_n;
 use rmct_core::scenario::VoltageProfile;
 use rmct_core::{
-    AngleState, CouplingLaw, Design, PropellerLoad, Sample, Scenario, SharedPropellerLoad,
-    Simulator, TimeSeries,
+    AngleState, CouplingLaw, Design, DynamicModel, PropellerLoad, Sample, Scenario,
+    SharedPropellerLoad, Simulator, TimeSeries,
 };
-use std::sync::Arc;
 
 /// Number of state components: [θm, δ, I_m, ω_m, ω_h].
 pub const STATE_LEN: usize = 5;
@@ -61,16 +60,16 @@ pub struct Run {
     pub stats: SolverStats,
 }
 
-impl ReducedModel {
-    /// Builds the model of `design` (validated) with `options` (validated).
-    pub fn new(design: &Design, options: ReducedOptions) -> Result<Self, Error> {
-        design.validate()?;
-        Self::from_params(ReducedParams::from_design(design), options)
-    }
+/// Built from plain parameters (checked by [`DriveParams::validate`]) and options (validated),
+/// or from a design ([`DynamicModel::from_design`], [`ReducedModel::new`]). A propeller load
+/// ([`DynamicModel::with_propeller_load`]) is subtracted in eq. 13 like Γ_load, and its torque
+/// and thrust are sampled.
+impl DynamicModel for ReducedModel {
+    type Params = ReducedParams;
+    type Options = ReducedOptions;
+    type Error = Error;
 
-    /// Builds the model from plain parameters (checked by [`DriveParams::validate`]) and
-    /// `options` (validated): no design file needed.
-    pub fn from_params(params: ReducedParams, options: ReducedOptions) -> Result<Self, Error> {
+    fn from_params(params: ReducedParams, options: ReducedOptions) -> Result<Self, Error> {
         params.validate()?;
         options.validate()?;
         Ok(Self {
@@ -81,11 +80,16 @@ impl ReducedModel {
         })
     }
 
-    /// The same model with a hydrodynamic propeller load Q(ω_h) (rmct-hydro): it is subtracted
-    /// in eq. 13 like Γ_load, and its torque and thrust are sampled.
-    pub fn with_propeller_load(mut self, load: Arc<dyn PropellerLoad>) -> Self {
-        self.propeller_load = Some(SharedPropellerLoad(load));
-        self
+    fn propeller_load_slot(&mut self) -> &mut Option<SharedPropellerLoad> {
+        &mut self.propeller_load
+    }
+}
+
+impl ReducedModel {
+    /// Builds the model of `design` (validated) with `options` (validated):
+    /// [`DynamicModel::from_design`].
+    pub fn new(design: &Design, options: ReducedOptions) -> Result<Self, Error> {
+        Self::from_design(design, options)
     }
 
     /// The same model with the journal bushing's friction, quasi-statically: at each instant the

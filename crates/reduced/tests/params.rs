@@ -2,7 +2,7 @@
 //! state (İ = ω̇ = 0) it obeys eqs. 10, 12 and 13, and its speed is the root of the algebraic
 //! balance those equations reduce to, found independently by bisection.
 use rmct_core::drive::{ForkParams, Friction, MotorParams, PropellerParams};
-use rmct_core::{FemFit, Scenario};
+use rmct_core::{DynamicModel, FemFit, Scenario};
 use rmct_reduced::{ReducedModel, ReducedOptions, ReducedParams};
 
 const VOLTAGE_V: f64 = 6.44;

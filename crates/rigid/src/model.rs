@@ -15,10 +15,9 @@ use crate::Error;
 use rmct_core::drive::{DriveParams, ServoParams};
 use rmct_core::units::wrap_pi;
 use rmct_core::{
-    CouplingLaw, Design, PropellerLoad, Sample, Scenario, SharedPropellerLoad, Simulator,
-    TimeSeries,
+    CouplingLaw, Design, DynamicModel, ModelParams, Sample, Scenario, SharedPropellerLoad,
+    Simulator, TimeSeries,
 };
-use std::sync::Arc;
 use std::time::Instant;
 
 /// Options of the rigid-body model.
@@ -163,16 +162,24 @@ pub struct RigidModel {
     propeller_load: Option<SharedPropellerLoad>,
 }
 
-impl RigidModel {
-    /// Model of `design` with `options`; checks both.
-    pub fn new(design: &Design, options: RigidOptions) -> Result<Self, Error> {
-        design.validate()?;
-        Self::from_params(RigidParams::from_design(design), options)
+impl ModelParams for RigidParams {
+    fn from_design(design: &Design) -> Self {
+        Self::from_design(design)
     }
+}
 
-    /// Model of plain parameters (checked by [`RigidParams::validate`]) with `options`
-    /// (checked): no design file needed.
-    pub fn from_params(params: RigidParams, options: RigidOptions) -> Result<Self, Error> {
+/// Built from plain parameters (checked by [`RigidParams::validate`]) and options (checked), or
+/// from a design ([`DynamicModel::from_design`], [`RigidModel::new`]). A propeller load
+/// ([`DynamicModel::with_propeller_load`]): each step its torque Q(ω_h) acts on the propeller
+/// about −z3 (the water's reaction, not the fork's) and its thrust T(ω_h) as a force along z3
+/// on the propeller's centre O, carried by the propeller joint into the fork and by the fork's
+/// joint into the thruster body.
+impl DynamicModel for RigidModel {
+    type Params = RigidParams;
+    type Options = RigidOptions;
+    type Error = Error;
+
+    fn from_params(params: RigidParams, options: RigidOptions) -> Result<Self, Error> {
         params.validate()?;
         if !(options.dt_s.is_finite() && options.dt_s > 0.0 && options.dt_s <= 1e-2) {
             return Err(Error::InvalidOption {
@@ -195,13 +202,15 @@ impl RigidModel {
         })
     }
 
-    /// The same model with a hydrodynamic propeller load (rmct-hydro): each step its torque
-    /// Q(ω_h) acts on the propeller about −z3 (the water's reaction, not the fork's) and its
-    /// thrust T(ω_h) as a force along z3 on the propeller's centre O, carried by the propeller
-    /// joint into the fork and by the fork's joint into the thruster body.
-    pub fn with_propeller_load(mut self, load: Arc<dyn PropellerLoad>) -> Self {
-        self.propeller_load = Some(SharedPropellerLoad(load));
-        self
+    fn propeller_load_slot(&mut self) -> &mut Option<SharedPropellerLoad> {
+        &mut self.propeller_load
+    }
+}
+
+impl RigidModel {
+    /// Model of `design` with `options`; checks both: [`DynamicModel::from_design`].
+    pub fn new(design: &Design, options: RigidOptions) -> Result<Self, Error> {
+        Self::from_design(design, options)
     }
 
     /// The parameters simulated.

@@ -4,7 +4,7 @@
 use rmct_core::drive::{
     DriveParams, ForkParams, Friction, MotorParams, PropellerParams, ServoParams,
 };
-use rmct_core::{FemFit, Scenario};
+use rmct_core::{DynamicModel, FemFit, Scenario};
 use rmct_rigid::{BushingParams, RigidModel, RigidOptions, RigidParams};
 
 const VOLTAGE_V: f64 = 6.44;

@@ -2,6 +2,7 @@
 
 use crate::Error;
 use rmct_core::slip::SlipEvent;
+use rmct_core::DynamicModel;
 use rmct_core::{
     AngleState, CouplingLaw, Design, Named, PropellerLoad, Scenario, Simulator, TimeSeries,
 };

@@ -10,6 +10,7 @@ pub struct Error {
 
 /// What went wrong.
 #[derive(Debug, Clone, PartialEq)]
+#[non_exhaustive]
 pub enum ErrorKind {
     /// The text is not valid TOML, or does not have the expected shape (unknown key, wrong type).
     Parse {

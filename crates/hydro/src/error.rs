@@ -2,6 +2,7 @@
 
 /// An error building an open-water propeller.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A K_T/K_Q table is malformed (0-based data row).
     #[error("open-water table, row {row}: {message}")]
@@ -19,7 +20,10 @@ pub enum Error {
     NoHydro,
     /// A `table` is named in the design but no table data was given.
     #[error(
-        "propeller.hydro.table names `{0}` but its data was not passed in (read it at the edge)"
+        "propeller.hydro.table names `{table}` but its data was not passed in (read it at the edge)"
     )]
-    TableNotLoaded(String),
+    TableNotLoaded {
+        /// The table's name in the design.
+        table: String,
+    },
 }

@@ -93,7 +93,11 @@ impl OpenWaterPropeller {
         h.validate()?;
         let curves = match (&h.table, table) {
             (Some(_), Some(t)) => OpenWaterCurves::Table(t),
-            (Some(name), None) => return Err(Error::TableNotLoaded(name.clone())),
+            (Some(name), None) => {
+                return Err(Error::TableNotLoaded {
+                    table: name.clone(),
+                })
+            }
             (None, _) => OpenWaterCurves::BSeries {
                 series: BSeries::new(
                     h.blade_count.expect("validated"),

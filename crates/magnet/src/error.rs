@@ -2,6 +2,7 @@
 
 /// What can go wrong when building or solving a reluctance network.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The design (or its `[magnetics]` section) is invalid.
     #[error("design: {0}")]
@@ -10,10 +11,10 @@ pub enum Error {
     #[error("the design has no [magnetics] section: the reluctance network needs its geometry")]
     NoMagnetics,
     /// The network matrix is not positive definite (a floating node, a zero permeance).
-    #[error("singular reluctance network: {detail}")]
+    #[error("singular reluctance network: {cause}")]
     Singular {
         /// What was found.
-        detail: String,
+        cause: Singularity,
     },
     /// The saturation (μr(B)) iteration did not converge.
     #[error("saturation iteration did not converge: {iters} iterations, residual {residual:e}")]
@@ -27,7 +28,7 @@ pub enum Error {
     #[error("non-finite {what}")]
     NonFinite {
         /// Which quantity.
-        what: String,
+        what: &'static str,
     },
     /// A torque-map option is out of range.
     #[error("torque-map option `{key}`: {message}")]
@@ -36,5 +37,36 @@ pub enum Error {
         key: String,
         /// What is wrong.
         message: String,
+    },
+}
+
+/// Why a reluctance network's nodal system has no reliable solution.
+#[derive(Debug, Clone, Copy, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Singularity {
+    /// The Cholesky factorisation met a pivot ≤ 0: a node is not connected.
+    #[error("nodal matrix not positive definite (pivot {pivot:e}): a node is not connected")]
+    Pivot {
+        /// The pivot met.
+        pivot: f64,
+    },
+    /// The solution's nodal residual exceeds 10⁻⁸ of the largest source (a near-singular
+    /// matrix that passed the factorisation with a tiny pivot).
+    #[error("nodal residual {residual_wb:e} Wb for sources of {sources_wb:e} Wb")]
+    Residual {
+        /// Largest nodal residual [Wb].
+        residual_wb: f64,
+        /// Largest source [Wb].
+        sources_wb: f64,
+    },
+    /// A branch's permeance is not finite.
+    #[error("branch {from}-{to} has permeance {permeance}")]
+    Permeance {
+        /// Node the branch leaves.
+        from: usize,
+        /// Node it enters.
+        to: usize,
+        /// Its permeance [Wb/A].
+        permeance: f64,
     },
 }

@@ -45,7 +45,7 @@ pub mod solve;
 pub mod torque;
 pub mod torque_map;
 
-pub use error::Error;
+pub use error::{Error, Singularity};
 pub use geometry::Geometry;
 pub use mass::{mass_properties, Densities, MassProperties};
 pub use material::Steel;

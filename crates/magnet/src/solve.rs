@@ -35,7 +35,7 @@
 //! Eᵀ·K⁻¹·E or solving the ns × ns system J. A tangent that is not positive definite (some
 //! c_i ≤ 0: a B(H) law that is not monotone) falls back to the damped fixed point.
 
-use crate::error::Error;
+use crate::error::{Error, Singularity};
 use crate::material::Steel;
 use crate::network::SteelBranch;
 use std::cell::RefCell;
@@ -486,9 +486,7 @@ impl Work {
             self.x[p] = inj[v];
         }
         plan.factor(&mut self.k).map_err(|pivot| Error::Singular {
-            detail: format!(
-                "nodal matrix not positive definite (pivot {pivot:e}): a node is not connected"
-            ),
+            cause: Singularity::Pivot { pivot },
         })?;
         plan.solve(&self.k, &mut self.x);
         for (v, &p) in plan.pos[..nf].iter().enumerate() {
@@ -518,7 +516,10 @@ impl Work {
         let worst = (0..nf).fold(0.0f64, |m, i| m.max((res[i] - inj[i]).abs()));
         if worst.is_nan() || worst > 1e-8 * scale || psi.iter().any(|x| !x.is_finite()) {
             return Err(Error::Singular {
-                detail: format!("nodal residual {worst:e} Wb for sources of {scale:e} Wb"),
+                cause: Singularity::Residual {
+                    residual_wb: worst,
+                    sources_wb: scale,
+                },
             });
         }
         Ok(())
@@ -531,7 +532,11 @@ fn check_permeance(a: usize, b: usize, g: f64) -> Result<(), Error> {
         Ok(())
     } else {
         Err(Error::Singular {
-            detail: format!("branch {a}-{b} has permeance {g}"),
+            cause: Singularity::Permeance {
+                from: a,
+                to: b,
+                permeance: g,
+            },
         })
     }
 }
@@ -610,7 +615,7 @@ pub fn solve_network(
         }
         if !residual.is_finite() {
             return Err(Error::NonFinite {
-                what: "steel permeability".into(),
+                what: "steel permeability",
             });
         }
         if residual < opts.tolerance {

@@ -262,9 +262,7 @@ impl ReluctanceNetwork {
         if th.is_finite() {
             Ok(th)
         } else {
-            Err(Error::NonFinite {
-                what: "torque".into(),
-            })
+            Err(Error::NonFinite { what: "torque" })
         }
     }
 
@@ -277,7 +275,7 @@ impl ReluctanceNetwork {
     ) -> Result<(Vec<GapElement>, usize, crate::solve::Solved), Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
-                what: "angle state".into(),
+                what: "angle state",
             });
         }
         let fixed = &self.fixed;
@@ -399,7 +397,7 @@ impl ReluctanceNetwork {
         let max_res = node_flux.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         if !(tm.is_finite() && th.is_finite() && ta.is_finite() && coenergy.is_finite()) {
             return Err(Error::NonFinite {
-                what: "torque or co-energy".into(),
+                what: "torque or co-energy",
             });
         }
         Ok(NetworkSolution {

@@ -172,13 +172,12 @@ impl Optimizer {
             .iter()
             .find(|(x, e)| x.len() != self.vars.len() || e.objectives.len() != self.objectives)
         {
-            return Err(Error::Evaluation(format!(
-                "expected {} genes and {} objectives, got {} and {}",
-                self.vars.len(),
-                self.objectives,
-                x.len(),
-                e.objectives.len()
-            )));
+            return Err(Error::Shape {
+                genes: self.vars.len(),
+                objectives: self.objectives,
+                got_genes: x.len(),
+                got_objectives: e.objectives.len(),
+            });
         }
         let evals: Vec<Evaluation> = set.iter().map(|(_, e)| e.clone()).collect();
         let n = self.config.population.min(set.len());
@@ -338,11 +337,10 @@ pub fn minimize(
 
 fn check_batch(x: &[Vec<f64>], e: &[Evaluation]) -> Result<(), Error> {
     if x.len() != e.len() {
-        return Err(Error::Evaluation(format!(
-            "{} designs, {} evaluations",
-            x.len(),
-            e.len()
-        )));
+        return Err(Error::BatchSize {
+            designs: x.len(),
+            evaluations: e.len(),
+        });
     }
     Ok(())
 }

@@ -2,6 +2,7 @@
 
 /// A refused problem or configuration.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// A variable's bounds are unusable.
     #[error("variable {index}: {why}")]
@@ -19,7 +20,24 @@ pub enum Error {
         /// What is wrong.
         why: String,
     },
-    /// An evaluation batch of the wrong shape.
-    #[error("evaluation: {0}")]
-    Evaluation(String),
+    /// An evaluation batch with another number of evaluations than designs.
+    #[error("evaluation: {designs} designs, {evaluations} evaluations")]
+    BatchSize {
+        /// Designs asked for.
+        designs: usize,
+        /// Evaluations returned.
+        evaluations: usize,
+    },
+    /// A design or its evaluation of the wrong shape.
+    #[error("evaluation: expected {genes} genes and {objectives} objectives, got {got_genes} and {got_objectives}")]
+    Shape {
+        /// Genes of the problem.
+        genes: usize,
+        /// Objectives of the problem.
+        objectives: usize,
+        /// Genes of the design.
+        got_genes: usize,
+        /// Objectives of its evaluation.
+        got_objectives: usize,
+    },
 }

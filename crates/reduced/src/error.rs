@@ -2,6 +2,7 @@
 
 /// An error from building, running or identifying the reduced model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The design or the scenario is invalid (carries the core error with its key and line).
     #[error("invalid input: {0}")]

@@ -2,6 +2,7 @@
 
 /// An error from building or running the rigid-body model.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The design is invalid (range checks of rmct-core).
     #[error("invalid design: {0}")]

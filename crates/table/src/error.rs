@@ -3,6 +3,7 @@
 
 /// Why a table cannot be a coupling law.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
 pub enum Error {
     /// The table has no pose.
     #[error("the table has no pose")]

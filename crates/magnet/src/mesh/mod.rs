@@ -196,7 +196,7 @@ impl MeshModel {
     pub fn evaluate_warm(&self, s: &AngleState, psi: &mut Vec<f64>) -> Result<MeshSolution, Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
-                what: "angle state".into(),
+                what: "angle state",
             });
         }
         let fr = self.fractions(s);
@@ -234,7 +234,7 @@ impl MeshModel {
         };
         if !(t.iter().all(|x| x.is_finite()) && coenergy.is_finite()) {
             return Err(Error::NonFinite {
-                what: "mesh torque or co-energy".into(),
+                what: "mesh torque or co-energy",
             });
         }
         Ok(MeshSolution {

@@ -264,6 +264,7 @@ impl TableFile {
                 column,
                 message,
             } => (line(row), Some(column), message),
+            other => (None, None, other.to_string()),
         };
         table_error(&self.path, l, column, message)
     }

@@ -71,6 +71,7 @@ pub(crate) fn check_param(
                 &at,
                 format!("not a parameter of the base design: {message}"),
             )),
+            _ => Err(err(&at, format!("not a parameter of the base design: {e}"))),
         },
     }
 }

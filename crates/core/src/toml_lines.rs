@@ -3,50 +3,37 @@
 //! A leaf module (it uses nothing of the crate), so that [`crate::error`] and [`crate::design`]
 //! both depend on it and not on each other.
 
-/// 1-based line of the dotted key `key` (e.g. `motor.inertia_kg_m2`) in `source`, found by
-/// tracking `[table]` headers and `name =` assignments (also `a.b = ` dotted assignments and
-/// inline `{ value = … }` tables). Returns the line of the deepest part found.
+/// 1-based line of the dotted key `key` (e.g. `motor.inertia_kg_m2`) in `source`, from the
+/// spans of toml's own parser ([`toml::de::DeTable`]): the line where the deepest part of the
+/// key that exists is written (its `[table]` header, its `name =` assignment, a dotted `a.b =`
+/// assignment or a key of an inline `{ value = … }` table; a quoted key may hold dots). A source
+/// with syntax errors is parsed with recovery, so the keys before the error are found.
 pub fn line_of_key(source: &str, key: &str) -> Option<usize> {
+    let (root, _errors) = toml::de::DeTable::parse_recoverable(source);
     let parts: Vec<&str> = key.split('.').collect();
-    let mut table: Vec<String> = Vec::new();
-    let mut best: Option<(usize, usize)> = None; // (matched parts, line)
-    for (i, raw) in source.lines().enumerate() {
-        let line = raw.trim();
-        if line.starts_with('#') || line.is_empty() {
-            continue;
+    let mut table = root.get_ref();
+    let mut best = None;
+    let mut i = 0;
+    while i < parts.len() {
+        // the longest run of parts that is one key: a quoted key may hold dots
+        // (`"fem_fit.amplitude_nm" = …` under `[sweep]`)
+        let Some((j, k, v)) = (i + 1..=parts.len()).rev().find_map(|j| {
+            let name = parts[i..j].join(".");
+            table
+                .iter()
+                .find(|(k, _)| k.get_ref().as_ref() == name)
+                .map(|(k, v)| (j, k, v))
+        }) else {
+            break;
+        };
+        best = Some(line_of_offset(source, k.span().start));
+        match v.get_ref() {
+            toml::de::DeValue::Table(t) => table = t,
+            _ => break,
         }
-        if line.starts_with('[') {
-            let inner = line.trim_start_matches('[').split(']').next().unwrap_or("");
-            table = inner
-                .split('.')
-                .map(|s| s.trim().trim_matches('"').to_string())
-                .collect();
-            let m = common_prefix(&table, &parts);
-            if m == table.len() && m > best.map_or(0, |b| b.0) {
-                best = Some((m, i + 1));
-            }
-            continue;
-        }
-        if let Some((lhs, _)) = line.split_once('=') {
-            let mut full = table.clone();
-            full.extend(
-                lhs.split('.')
-                    .map(|s| s.trim().trim_matches('"').to_string()),
-            );
-            let m = common_prefix(&full, &parts);
-            if m == full.len() && m > best.map_or(0, |b| b.0) {
-                best = Some((m, i + 1));
-            }
-        }
+        i = j;
     }
-    best.map(|b| b.1)
-}
-
-fn common_prefix(a: &[String], b: &[&str]) -> usize {
-    a.iter()
-        .zip(b)
-        .take_while(|(x, y)| x.as_str() == **y)
-        .count()
+    best
 }
 
 /// 1-based line of a byte offset.
@@ -71,5 +58,18 @@ mod tests {
         assert_eq!(line_of_key(src, "name"), Some(1));
         assert_eq!(line_of_key(src, "motor.missing"), Some(2));
         assert_eq!(line_of_key(src, "nothing.here"), None);
+        // dotted assignments, the value key of an inline table, a header after a dotted table
+        let src = "a.b = 1\n[m]\nx = { value = 2,\n  source = \"s\" }\n";
+        assert_eq!(line_of_key(src, "a.b"), Some(1));
+        assert_eq!(line_of_key(src, "m.x.source"), Some(4));
+        // a quoted key holding a dot
+        let src = "[sweep]\n\"fem_fit.amplitude_nm\" = { steps = 3 }\n";
+        assert_eq!(
+            line_of_key(src, "sweep.fem_fit.amplitude_nm.steps"),
+            Some(2)
+        );
+        // a source with a syntax error further down: the keys above it are found
+        let src = "[motor]\nresistance_ohm = 1\n[fork\n";
+        assert_eq!(line_of_key(src, "motor.resistance_ohm"), Some(2));
     }
 }

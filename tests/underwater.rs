@@ -1,4 +1,4 @@
-//! The propeller in water (issue 11): the open-water load in both dynamic models, the closed
+//! The propeller in water: the open-water load in both dynamic models, the closed
 //! form of the steady state, slip detection, and the thrust vector.
 //!
 //! Prototype design (geometry/chocron2014.toml, FEM-fit law eq. 15: pull-out 0.23 N·m at
@@ -6,7 +6,7 @@
 
 use rmct_core::drive::DriveParams;
 use rmct_core::slip::detect_slip;
-use rmct_core::{Design, Projection, PropellerLoad, Scenario, Simulator};
+use rmct_core::{Design, DynamicModel, Projection, PropellerLoad, Scenario, Simulator};
 use rmct_hydro::operating::{max_speed_before_slip, steady_state};
 use rmct_hydro::{BSeries, OpenWaterCurves, OpenWaterPropeller};
 use rmct_reduced::{ReducedModel, ReducedOptions};

@@ -4,6 +4,7 @@ use crate::error::Error;
 use crate::model::data_files::DataFiles;
 use crate::model::metrics::LawStatics;
 use rmct_core::slip::SlipEvent;
+use rmct_core::DynamicModel;
 use rmct_core::{
     AngleState, CouplingLaw, Design, Named, PropellerLoad, Scenario, Simulator, TimeSeries,
 };

@@ -381,3 +381,68 @@ fn a_sharded_verify_run_merged_then_resumed_gives_the_unsharded_bytes() {
         assert_eq!(read(&whole.join(f)), read(&merged.join(f)), "{f}");
     }
 }
+
+/// A small search on the FEM geometry (linear steel): the most slip torque at α = 0 for the
+/// least magnet, over the gap and the magnet thickness, its front re-evaluated at the coarse
+/// mesh level.
+const FRONT_SEARCH: &str = "[models]\ncoupling = \"reluctance\"\nmesh = \"coarse\"\n\
+[optimize]\npopulation = 4\ngenerations = 1\nseed = 3\nverify_front = true\n\
+[[optimize.variables]]\nkey = \"magnetics.air_gap_mm\"\nmin = 1.0\nmax = 2.5\n\
+[[optimize.variables]]\nkey = \"magnetics.magnet_thickness_mm\"\nmin = 4.0\nmax = 10.0\n\
+[[optimize.objectives]]\nmetric = \"slip_torque_nm\"\ngoal = \"max\"\nalpha_deg = 0\n\
+[[optimize.objectives]]\nmetric = \"magnet_mass_kg\"\ngoal = \"min\"\nalpha_deg = 0\n";
+
+#[test]
+fn the_front_is_re_evaluated_at_the_mesh_level_the_same_bytes_at_any_jobs() {
+    let tmp = tempfile::tempdir().unwrap();
+    let file = fem_study(tmp.path(), "front_search", FRONT_SEARCH);
+    let run = |out: &str, jobs: &str| {
+        let o = studies()
+            .arg("optimize")
+            .arg(&file)
+            .args(["-q", "--jobs", jobs, "--oversubscribe", "--out"])
+            .arg(tmp.path().join(out))
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        read(&tmp.path().join(out).join("front_mesh.csv"))
+    };
+    let one = run("a", "1");
+    assert_eq!(one, run("b", "2"), "front_mesh.csv depends on --jobs");
+    let front = read(&tmp.path().join("a/front.csv"));
+    let (fh, mh) = (front.lines().next().unwrap(), one.lines().next().unwrap());
+    // front.csv's columns, then the mesh level's verdict
+    assert_eq!(format!("{fh},feasible,on_front,error"), mh);
+    let ids = |t: &str| -> Vec<String> {
+        t.lines()
+            .skip(1)
+            .map(|l| l.split(',').next().unwrap().to_string())
+            .collect()
+    };
+    assert_eq!(ids(&front), ids(&one), "the same designs, in the same order");
+    assert!(!ids(&one).is_empty());
+    let col = "slip_torque_nm@0deg";
+    for r in 0..ids(&one).len() {
+        let net: f64 = cell(&front, r, col).parse().unwrap();
+        let mesh: f64 = cell(&one, r, col).parse().unwrap();
+        // the levels differ (the network is low near alignment, the coarse mesh high on the
+        // peak) but by less than the documented spread: within −10 … +40 % of the network
+        assert!(mesh != net && mesh > 0.9 * net && mesh < 1.4 * net, "{r}: {net} {mesh}");
+        // the mass is the same model at both levels
+        assert_eq!(cell(&front, r, "magnet_mass_kg@0deg"), cell(&one, r, "magnet_mass_kg@0deg"));
+    }
+    let md = read(&tmp.path().join("a/summary.md"));
+    assert!(md.contains("## The front at the mesh level"), "{md}");
+}
+
+#[test]
+fn a_front_verify_needs_the_reluctance_network() {
+    let tmp = tempfile::tempdir().unwrap();
+    let body = FRONT_SEARCH.replace("coupling = \"reluctance\"", "coupling = \"fem-fit\"");
+    let file = fem_study(tmp.path(), "front_fem_fit", &body);
+    let o = studies().arg("check").arg(&file).output().unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert_eq!(err.trim().lines().count(), 1, "{err}");
+    assert!(err.contains("front_fem_fit.toml:") && err.contains("optimize.verify_front"), "{err}");
+}

@@ -66,9 +66,9 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
             eprintln!(
                 "note: {e}; the curves come from the mesh level (medium mesh, seconds per pose)"
             );
-            rmct_study::models::build_mesh_coupling(
+            rmct_study::model::models::build_mesh_coupling(
                 &loaded.design,
-                rmct_study::models::MeshResolution::default_level(),
+                rmct_study::model::models::MeshResolution::default_level(),
             )?
         }
         law => law?,

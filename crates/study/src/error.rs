@@ -325,6 +325,14 @@ pub enum Inconsistency {
     /// A row of `results.csv` that does not read back as the study's row.
     #[error("{0}")]
     BadRow(String),
+    /// `results.csv` lacks a column a step needs.
+    #[error("{what}: results.csv has no `{column}` column")]
+    MissingColumn {
+        /// The step (`verify`).
+        what: &'static str,
+        /// The metric's column.
+        column: String,
+    },
 }
 
 fn located(path: &std::path::Path, line: Option<usize>, key: Option<&str>, msg: &str) -> String {

@@ -255,7 +255,26 @@ pub fn optimize(
     report::write_history(os, &state.records, out_dir)?;
     let front = report::front(os, &state.records);
     if !interrupted {
-        report::write_reports(os, &state.records, &front, out_dir, options.export_designs)?;
+        // the front at the mesh level first: its section ends summary.md
+        let mesh_md = if os.verify_front {
+            crate::optimize::verify_front::write_front_mesh(
+                os,
+                &state.records,
+                &front,
+                out_dir,
+                &pool,
+            )?
+        } else {
+            String::new()
+        };
+        report::write_reports(
+            os,
+            &state.records,
+            &front,
+            out_dir,
+            options.export_designs,
+            &mesh_md,
+        )?;
     }
     Ok(OptimizeSummary {
         out_dir: out_dir.to_path_buf(),

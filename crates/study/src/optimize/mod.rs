@@ -11,6 +11,7 @@ pub mod plots;
 pub mod record;
 pub mod report;
 pub mod spec;
+pub mod verify_front;
 
 pub use driver::{optimize, OptimizeObserver, OptimizeOptions, OptimizeSummary, Quiet, Record};
 pub use spec::OptimizeStudy;

@@ -31,11 +31,14 @@ pub const PARETO_SVG: &str = "pareto.svg";
 pub const SUMMARY_MD: &str = "summary.md";
 /// `designs/`.
 pub const DESIGNS_DIR: &str = "designs";
+/// `front_mesh.csv`: the front at the mesh level ([`crate::optimize::verify_front`]).
+pub const FRONT_MESH_CSV: &str = "front_mesh.csv";
 
 /// Removes the end-of-search reports (a run in progress has only history and checkpoint).
 pub fn remove_reports(dir: &Path) {
     for f in [
         FRONT_CSV,
+        FRONT_MESH_CSV,
         CONVERGENCE_CSV,
         CONVERGENCE_SVG,
         PARETO_SVG,
@@ -46,7 +49,7 @@ pub fn remove_reports(dir: &Path) {
     let _ = std::fs::remove_dir_all(dir.join(DESIGNS_DIR));
 }
 
-fn write(path: &Path, text: &str) -> Result<(), Error> {
+pub(crate) fn write(path: &Path, text: &str) -> Result<(), Error> {
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
 }
 
@@ -61,7 +64,7 @@ fn quote(s: &str) -> String {
 pub use crate::optimize::record::{metric_column, ConvergenceRow};
 
 /// The variables' and metrics' columns of a record, and their header.
-fn design_columns(os: &OptimizeStudy) -> Vec<String> {
+pub(crate) fn design_columns(os: &OptimizeStudy) -> Vec<String> {
     let mut h: Vec<String> = os.variables.iter().map(|v| v.key.clone()).collect();
     for a in &os.alphas_deg {
         for m in &os.study.metrics {
@@ -71,7 +74,7 @@ fn design_columns(os: &OptimizeStudy) -> Vec<String> {
     h
 }
 
-fn design_values(os: &OptimizeStudy, r: &Record) -> Vec<String> {
+pub(crate) fn design_values(os: &OptimizeStudy, r: &Record) -> Vec<String> {
     let mut out: Vec<String> = os
         .variables
         .iter()
@@ -86,7 +89,7 @@ fn design_values(os: &OptimizeStudy, r: &Record) -> Vec<String> {
     out
 }
 
-fn error_of(r: &Record) -> String {
+pub(crate) fn error_of(r: &Record) -> String {
     let mut errs: Vec<&str> = Vec::new();
     for e in r.rows.iter().filter_map(|x| x.error.as_deref()) {
         if !errs.contains(&e) {
@@ -227,14 +230,15 @@ pub fn knee(records: &[Record], front: &[usize]) -> Option<usize> {
     })
 }
 
-/// Writes front.csv, convergence.csv and its SVG, the Pareto SVG, summary.md and (with
-/// `export_designs`) `designs/`.
+/// Writes front.csv, convergence.csv and its SVG, the Pareto SVG, summary.md (with
+/// `more_md` at its end) and (with `export_designs`) `designs/`.
 pub fn write_reports(
     os: &OptimizeStudy,
     records: &[Record],
     front: &[usize],
     dir: &Path,
     export_designs: bool,
+    more_md: &str,
 ) -> Result<(), Error> {
     let mut s = String::from("design,generation,");
     s.push_str(&design_columns(os).join(","));
@@ -263,17 +267,15 @@ pub fn write_reports(
     write(&dir.join(CONVERGENCE_CSV), &c)?;
     plots::convergence_svg(&dir.join(CONVERGENCE_SVG), &conv)?;
     plots::pareto_svg(&dir.join(PARETO_SVG), os, records, front)?;
-    write(
-        &dir.join(SUMMARY_MD),
-        &summary_md(os, records, front, &conv),
-    )?;
+    let md = summary_md(os, records, front, &conv) + more_md;
+    write(&dir.join(SUMMARY_MD), &md)?;
     if export_designs {
         crate::optimize::designs::export(os, records, front, &dir.join(DESIGNS_DIR))?;
     }
     Ok(())
 }
 
-fn objective_label(os: &OptimizeStudy, k: usize) -> String {
+pub(crate) fn objective_label(os: &OptimizeStudy, k: usize) -> String {
     let o = &os.objectives[k];
     format!(
         "{} {}",

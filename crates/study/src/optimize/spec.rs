@@ -49,6 +49,8 @@ struct OptimizeSection {
     objectives: Vec<Spanned<GoalSpec>>,
     #[serde(default)]
     constraints: Vec<Spanned<GoalSpec>>,
+    #[serde(default)]
+    verify_front: bool,
 }
 
 /// One `[[optimize.variables]]` entry.
@@ -155,6 +157,8 @@ pub struct OptimizeStudy {
     pub config: Config,
     /// Generations after generation 0.
     pub generations: u64,
+    /// Re-evaluate the final front at the mesh level ([`crate::optimize::verify_front`]).
+    pub verify_front: bool,
 }
 
 impl OptimizeStudy {
@@ -201,6 +205,14 @@ impl OptimizeStudy {
         }
         if o.variables.is_empty() {
             return Err(err("optimize.variables", "no variable".into()));
+        }
+        let reluctance = file.models.coupling == crate::model::models::CouplingKind::Reluctance
+            && !o.variables.iter().any(|v| v.get_ref().key == "models.coupling");
+        if o.verify_front && !reluctance {
+            return Err(err(
+                "optimize.verify_front",
+                "the mesh level is a level of the reluctance network: needs models.coupling = \"reluctance\" (not a variable)".into(),
+            ));
         }
         if o.objectives.is_empty() {
             return Err(err("optimize.objectives", "no objective".into()));
@@ -418,6 +430,7 @@ impl OptimizeStudy {
             alphas_deg,
             config,
             generations: o.generations as u64,
+            verify_front: o.verify_front,
         })
     }
 

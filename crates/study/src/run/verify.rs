@@ -21,7 +21,7 @@ use crate::output::export::verify::{VERIFY_CSV, VERIFY_JSONL};
 use crate::output::export::{fmt_f64, ResultsTable};
 use crate::spec::study::Study;
 use rmct_core::units::deg_to_rad;
-use rmct_core::{Design, Named};
+use rmct_core::Named;
 use std::collections::{BTreeMap, BTreeSet};
 use std::io::Write;
 use std::path::Path;
@@ -142,7 +142,10 @@ fn select(study: &Study, table: &ResultsTable) -> Result<Selection, Error> {
     let mut out = BTreeMap::new();
     for &m in &v.metrics {
         let col = table.column(m.name()).ok_or_else(|| {
-            Error::Inconsistent(format!("verify: results.csv has no `{}` column", m.name()))
+            Error::Inconsistent(crate::error::Inconsistency::MissingColumn {
+                what: "verify",
+                column: m.name().to_string(),
+            })
         })?;
         let larger = m.larger_is_better().unwrap_or(true);
         let mut rows: Vec<(usize, usize, f64)> = (0..table.rows.len())
@@ -165,10 +168,10 @@ fn select(study: &Study, table: &ResultsTable) -> Result<Selection, Error> {
 /// Design point `p` at the mesh level: the verified metrics.
 fn mesh_row(study: &Study, p: usize) -> MeshRow {
     let run = || -> Result<BTreeMap<Metric, Option<f64>>, Error> {
-        let inp = study.point_inputs(&study.point(p));
-        let mut design = Design::from_toml_str_with(&study.base_source, &inp.overrides)
+        let inp = study.point_inputs(&study.point(p))?;
+        let design = study
+            .point_design(&inp.overrides)
             .map_err(Error::InvalidDesign)?;
-        crate::model::table_file::resolve_table_path(&mut design, &study.base_design_path);
         let s = crate::model::precision::clean(mesh_static_metrics(
             &design,
             study.models.mesh,

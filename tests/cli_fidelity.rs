@@ -142,7 +142,7 @@ fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputin
     let first = jl.lines().next().unwrap().to_string();
     let planted = {
         let mut x: serde_json::Value = serde_json::from_str(&first).unwrap();
-        x["metrics"]["slip_torque_nm"] = serde_json::json!(1e-3);
+        x["metrics"]["slip_torque_nm"] = serde_json::json!("0.001");
         x.to_string()
     };
     std::fs::write(a.join("verify.jsonl"), jl.replacen(&first, &planted, 1)).unwrap();

@@ -401,9 +401,12 @@ fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
 
+/// `x` as a JSON string of its shortest round-trip text (a JSON number read back by serde_json
+/// can differ in the last bit, and a resumed audit must give the same bytes); null when not
+/// finite.
 fn num(x: f64) -> serde_json::Value {
     if x.is_finite() {
-        serde_json::json!(x)
+        serde_json::Value::String(x.to_string())
     } else {
         serde_json::Value::Null
     }
@@ -422,7 +425,12 @@ fn row_line(r: &AuditRow) -> String {
 
 fn parse_row(l: &str) -> Option<AuditRow> {
     let v: serde_json::Value = serde_json::from_str(l).ok()?;
-    let f = |x: &serde_json::Value| x.as_f64().unwrap_or(f64::NAN);
+    // numbers are stored as their shortest round-trip text (`num`): parsed back bit for bit
+    let f = |x: &serde_json::Value| {
+        x.as_str()
+            .and_then(|s| s.parse::<f64>().ok())
+            .unwrap_or(f64::NAN)
+    };
     Some(AuditRow {
         point: v["point"].as_u64()? as usize,
         design: v["design"].as_array()?.iter().map(f).collect(),

@@ -209,7 +209,8 @@ fn line(p: usize, level: &str, row: &MeshRow) -> String {
         Ok(m) => serde_json::json!({
             "point": p,
             "mesh": level,
-            "metrics": m.iter().map(|(k, v)| (k.name().to_string(), serde_json::json!(v))).collect::<serde_json::Map<_, _>>(),
+            // numbers as their shortest round-trip text: read back bit for bit on --resume
+            "metrics": m.iter().map(|(k, v)| (k.name().to_string(), serde_json::json!(v.map(|x| x.to_string())))).collect::<serde_json::Map<_, _>>(),
             "error": null,
         }),
         Err(e) => serde_json::json!({ "point": p, "mesh": level, "metrics": {}, "error": e }),
@@ -230,7 +231,14 @@ fn parse_line(l: &str, level: &str, metrics: &[Metric]) -> Option<(usize, MeshRo
     let mut out = BTreeMap::new();
     for &m in metrics {
         let x = v["metrics"].get(m.name())?;
-        out.insert(m, if x.is_null() { None } else { Some(x.as_f64()?) });
+        out.insert(
+            m,
+            if x.is_null() {
+                None
+            } else {
+                Some(x.as_str()?.parse::<f64>().ok()?)
+            },
+        );
     }
     Some((p, Ok(out)))
 }

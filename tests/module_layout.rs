@@ -3,11 +3,10 @@
 //! when code in m, outside comments and unit tests, names a path (`crate::…`, `super::…`,
 //! `self::…`, with `{…}` groups) whose longest module prefix is n; a name re-exported by the
 //! crate root (`pub use a::b::Item;` in lib.rs) counts as its module's. The checks:
-//! - no cycle among the modules of any crate, at any depth ([`KNOWN_CYCLES`] lists the one
-//!   left, in a crate this test does not own; it must stay a cycle, or leave the list);
+//! - no cycle among the modules of any crate, at any depth;
 //! - no upward import: in the study crate, no module uses one of a group (top-level module)
-//!   after its own in the layers of ARCHITECTURE.md (`model::models` → `commands::csv_out`
-//!   was one). A child's use of its own parent (`super::Item`) is the parent's scope, not a
+//!   after its own in the layers of ARCHITECTURE.md (such as `model::models` →
+//!   `commands::csv_out`). A child's use of its own parent (`super::Item`) is the parent's scope, not a
 //!   layer: it is allowed.
 
 use std::collections::{BTreeMap, BTreeSet};
@@ -239,32 +238,10 @@ fn crates() -> Vec<(String, Graph)> {
     out
 }
 
-/// Nested cycles outside this crate's files that are still to be broken there: (crate, the
-/// cycle as the test prints it).
-const KNOWN_CYCLES: &[(&str, &str)] = &[
-    // `pcg::solve_multigrid` takes a `multigrid::Multigrid`, and `multigrid` uses `pcg::Stencil`
-    ("magnet", "mesh::multigrid -> mesh::pcg -> mesh::multigrid"),
-];
-
 #[test]
 fn no_module_cycle_in_any_crate() {
     let mut cycles = Vec::new();
-    for (name, mut g) in crates() {
-        if let Some((_, known)) = KNOWN_CYCLES.iter().find(|(n, _)| *n == name) {
-            // the known cycle is still one; cut it, and look for any other
-            let nodes: Vec<ModPath> = known.split(" -> ").map(p).collect();
-            let closed = nodes
-                .windows(2)
-                .all(|w| g.get(&w[0]).is_some_and(|u| u.contains(&w[1])));
-            if !closed {
-                cycles.push(format!(
-                    "{name}: {known} is no cycle any more: remove it from KNOWN_CYCLES"
-                ));
-            }
-            if let Some(u) = g.get_mut(&nodes[0]) {
-                u.remove(&nodes[1]);
-            }
-        }
+    for (name, g) in crates() {
         if let Some(c) = cycle(&g) {
             let c: Vec<String> = c.iter().map(show).collect();
             cycles.push(format!("{name}: {}", c.join(" -> ")));

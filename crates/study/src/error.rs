@@ -115,6 +115,9 @@ pub enum Error {
         column: Option<String>,
         /// What is wrong.
         message: String,
+        /// The table crate's grid check that found it, where it was one.
+        #[source]
+        source: Option<rmct_table::Error>,
     },
     /// `--shard I/N` or an array variable is malformed or out of range.
     #[error("bad shard `{spec}`: {message}")]

@@ -59,6 +59,7 @@ pub mod grid;
 pub mod multigrid;
 pub mod pcg;
 pub mod richardson;
+pub mod stencil;
 
 use crate::error::Error;
 use crate::geometry::Geometry;
@@ -66,9 +67,9 @@ use crate::material::{Steel, MU0};
 use bodies::{fractions, Bodies, Fractions};
 use grid::{Grid, MeshResolution};
 use nalgebra::Vector3;
-use pcg::Stencil;
 use rmct_core::frames::propeller_rotation;
 use rmct_core::{AngleState, CouplingTorques};
+use stencil::Stencil;
 
 /// Relative residual the MIC(0)-preconditioned conjugate gradients stop at.
 pub const PCG_TOLERANCE: f64 = 1e-9;

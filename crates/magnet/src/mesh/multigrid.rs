@@ -23,7 +23,7 @@
 //! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
 //! count.
 
-use super::pcg::Stencil;
+use super::stencil::Stencil;
 
 /// Levels stop when a level has at most this many cells (solved by a dense Cholesky
 /// factorisation).

@@ -86,6 +86,7 @@ pub fn read_table_capped(
         .map_err(|e| Error::io(path, e))?;
     if !head.ends_with(b"\n") && head.len() as u64 >= MAX_HEADER_BYTES {
         return Err(Error::TableFile {
+            source: None,
             path: path.to_path_buf(),
             line: Some(1),
             column: None,

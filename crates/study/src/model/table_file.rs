@@ -43,6 +43,7 @@ fn table_error(path: &Path, line: Option<usize>, column: Option<&str>, message: 
         line,
         column: column.map(str::to_string),
         message,
+        source: None,
     }
 }
 
@@ -215,6 +216,7 @@ impl TableFile {
 
     fn grid_error(&self, e: rmct_table::Error) -> Error {
         use rmct_table::Error as E;
+        let source = e.clone();
         let line = |row: usize| self.lines.get(row).copied();
         let (l, column, message) = match e {
             E::Empty => (Some(1), None, "no data rows".to_string()),
@@ -266,7 +268,13 @@ impl TableFile {
             } => (line(row), Some(column), message),
             other => (None, None, other.to_string()),
         };
-        table_error(&self.path, l, column, message)
+        Error::TableFile {
+            path: self.path.clone(),
+            line: l,
+            column: column.map(|c| c.to_string()),
+            message,
+            source: Some(source),
+        }
     }
 }
 
@@ -301,5 +309,24 @@ mod tests {
         lines.splice(7..9, [joined.as_str()]);
         let e = parse_table(&lines.join("\n"), p).unwrap_err();
         assert!(e.to_string().contains("t.csv:8:"), "{e}");
+    }
+
+    #[test]
+    fn a_grid_error_keeps_the_table_crates_error_as_its_source() {
+        let p = Path::new("t.csv");
+        // the second data row repeated: a duplicate pose at line 3, first at line 2
+        let mut lines: Vec<&str> = GRID.lines().collect();
+        lines.insert(2, lines[1]);
+        let t = parse_table(&lines.join("\n"), p).unwrap();
+        let e = t.check_distinct_poses().unwrap_err();
+        assert!(e.to_string().contains("t.csv:3:"), "{e}");
+        let source = std::error::Error::source(&e).expect("a source");
+        assert_eq!(
+            source.downcast_ref::<rmct_table::Error>(),
+            Some(&rmct_table::Error::Duplicate { row: 1, first: 0 })
+        );
+        // a file error of this module's own has none
+        let own = parse_table("alpha_deg\n", p).unwrap_err();
+        assert!(std::error::Error::source(&own).is_none(), "{own}");
     }
 }

@@ -419,7 +419,11 @@ fn the_front_is_re_evaluated_at_the_mesh_level_the_same_bytes_at_any_jobs() {
             .map(|l| l.split(',').next().unwrap().to_string())
             .collect()
     };
-    assert_eq!(ids(&front), ids(&one), "the same designs, in the same order");
+    assert_eq!(
+        ids(&front),
+        ids(&one),
+        "the same designs, in the same order"
+    );
     assert!(!ids(&one).is_empty());
     let col = "slip_torque_nm@0deg";
     for r in 0..ids(&one).len() {
@@ -427,9 +431,15 @@ fn the_front_is_re_evaluated_at_the_mesh_level_the_same_bytes_at_any_jobs() {
         let mesh: f64 = cell(&one, r, col).parse().unwrap();
         // the levels differ (the network is low near alignment, the coarse mesh high on the
         // peak) but by less than the documented spread: within −10 … +40 % of the network
-        assert!(mesh != net && mesh > 0.9 * net && mesh < 1.4 * net, "{r}: {net} {mesh}");
+        assert!(
+            mesh != net && mesh > 0.9 * net && mesh < 1.4 * net,
+            "{r}: {net} {mesh}"
+        );
         // the mass is the same model at both levels
-        assert_eq!(cell(&front, r, "magnet_mass_kg@0deg"), cell(&one, r, "magnet_mass_kg@0deg"));
+        assert_eq!(
+            cell(&front, r, "magnet_mass_kg@0deg"),
+            cell(&one, r, "magnet_mass_kg@0deg")
+        );
     }
     let md = read(&tmp.path().join("a/summary.md"));
     assert!(md.contains("## The front at the mesh level"), "{md}");
@@ -444,5 +454,8 @@ fn a_front_verify_needs_the_reluctance_network() {
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{err}");
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("front_fem_fit.toml:") && err.contains("optimize.verify_front"), "{err}");
+    assert!(
+        err.contains("front_fem_fit.toml:") && err.contains("optimize.verify_front"),
+        "{err}"
+    );
 }

@@ -207,7 +207,10 @@ impl OptimizeStudy {
             return Err(err("optimize.variables", "no variable".into()));
         }
         let reluctance = file.models.coupling == crate::model::models::CouplingKind::Reluctance
-            && !o.variables.iter().any(|v| v.get_ref().key == "models.coupling");
+            && !o
+                .variables
+                .iter()
+                .any(|v| v.get_ref().key == "models.coupling");
         if o.verify_front && !reluctance {
             return Err(err(
                 "optimize.verify_front",

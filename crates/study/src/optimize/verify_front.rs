@@ -19,7 +19,9 @@ use crate::evaluate::{evaluate, PointResult};
 use crate::model::fidelity::Fidelity;
 use crate::optimize::batch::{design_point, metric_value, to_evaluation};
 use crate::optimize::record::Record;
-use crate::optimize::report::{design_columns, design_values, error_of, objective_label, write, FRONT_MESH_CSV};
+use crate::optimize::report::{
+    design_columns, design_values, error_of, objective_label, write, FRONT_MESH_CSV,
+};
 use crate::optimize::spec::OptimizeStudy;
 use rayon::prelude::*;
 use rmct_core::Named;

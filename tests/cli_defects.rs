@@ -471,16 +471,42 @@ fn read_rows(csv: &Path) -> usize {
 }
 
 #[test]
-fn compare_fidelity_both_on_saturating_steel_fails_before_printing() {
-    // the prototype's steel is Roschke (saturating)
+fn compare_fidelity_both_fails_before_printing_when_a_level_cannot_be_built() {
+    // the FEM geometry at N = 8 with 27.5° limbs, wider than the pole faces: a valid design
+    // that only the mesh level represents, so the network level cannot be built; both levels'
+    // sides are built before anything is computed, so nothing is printed
+    let dir = tempfile::tempdir().unwrap();
+    let text = read(&repo().join("geometry/fem_n4.toml"));
+    let lines: Vec<String> = text
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            // line 56: [magnetics] pole_count (line 17 is the FEM fit's); line 59 the limbs
+            if i == 55 && l.starts_with("pole_count = 4") {
+                "pole_count = 8".to_string()
+            } else if i == 58 && l.starts_with("limb_span_deg") {
+                l.replace("value = 45.0", "value = 27.5")
+            } else {
+                l.to_string()
+            }
+        })
+        .collect();
+    assert!(
+        lines[55] == "pole_count = 8" && lines[58].contains("27.5"),
+        "the FEM design's layout changed"
+    );
+    let design = dir.path().join("n8.toml");
+    std::fs::write(&design, lines.join("\n")).unwrap();
     let out = studies()
-        .args(["compare", DESIGN, DESIGN])
-        .args(["--coupling-a", "fem-fit", "--coupling-b", "reluctance"])
+        .arg("compare")
+        .args([&design, &design])
+        .args(["--coupling-a", "reluctance", "--coupling-b", "reluctance"])
         .args(["--fidelity", "both", "--mesh", "coarse", "--alpha-deg", "0"])
         .output()
         .unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(2), "{err}");
+    assert!(err.contains("cannot represent this design"), "{err}");
     assert!(
         out.stdout.is_empty(),
         "{}",

@@ -72,8 +72,8 @@ pub enum Error {
         reason: String,
     },
     /// The requested model is not available for this design (e.g. no `[magnetics]` section).
-    #[error("{0}")]
-    Unavailable(String),
+    #[error(transparent)]
+    Unavailable(Unavailable),
     /// Another process holds the output directory's lock (see [`crate::run::lock`]).
     #[error("{}: in use by another studies process{}; wait for it to finish, or write elsewhere with --out", dir.display(), pid.map(|p| format!(" (pid {p})")).unwrap_or_default())]
     Locked {
@@ -117,7 +117,7 @@ pub enum Error {
         message: String,
         /// The table crate's grid check that found it, where it was one.
         #[source]
-        source: Option<rmct_table::Error>,
+        source: Option<Box<rmct_table::Error>>,
     },
     /// `--shard I/N` or an array variable is malformed or out of range.
     #[error("bad shard `{spec}`: {message}")]
@@ -434,4 +434,59 @@ mod tests {
             matches!(&w, Error::WithPath { err, .. } if matches!(**err, Error::WithLine { line: 3, .. }))
         );
     }
+}
+
+/// Why a model or a value is not available ([`Error::Unavailable`]).
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum Unavailable {
+    /// The design lacks the section a model is built from.
+    #[error("design `{design}` has no [{section}] section: {model} needs its {what}")]
+    MissingSection {
+        /// The design's name.
+        design: String,
+        /// The section (`magnetics`, `coupling_table`).
+        section: &'static str,
+        /// The model that needs it.
+        model: &'static str,
+        /// What it takes from it.
+        what: &'static str,
+    },
+    /// A mesh-level static metric came out non-finite.
+    #[error("mesh level: `{metric}` is not finite ({value})")]
+    NonFinite {
+        /// The metric.
+        metric: &'static str,
+        /// Its value.
+        value: f64,
+    },
+    /// A K_T/K_Q table named relative to a design file whose path is not known.
+    #[error("propeller.hydro.table `{name}`: the table is read relative to the design file, whose path is not known here")]
+    TableWithoutDesignPath {
+        /// The table's name as written.
+        name: String,
+    },
+    /// A dynamic metric without a dynamic model.
+    #[error("dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"")]
+    NoDynamicModel,
+    /// A dynamic metric of a design only the mesh level represents.
+    #[error("{note}; the dynamic models need the fast network's torque map")]
+    MeshOnlyDynamic {
+        /// The row's note (why it is at the mesh level).
+        note: String,
+    },
+    /// The servo's move run gave no samples.
+    #[error("servo move run returned no samples")]
+    NoServoSamples,
+    /// A comparison side lacks a pose.
+    #[error("{side} has no pose {pose}")]
+    MissingPose {
+        /// The side's label.
+        side: String,
+        /// The pose, as printed.
+        pose: String,
+    },
+    /// Nothing to compare.
+    #[error("no pose to compare")]
+    NoPose,
 }

@@ -383,7 +383,7 @@ impl MeshModel {
             }
             if !residual.is_finite() {
                 return Err(Error::NonFinite {
-                    what: "mesh steel permeability".into(),
+                    what: "mesh steel permeability",
                 });
             }
             if residual < SATURATION_TOLERANCE && last_tol <= tol {

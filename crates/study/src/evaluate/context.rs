@@ -4,7 +4,7 @@
 //! metrics, the propeller load. Data files come from the study's [`DataFiles`] (read once per
 //! study).
 
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::data_files::DataFiles;
 use crate::model::fidelity::{row_level, static_metrics_at, Fidelity, MeshLaw, RowLevel};
 use crate::model::metrics::{
@@ -141,11 +141,10 @@ impl<'s> PointContext<'s> {
 
     /// The dynamic model of the row (an error without one).
     pub fn dynamic_kind(&self) -> Result<DynamicKind, Error> {
-        self.inputs.dynamic.model().ok_or_else(|| {
-            Error::Unavailable(
-                "dynamic metrics need models.dynamic = \"reduced\" or \"rigid\"".into(),
-            )
-        })
+        self.inputs
+            .dynamic
+            .model()
+            .ok_or(Error::Unavailable(Unavailable::NoDynamicModel))
     }
 
     /// The design's reluctance network, solved directly (built once).
@@ -169,10 +168,9 @@ impl<'s> PointContext<'s> {
         }
         if self.mesh_only() {
             if self.needs_dynamic {
-                return Err(Error::Unavailable(format!(
-                    "{}; the dynamic models need the fast network's torque map",
-                    self.note().unwrap_or_default()
-                )));
+                return Err(Error::Unavailable(Unavailable::MeshOnlyDynamic {
+                    note: self.note().unwrap_or_default().to_string(),
+                }));
             }
             let law: Arc<dyn CouplingLaw> =
                 Arc::new(MeshLaw::new(&self.design, self.study.models.mesh)?);

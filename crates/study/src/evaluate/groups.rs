@@ -4,7 +4,7 @@
 //! run's slip), always through the context.
 
 use super::context::PointContext;
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::dynamic::speed_metrics;
 use crate::model::metrics::{natural_freq_hz, Group, Metric};
 use crate::model::models::{run_dynamic_with, DynamicKind, DynamicRun};
@@ -119,7 +119,7 @@ pub fn servo(ctx: &PointContext, kind: DynamicKind, out: &mut Values) -> Result<
     );
     let r = simulate(ctx, kind, &sc)?;
     let m = crate::model::servo::servo_metrics(&r.series, design.servo.max_torque_nm.value)
-        .ok_or_else(|| Error::Unavailable("servo move run returned no samples".into()))?;
+        .ok_or(Error::Unavailable(Unavailable::NoServoSamples))?;
     out.insert(Metric::ServoTorquePeakNm, Some(m.servo_torque_peak_nm));
     out.insert(
         Metric::ServoHoldingTorqueNm,

@@ -24,7 +24,7 @@
 //! parallel (rayon, the caller's pool), then the golden searches in parallel; each pose's value
 //! does not depend on the order, so the result is the same at any thread count.
 
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::metrics::{static_metrics, static_metrics_refined, StaticMetrics, StaticOptions};
 use crate::model::models::{CouplingKind, NetworkLaw};
 use crate::model::static_check::check_static;
@@ -111,10 +111,12 @@ impl MeshLaw {
     /// The mesh level of `design`'s `[magnetics]` at `level`.
     pub fn new(design: &Design, level: MeshLevel) -> Result<Self, Error> {
         let m = design.magnetics.as_ref().ok_or_else(|| {
-            Error::Unavailable(format!(
-                "design `{}` has no [magnetics] section: the mesh level needs its geometry",
-                design.name
-            ))
+            Error::Unavailable(Unavailable::MissingSection {
+                design: design.name.clone(),
+                section: "magnetics",
+                model: "the mesh level",
+                what: "geometry",
+            })
         })?;
         let g = rmct_magnet::Geometry::from_design(m)?;
         Ok(Self {
@@ -311,9 +313,10 @@ pub fn finite(s: StaticMetrics) -> Result<StaticMetrics, Error> {
         ("torque_ripple_pct", s.torque_ripple_pct),
     ] {
         if !v.is_finite() {
-            return Err(Error::Unavailable(format!(
-                "mesh level: `{name}` is not finite ({v})"
-            )));
+            return Err(Error::Unavailable(Unavailable::NonFinite {
+                metric: name,
+                value: v,
+            }));
         }
     }
     Ok(s)

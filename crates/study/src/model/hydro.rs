@@ -11,7 +11,7 @@
 //! - `thrust_n`, `thrust_axial_n` (T·cos α), `thrust_lateral_n` (T·sin α), `hydro_torque_nm`:
 //!   at the steady state.
 
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::data_files::DataFiles;
 use crate::model::metrics::LawStatics;
 use rmct_core::slip::{detect_slip, SlipEvent};
@@ -131,12 +131,14 @@ pub fn propeller_load_with(
     let table = match (&h.table, design_path) {
         (Some(name), Some(p)) => {
             let dir = p.parent().unwrap_or(Path::new("."));
-            Some(OpenWaterTable::clone(&*data.open_water_table(&dir.join(name), read_table)?))
+            Some(OpenWaterTable::clone(
+                &*data.open_water_table(&dir.join(name), read_table)?,
+            ))
         }
         (Some(name), None) => {
-            return Err(Error::Unavailable(format!(
-                "propeller.hydro.table `{name}`: the table is read relative to the design file, whose path is not known here"
-            )))
+            return Err(Error::Unavailable(Unavailable::TableWithoutDesignPath {
+                name: name.clone(),
+            }))
         }
         (None, _) => None,
     };

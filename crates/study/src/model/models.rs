@@ -1,6 +1,6 @@
 //! Building the coupling law and running the dynamic model a command or a study asks for.
 
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::data_files::DataFiles;
 use crate::model::metrics::LawStatics;
 use rmct_core::slip::SlipEvent;
@@ -91,10 +91,12 @@ pub fn build_coupling_with(
 
 /// The error of a reluctance coupling for a design without `[magnetics]`.
 fn no_magnetics(design: &Design) -> Error {
-    Error::Unavailable(format!(
-        "design `{}` has no [magnetics] section: the reluctance network needs its geometry",
-        design.name
-    ))
+    Error::Unavailable(Unavailable::MissingSection {
+        design: design.name.clone(),
+        section: "magnetics",
+        model: "the reluctance network",
+        what: "geometry",
+    })
 }
 
 /// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
@@ -106,10 +108,12 @@ pub fn build_mesh_coupling(
     resolution: MeshResolution,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
     let m = design.magnetics.as_ref().ok_or_else(|| {
-        Error::Unavailable(format!(
-            "design `{}` has no [magnetics] section: the mesh level needs its geometry",
-            design.name
-        ))
+        Error::Unavailable(Unavailable::MissingSection {
+            design: design.name.clone(),
+            section: "magnetics",
+            model: "the mesh level",
+            what: "geometry",
+        })
     })?;
     let g = rmct_magnet::Geometry::from_design(m)?;
     let model = rmct_magnet::MeshModel::new(g, resolution)?;
@@ -134,10 +138,12 @@ pub fn build_table_with(
 
 fn table_section(design: &Design) -> Result<&rmct_core::design::CouplingTableDesign, Error> {
     design.coupling_table.as_ref().ok_or_else(|| {
-        Error::Unavailable(format!(
-            "design `{}` has no [coupling_table] section: the table coupling needs its file",
-            design.name
-        ))
+        Error::Unavailable(Unavailable::MissingSection {
+            design: design.name.clone(),
+            section: "coupling_table",
+            model: "the table coupling",
+            what: "file",
+        })
     })
 }
 

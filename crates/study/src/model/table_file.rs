@@ -273,7 +273,7 @@ impl TableFile {
             line: l,
             column: column.map(|c| c.to_string()),
             message,
-            source: Some(source),
+            source: Some(Box::new(source)),
         }
     }
 }
@@ -321,10 +321,13 @@ mod tests {
         let e = t.check_distinct_poses().unwrap_err();
         assert!(e.to_string().contains("t.csv:3:"), "{e}");
         let source = std::error::Error::source(&e).expect("a source");
-        assert_eq!(
-            source.downcast_ref::<rmct_table::Error>(),
-            Some(&rmct_table::Error::Duplicate { row: 1, first: 0 })
-        );
+        let want = rmct_table::Error::Duplicate { row: 1, first: 0 };
+        let got = source.downcast_ref::<rmct_table::Error>().or_else(|| {
+            source
+                .downcast_ref::<Box<rmct_table::Error>>()
+                .map(|b| &**b)
+        });
+        assert_eq!(got, Some(&want));
         // a file error of this module's own has none
         let own = parse_table("alpha_deg\n", p).unwrap_err();
         assert!(std::error::Error::source(&own).is_none(), "{own}");

@@ -36,7 +36,7 @@ pub struct StudyFile {
     pub metrics: MetricsSection,
     /// Re-evaluation of the best designs at the mesh level ([`crate::spec::verify`]).
     #[serde(default)]
-    pub verify: Option<crate::spec::verify::VerifySection>,
+    pub verify: Option<VerifySection>,
 }
 
 /// `[models]`.
@@ -339,6 +339,17 @@ pub fn looks_like_study(path: &Path) -> bool {
             .and_then(|d| d.file_name())
             .is_some_and(|d| d == "studies"),
     }
+}
+
+/// `[verify]` as written.
+#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct VerifySection {
+    /// How many of the best designs per metric to re-evaluate.
+    pub top: usize,
+    /// Which metrics (default: the study's metrics among [`crate::spec::verify::VERIFIABLE`]).
+    #[serde(default)]
+    pub metrics: Option<Vec<crate::model::metrics::Metric>>,
 }
 
 #[cfg(test)]

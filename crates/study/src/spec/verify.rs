@@ -7,7 +7,7 @@ use crate::model::fidelity::Fidelity;
 use crate::model::metrics::Metric;
 use crate::model::models::CouplingKind;
 use crate::spec::study_file::StudyFile;
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
 
 /// Largest `verify.top` (each verified design costs tens of mesh solves).
 pub const MAX_VERIFY_TOP: usize = 1000;
@@ -19,17 +19,6 @@ pub const VERIFIABLE: [Metric; 4] = [
     Metric::TorqueRipplePct,
     Metric::NaturalFreqHz,
 ];
-
-/// `[verify]` as written.
-#[derive(Debug, Clone, Deserialize, Serialize, PartialEq)]
-#[serde(deny_unknown_fields)]
-pub struct VerifySection {
-    /// How many of the best designs per metric to re-evaluate.
-    pub top: usize,
-    /// Which metrics (default: the study's metrics among [`VERIFIABLE`]).
-    #[serde(default)]
-    pub metrics: Option<Vec<Metric>>,
-}
 
 /// The resolved `[verify]`.
 #[derive(Debug, Clone, Serialize, PartialEq)]

@@ -20,7 +20,7 @@ mod report;
 
 pub use report::{plot_overlay, to_markdown, write_points_csv};
 
-use crate::error::Error;
+use crate::error::{Error, Unavailable};
 use crate::model::table_file::{read_table, TableFile};
 use rmct_core::{AngleState, CouplingLaw};
 use std::path::Path;
@@ -416,7 +416,10 @@ pub fn compare_observed(
             .map(|p| {
                 let get = |s: &Side| {
                     s.at(p).ok_or_else(|| {
-                        Error::Unavailable(format!("{} has no pose {}", s.label(), pose_text(p)))
+                        Error::Unavailable(Unavailable::MissingPose {
+                            side: s.label().to_string(),
+                            pose: pose_text(p),
+                        })
                     })
                 };
                 Ok(ComparePoint {
@@ -432,7 +435,7 @@ pub fn compare_observed(
         on_pose(points.len(), poses.len());
     }
     if points.is_empty() {
-        return Err(Error::Unavailable("no pose to compare".into()));
+        return Err(Error::Unavailable(Unavailable::NoPose));
     }
     let n = points.len() as f64;
     let reference_peak_nm = points

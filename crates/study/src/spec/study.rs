@@ -470,7 +470,10 @@ impl Study {
             self.models.coupling.as_str(),
             self.models.dynamic.as_str()
         ));
-        s.push_str(&crate::spec::verify::describe(self));
+        s.push_str(&crate::spec::verify::describe(
+            &self.models,
+            self.verify.as_ref(),
+        ));
         s.push_str(&format!(
             "sweep: {}, {} design points\n",
             self.sweep.mode.as_str(),

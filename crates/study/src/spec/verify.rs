@@ -110,17 +110,19 @@ pub(crate) fn resolve(
 }
 
 /// The `studies check` line of the mesh level (empty when the study does not use it).
-pub(crate) fn describe(study: &crate::spec::study::Study) -> String {
+pub(crate) fn describe(
+    m: &crate::spec::study_file::ModelsSection,
+    verify: Option<&Verify>,
+) -> String {
     use rmct_core::Named;
-    let m = &study.models;
-    if m.fidelity.is_default() && study.verify.is_none() {
+    if m.fidelity.is_default() && verify.is_none() {
         return String::new();
     }
     format!(
         "mesh level: fidelity = {}, mesh = {}{}\n",
         m.fidelity.name(),
         m.mesh.name(),
-        study.verify.as_ref().map_or(String::new(), |v| format!(
+        verify.map_or(String::new(), |v| format!(
             ", verify top {} by {}",
             v.top,
             v.metrics

@@ -56,6 +56,7 @@
 pub mod anderson;
 pub mod bodies;
 pub mod grid;
+pub mod level;
 pub mod multigrid;
 pub mod pcg;
 pub mod richardson;
@@ -304,8 +305,8 @@ impl MeshModel {
                 pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
             MeshSolver::Multigrid => {
-                let mg = multigrid::Multigrid::new(&sys.k);
-                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+                let mut mg = multigrid::Multigrid::new(&sys.k);
+                pcg::solve_multigrid(&sys.k, &mut mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
         };
         if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {

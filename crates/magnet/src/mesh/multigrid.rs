@@ -23,6 +23,7 @@
 //! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
 //! count.
 
+use super::level::{boundary_part, Level};
 use super::stencil::Stencil;
 
 /// Levels stop when a level has at most this many cells (solved by a dense Cholesky
@@ -153,22 +154,28 @@ pub fn precondition(k: &Stencil, inv_d: &[f64], r: &[f64], z: &mut [f64]) {
     }
 }
 
-/// One level: its matrix, its smoother's inverse pivots, and the map of its cells to the next
-/// level's.
-#[derive(Debug, Clone)]
-struct Level {
-    k: Stencil,
-    inv_pivots: Vec<f64>,
-    /// Coarse cell of every cell (empty on the coarsest level).
-    to_coarse: Vec<usize>,
+/// The buffers of one level's V-cycle.
+#[derive(Debug, Clone, Default)]
+struct Buffers {
+    r: Vec<f32>,
+    z: Vec<f32>,
+    res: Vec<f32>,
+    dz: Vec<f32>,
 }
 
-/// The multigrid hierarchy of one matrix.
+/// The multigrid hierarchy of one matrix: the levels above the coarsest in single precision
+/// ([`Level`]), the coarsest as a dense Cholesky factor in double precision.
 #[derive(Debug, Clone)]
 pub struct Multigrid {
     levels: Vec<Level>,
+    /// Coarse cell of every cell of each level but the coarsest.
+    to_coarse: Vec<Vec<u32>>,
     /// Cholesky factor of the coarsest matrix (dense, lower, row-major).
     coarsest: Vec<f64>,
+    coarsest_cells: usize,
+    buffers: Vec<Buffers>,
+    scratch: Vec<f32>,
+    coarse_rhs: Vec<f64>,
 }
 
 /// Galerkin coarse stencil of `k` under the tensor aggregation (module doc), and the map.
@@ -269,89 +276,134 @@ impl Multigrid {
     /// The hierarchy of `k` (module doc).
     pub fn new(k: &Stencil) -> Self {
         let mut levels = Vec::new();
-        let mut cur = k.clone();
+        let mut to_coarse = Vec::new();
+        let mut buffers = Vec::new();
+        let mut d0 = boundary_part(k);
+        let mut owned: Option<Stencil> = None;
         loop {
+            let cur = owned.as_ref().unwrap_or(k);
             let n = cur.diag.len();
-            let dims = cur.dims;
-            if n <= COARSEST_CELLS || dims.iter().all(|&d| d < 4) {
-                let coarsest = dense_cholesky(&cur);
-                levels.push(Level {
-                    k: cur,
-                    inv_pivots: Vec::new(),
-                    to_coarse: Vec::new(),
+            if n <= COARSEST_CELLS || cur.dims.iter().all(|&d| d < 4) {
+                let coarsest = dense_cholesky(cur);
+                buffers.push(Buffers {
+                    r: vec![0.0; n],
+                    z: vec![0.0; n],
+                    ..Buffers::default()
                 });
-                return Self { levels, coarsest };
+                return Self {
+                    levels,
+                    to_coarse,
+                    coarsest,
+                    coarsest_cells: n,
+                    buffers,
+                    scratch: Vec::new(),
+                    coarse_rhs: vec![0.0; n],
+                };
             }
-            let inv_pivots = cur
-                .pivots_with(SMOOTHER_OMEGA)
-                .into_iter()
-                .map(|d| 1.0 / d)
-                .collect();
-            let (next, map) = coarsen(&cur);
-            levels.push(Level {
-                k: cur,
-                inv_pivots,
-                to_coarse: map,
+            let pivots = cur.pivots_with(SMOOTHER_OMEGA);
+            levels.push(Level::new(cur, &d0, &pivots));
+            let (next, map) = coarsen(cur);
+            let mut d0c = vec![0.0; next.diag.len()];
+            for (i, &c) in map.iter().enumerate() {
+                d0c[c] += d0[i];
+            }
+            d0 = d0c;
+            to_coarse.push(map.into_iter().map(|c| c as u32).collect());
+            buffers.push(Buffers {
+                r: vec![0.0; n],
+                z: vec![0.0; n],
+                res: vec![0.0; n],
+                dz: vec![0.0; n],
             });
-            cur = next;
+            owned = Some(next);
         }
     }
 
     /// Number of levels (the fine one included).
     pub fn levels(&self) -> usize {
-        self.levels.len()
+        self.levels.len() + 1
     }
 
-    /// z = B·r, one V-cycle (module doc).
-    pub fn apply(&self, r: &[f64], z: &mut [f64]) {
-        self.cycle(0, r, z);
-    }
-
-    fn cycle(&self, l: usize, r: &[f64], z: &mut [f64]) {
-        let lv = &self.levels[l];
-        let n = r.len();
-        if lv.to_coarse.is_empty() {
-            let a = &self.coarsest;
-            for i in 0..n {
-                let mut v = r[i];
-                for p in 0..i {
-                    v -= a[i * n + p] * z[p];
-                }
-                z[i] = v / a[i * n + i];
-            }
-            for i in (0..n).rev() {
-                let mut v = z[i];
-                for p in i + 1..n {
-                    v -= a[p * n + i] * z[p];
-                }
-                z[i] = v / a[i * n + i];
-            }
+    /// z = B·r, one V-cycle (module doc), in single precision on r scaled to max |r_i| = 1.
+    pub fn apply(&mut self, r: &[f64], z: &mut [f64]) {
+        let scale = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        if !(scale > 0.0 && scale.is_finite()) {
+            z.fill(if scale == 0.0 { 0.0 } else { f64::NAN });
             return;
         }
-        precondition(&lv.k, &lv.inv_pivots, r, z);
-        let mut res = vec![0.0; n];
-        matvec(&lv.k, z, &mut res);
-        for (x, b) in res.iter_mut().zip(r) {
-            *x = b - *x;
+        if self.levels.is_empty() {
+            // the coarsest level alone: solved exactly, in double precision
+            self.coarse_rhs.copy_from_slice(r);
+            self.solve_coarsest();
+            z.copy_from_slice(&self.coarse_rhs);
+            return;
         }
-        let nc = self.levels[l + 1].k.diag.len();
-        let mut rc = vec![0.0; nc];
-        for (i, &c) in lv.to_coarse.iter().enumerate() {
-            rc[c] += res[i];
+        let inv = 1.0 / scale;
+        for (a, &b) in self.buffers[0].r.iter_mut().zip(r) {
+            *a = (b * inv) as f32;
         }
-        let mut zc = vec![0.0; nc];
-        self.cycle(l + 1, &rc, &mut zc);
-        for (i, &c) in lv.to_coarse.iter().enumerate() {
-            z[i] += zc[c];
+        self.cycle();
+        for (a, &b) in z.iter_mut().zip(&self.buffers[0].z) {
+            *a = f64::from(b) * scale;
         }
-        matvec(&lv.k, z, &mut res);
-        for (x, b) in res.iter_mut().zip(r) {
-            *x = b - *x;
+    }
+
+    /// coarse_rhs ← (L·Lᵀ)⁻¹·coarse_rhs on the coarsest level.
+    fn solve_coarsest(&mut self) {
+        let n = self.coarsest_cells;
+        let a = &self.coarsest;
+        let y = &mut self.coarse_rhs;
+        for i in 0..n {
+            let mut v = y[i];
+            for p in 0..i {
+                v -= a[i * n + p] * y[p];
+            }
+            y[i] = v / a[i * n + i];
         }
-        let mut dz = vec![0.0; n];
-        precondition(&lv.k, &lv.inv_pivots, &res, &mut dz);
-        for (a, d) in z.iter_mut().zip(&dz) {
-            *a += d;
+        for i in (0..n).rev() {
+            let mut v = y[i];
+            for p in i + 1..n {
+                v -= a[p * n + i] * y[p];
+            }
+            y[i] = v / a[i * n + i];
+        }
+    }
+
+    fn cycle(&mut self) {
+        let nl = self.levels.len();
+        for l in 0..nl {
+            let (here, below) = self.buffers.split_at_mut(l + 1);
+            let bu = &mut here[l];
+            let lv = &self.levels[l];
+            lv.precondition(&bu.r, &mut bu.z, &mut self.scratch);
+            lv.residual(&bu.z, &bu.r, &mut bu.res);
+            let rc = &mut below[0].r;
+            rc.fill(0.0);
+            for (&x, &c) in bu.res.iter().zip(&self.to_coarse[l]) {
+                rc[c as usize] += x;
+            }
+        }
+        // the coarsest level: L·Lᵀ·z = r in double precision
+        for (y, &x) in self.coarse_rhs.iter_mut().zip(&self.buffers[nl].r) {
+            *y = f64::from(x);
+        }
+        self.solve_coarsest();
+        for (zi, &yi) in self.buffers[nl].z.iter_mut().zip(&self.coarse_rhs) {
+            *zi = yi as f32;
+        }
+        for l in (0..nl).rev() {
+            let (here, below) = self.buffers.split_at_mut(l + 1);
+            let bu = &mut here[l];
+            let zc = &below[0].z;
+            for (zi, &c) in bu.z.iter_mut().zip(&self.to_coarse[l]) {
+                *zi += zc[c as usize];
+            }
+            let lv = &self.levels[l];
+            lv.residual(&bu.z, &bu.r, &mut bu.res);
+            lv.precondition(&bu.res, &mut bu.dz, &mut self.scratch);
+            for (zi, &d) in bu.z.iter_mut().zip(&bu.dz) {
+                *zi += d;
+            }
         }
     }
 }
@@ -440,7 +492,7 @@ mod tests {
         let k = stencil([4, 5, 6]);
         let n = k.diag.len();
         assert!(n <= COARSEST_CELLS);
-        let mg = Multigrid::new(&k);
+        let mut mg = Multigrid::new(&k);
         assert_eq!(mg.levels(), 1);
         let b: Vec<f64> = (0..n).map(|i| ((i * 13) % 7) as f64 - 3.0).collect();
         let mut x = vec![0.0; n];
@@ -490,9 +542,9 @@ mod tests {
         let n = k.diag.len();
         let b: Vec<f64> = (0..n).map(|i| ((i * 31) % 17) as f64 - 8.0).collect();
         let mic = super::super::pcg::solve(&k, &b, 1e-10, 5000);
-        let mg = Multigrid::new(&k);
+        let mut mg = Multigrid::new(&k);
         assert!(mg.levels() >= 3, "{}", mg.levels());
-        let sol = super::super::pcg::solve_multigrid(&k, &mg, &b, None, 1e-10, 5000);
+        let sol = super::super::pcg::solve_multigrid(&k, &mut mg, &b, None, 1e-10, 5000);
         assert!(sol.relative_residual <= 1e-10, "{}", sol.relative_residual);
         let scale = mic.x.iter().fold(0.0f64, |a, x| a.max(x.abs()));
         for (a, c) in mic.x.iter().zip(&sol.x) {

@@ -46,7 +46,7 @@ pub fn solve_mic(
 /// products use the vectorised kernels of [`super::multigrid`].
 pub fn solve_multigrid(
     k: &Stencil,
-    mg: &super::multigrid::Multigrid,
+    mg: &mut super::multigrid::Multigrid,
     b: &[f64],
     x0: Option<&[f64]>,
     tol: f64,
@@ -100,6 +100,9 @@ pub fn solve_multigrid(
         }
         it += 1;
         rn = dot(&r, &r).sqrt();
+        if std::env::var_os("RMCT_MG_TRACE").is_some() {
+            eprintln!("it {it} rel {:.3e}", rn / bn);
+        }
     }
     PcgResult {
         x,

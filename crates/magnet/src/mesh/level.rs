@@ -18,8 +18,24 @@
 
 use super::stencil::Stencil;
 
+/// Runs `$f::<M>` for the lane count `$m` (1..=[`LANES`]).
+macro_rules! lanes {
+    ($m:expr, $f:ident, $($a:expr),*) => {
+        match $m {
+            8 => $f::<8>($($a),*),
+            7 => $f::<7>($($a),*),
+            6 => $f::<6>($($a),*),
+            5 => $f::<5>($($a),*),
+            4 => $f::<4>($($a),*),
+            3 => $f::<3>($($a),*),
+            2 => $f::<2>($($a),*),
+            _ => $f::<1>($($a),*),
+        }
+    };
+}
+
 /// Rows whose recurrences run interleaved.
-pub const LANES: usize = 4;
+pub const LANES: usize = 8;
 
 /// One level in single precision.
 #[derive(Debug, Clone)]
@@ -136,13 +152,17 @@ impl Level {
 
     /// z = M⁻¹·r, the smoother's D-ILU (module doc); `scratch` is any buffer, resized here.
     pub fn precondition(&self, r: &[f32], z: &mut [f32], scratch: &mut Vec<f32>) {
+        self.forward_solve(r, z, scratch);
+        self.backward_solve(z, scratch);
+    }
+
+    /// z = (D + L)⁻¹·r, the forward half of [`Self::precondition`].
+    pub fn forward_solve(&self, r: &[f32], z: &mut [f32], scratch: &mut Vec<f32>) {
         let [nr, nt, np] = self.dims;
         let (st, sr) = (np, nt * np);
-        scratch.resize(2 * LANES * np, 0.0);
-        let (s, out) = scratch.split_at_mut(LANES * np);
-        let waves = nr + nt - 1;
-        // forward: (D + L)·y = r
-        for w in 0..waves {
+        scratch.resize(LANES * np, 0.0);
+        let s = scratch.as_mut_slice();
+        for w in 0..nr + nt - 1 {
             let lo = w.saturating_sub(nt - 1);
             let hi = w.min(nr - 1);
             let mut ir = lo;
@@ -157,38 +177,29 @@ impl Level {
                     let sq = &mut s[q * np..(q + 1) * np];
                     sq.copy_from_slice(&r[b..e]);
                     if t > 0 {
-                        for ((x, &g), &zn) in sq
-                            .iter_mut()
-                            .zip(&self.g_t[b - st..e - st])
-                            .zip(&z[b - st..e - st])
-                        {
-                            *x += g * zn;
-                        }
+                        axpy(sq, &self.g_t[b - st..e - st], &z[b - st..e - st]);
                     }
                     if a > 0 {
-                        for ((x, &g), &zn) in sq
-                            .iter_mut()
-                            .zip(&self.g_r[b - sr..e - sr])
-                            .zip(&z[b - sr..e - sr])
-                        {
-                            *x += g * zn;
-                        }
+                        axpy(sq, &self.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
                     }
                 }
-                match m {
-                    4 => forward::<4>(self, &bases, np, s, out),
-                    3 => forward::<3>(self, &bases, np, s, out),
-                    2 => forward::<2>(self, &bases, np, s, out),
-                    _ => forward::<1>(self, &bases, np, s, out),
-                }
+                lanes!(m, forward, self, &bases, np, s);
                 for q in 0..m {
-                    z[bases[q]..bases[q] + np].copy_from_slice(&out[q * np..(q + 1) * np]);
+                    z[bases[q]..bases[q] + np].copy_from_slice(&s[q * np..(q + 1) * np]);
                 }
                 ir += m;
             }
         }
-        // backward: (I + D⁻¹·Lᵀ)·z = y
-        for w in (0..waves).rev() {
+    }
+
+    /// z ← (I + D⁻¹·Lᵀ)⁻¹·z, the backward half of [`Self::precondition`] (so (D + Lᵀ)⁻¹·v is
+    /// this of D⁻¹·v).
+    pub fn backward_solve(&self, z: &mut [f32], scratch: &mut Vec<f32>) {
+        let [nr, nt, np] = self.dims;
+        let (st, sr) = (np, nt * np);
+        scratch.resize(LANES * np, 0.0);
+        let s = scratch.as_mut_slice();
+        for w in (0..nr + nt - 1).rev() {
             let lo = w.saturating_sub(nt - 1);
             let hi = w.min(nr - 1);
             let mut ir = lo;
@@ -203,29 +214,15 @@ impl Level {
                     let sq = &mut s[q * np..(q + 1) * np];
                     sq.fill(0.0);
                     if t + 1 < nt {
-                        for ((x, &g), &zn) in
-                            sq.iter_mut().zip(&self.g_t[b..e]).zip(&z[b + st..e + st])
-                        {
-                            *x += g * zn;
-                        }
+                        axpy(sq, &self.g_t[b..e], &z[b + st..e + st]);
                     }
                     if a + 1 < nr {
-                        for ((x, &g), &zn) in
-                            sq.iter_mut().zip(&self.g_r[b..e]).zip(&z[b + sr..e + sr])
-                        {
-                            *x += g * zn;
-                        }
+                        axpy(sq, &self.g_r[b..e], &z[b + sr..e + sr]);
                     }
-                    out[q * np..(q + 1) * np].copy_from_slice(&z[b..e]);
                 }
-                match m {
-                    4 => backward::<4>(self, &bases, np, s, out),
-                    3 => backward::<3>(self, &bases, np, s, out),
-                    2 => backward::<2>(self, &bases, np, s, out),
-                    _ => backward::<1>(self, &bases, np, s, out),
-                }
+                lanes!(m, backward, self, &bases, np, s, z);
                 for q in 0..m {
-                    z[bases[q]..bases[q] + np].copy_from_slice(&out[q * np..(q + 1) * np]);
+                    z[bases[q]..bases[q] + np].copy_from_slice(&s[q * np..(q + 1) * np]);
                 }
                 ir += m;
             }
@@ -233,60 +230,61 @@ impl Level {
     }
 }
 
-/// The forward recurrences along φ of `M` rows at once: out = (D + L_φ)⁻¹·s per row.
-fn forward<const M: usize>(
-    lv: &Level,
-    bases: &[usize; LANES],
-    np: usize,
-    s: &[f32],
-    out: &mut [f32],
-) {
-    let gp: [&[f32]; M] = std::array::from_fn(|q| &lv.g_p[bases[q]..bases[q] + np]);
-    let id: [&[f32]; M] = std::array::from_fn(|q| &lv.inv_d[bases[q]..bases[q] + np]);
-    let sl: [&[f32]; M] = std::array::from_fn(|q| &s[q * np..(q + 1) * np]);
-    let mut prev = [0f32; M];
-    let mut first = [0f32; M];
-    for q in 0..M {
-        prev[q] = sl[q][0] * id[q][0];
-        first[q] = prev[q];
-        out[q * np] = prev[q];
-    }
-    for ip in 1..np - 1 {
-        for q in 0..M {
-            prev[q] = (sl[q][ip] + gp[q][ip - 1] * prev[q]) * id[q][ip];
-            out[q * np + ip] = prev[q];
-        }
-    }
-    for q in 0..M {
-        out[q * np + np - 1] =
-            (sl[q][np - 1] + gp[q][np - 2] * prev[q] + gp[q][np - 1] * first[q]) * id[q][np - 1];
+/// x += g·y elementwise.
+fn axpy(x: &mut [f32], g: &[f32], y: &[f32]) {
+    for ((a, &b), &c) in x.iter_mut().zip(g).zip(y) {
+        *a += b * c;
     }
 }
 
-/// The backward recurrences along φ of `M` rows at once: out holds y on entry, z on exit.
+/// The forward recurrences along φ of `M` rows at once, in place: s ← (D + L_φ)⁻¹·s per row.
+fn forward<const M: usize>(lv: &Level, bases: &[usize; LANES], np: usize, s: &mut [f32]) {
+    let gp: [&[f32]; M] = std::array::from_fn(|q| &lv.g_p[bases[q]..bases[q] + np]);
+    let id: [&[f32]; M] = std::array::from_fn(|q| &lv.inv_d[bases[q]..bases[q] + np]);
+    let mut prev = [0f32; M];
+    for q in 0..M {
+        prev[q] = s[q * np] * id[q][0];
+        s[q * np] = prev[q];
+    }
+    for ip in 1..np - 1 {
+        for q in 0..M {
+            prev[q] = (s[q * np + ip] + gp[q][ip - 1] * prev[q]) * id[q][ip];
+            s[q * np + ip] = prev[q];
+        }
+    }
+    for q in 0..M {
+        let k = q * np + np - 1;
+        s[k] = (s[k] + gp[q][np - 2] * prev[q] + gp[q][np - 1] * s[q * np]) * id[q][np - 1];
+    }
+}
+
+/// The backward recurrences along φ of `M` rows at once: s holds the upper neighbours' terms
+/// on entry and the rows of z on exit, y read from `z`.
 fn backward<const M: usize>(
     lv: &Level,
     bases: &[usize; LANES],
     np: usize,
-    s: &[f32],
-    out: &mut [f32],
+    s: &mut [f32],
+    z: &[f32],
 ) {
     let gp: [&[f32]; M] = std::array::from_fn(|q| &lv.g_p[bases[q]..bases[q] + np]);
     let id: [&[f32]; M] = std::array::from_fn(|q| &lv.inv_d[bases[q]..bases[q] + np]);
-    let sl: [&[f32]; M] = std::array::from_fn(|q| &s[q * np..(q + 1) * np]);
+    let y: [&[f32]; M] = std::array::from_fn(|q| &z[bases[q]..bases[q] + np]);
     let mut next = [0f32; M];
     for q in 0..M {
-        next[q] = out[q * np + np - 1] + sl[q][np - 1] * id[q][np - 1];
-        out[q * np + np - 1] = next[q];
+        let k = q * np + np - 1;
+        next[q] = y[q][np - 1] + s[k] * id[q][np - 1];
+        s[k] = next[q];
     }
     for ip in (1..np - 1).rev() {
         for q in 0..M {
-            next[q] = out[q * np + ip] + (sl[q][ip] + gp[q][ip] * next[q]) * id[q][ip];
-            out[q * np + ip] = next[q];
+            let k = q * np + ip;
+            next[q] = y[q][ip] + (s[k] + gp[q][ip] * next[q]) * id[q][ip];
+            s[k] = next[q];
         }
     }
     for q in 0..M {
-        let last = out[q * np + np - 1];
-        out[q * np] += (sl[q][0] + gp[q][0] * next[q] + gp[q][np - 1] * last) * id[q][0];
+        let last = s[q * np + np - 1];
+        s[q * np] = y[q][0] + (s[q * np] + gp[q][0] * next[q] + gp[q][np - 1] * last) * id[q][0];
     }
 }

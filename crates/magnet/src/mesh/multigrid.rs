@@ -34,6 +34,8 @@ pub const COARSEST_CELLS: usize = 200;
 pub const COARSENED_DIRECTIONS: usize = 2;
 /// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
 pub const SMOOTHER_OMEGA: f64 = 0.0;
+const KCYCLE: bool = true;
+const KCYCLE_TOLERANCE: f64 = 0.25;
 
 /// Aggregation of one direction: fine index → coarse index.
 fn aggregate(n: usize) -> (Vec<usize>, usize) {
@@ -161,6 +163,9 @@ struct Buffers {
     z: Vec<f32>,
     res: Vec<f32>,
     dz: Vec<f32>,
+    kb: Vec<f32>,
+    v1: Vec<f32>,
+    w1: Vec<f32>,
 }
 
 /// The multigrid hierarchy of one matrix: the levels above the coarsest in single precision
@@ -314,6 +319,9 @@ impl Multigrid {
                 z: vec![0.0; n],
                 res: vec![0.0; n],
                 dz: vec![0.0; n],
+                kb: vec![0.0; n],
+                v1: vec![0.0; n],
+                w1: vec![0.0; n],
             });
             owned = Some(next);
         }
@@ -370,8 +378,13 @@ impl Multigrid {
     }
 
     fn cycle(&mut self) {
-        let nl = self.levels.len();
-        for l in 0..nl {
+        self.vcycle(0);
+    }
+
+    /// buffers[l].z = B_l·buffers[l].r: smoothing on level l, the coarse correction from
+    /// [`Self::coarse_solve`] of level l + 1.
+    fn vcycle(&mut self, l: usize) {
+        {
             let (here, below) = self.buffers.split_at_mut(l + 1);
             let bu = &mut here[l];
             let lv = &self.levels[l];
@@ -383,28 +396,103 @@ impl Multigrid {
                 rc[c as usize] += x;
             }
         }
-        // the coarsest level: L·Lᵀ·z = r in double precision
-        for (y, &x) in self.coarse_rhs.iter_mut().zip(&self.buffers[nl].r) {
-            *y = f64::from(x);
+        self.coarse_solve(l + 1);
+        let (here, below) = self.buffers.split_at_mut(l + 1);
+        let bu = &mut here[l];
+        let zc = &below[0].z;
+        for (zi, &c) in bu.z.iter_mut().zip(&self.to_coarse[l]) {
+            *zi += zc[c as usize];
         }
-        self.solve_coarsest();
-        for (zi, &yi) in self.buffers[nl].z.iter_mut().zip(&self.coarse_rhs) {
-            *zi = yi as f32;
+        let lv = &self.levels[l];
+        lv.residual(&bu.z, &bu.r, &mut bu.res);
+        lv.precondition(&bu.res, &mut bu.dz, &mut self.scratch);
+        for (zi, &d) in bu.z.iter_mut().zip(&bu.dz) {
+            *zi += d;
         }
-        for l in (0..nl).rev() {
-            let (here, below) = self.buffers.split_at_mut(l + 1);
-            let bu = &mut here[l];
-            let zc = &below[0].z;
-            for (zi, &c) in bu.z.iter_mut().zip(&self.to_coarse[l]) {
-                *zi += zc[c as usize];
+    }
+
+    /// buffers[l].z ≈ K_l⁻¹·buffers[l].r: exact on the coarsest level, else two steps of
+    /// flexible CG preconditioned by [`Self::vcycle`] (the K-cycle), or one V-cycle.
+    fn coarse_solve(&mut self, l: usize) {
+        let nl = self.levels.len();
+        if l == nl {
+            for (y, &x) in self.coarse_rhs.iter_mut().zip(&self.buffers[nl].r) {
+                *y = f64::from(x);
             }
-            let lv = &self.levels[l];
-            lv.residual(&bu.z, &bu.r, &mut bu.res);
-            lv.precondition(&bu.res, &mut bu.dz, &mut self.scratch);
-            for (zi, &d) in bu.z.iter_mut().zip(&bu.dz) {
-                *zi += d;
+            self.solve_coarsest();
+            for (zi, &yi) in self.buffers[nl].z.iter_mut().zip(&self.coarse_rhs) {
+                *zi = yi as f32;
+            }
+            return;
+        }
+        if !KCYCLE {
+            self.vcycle(l);
+            return;
+        }
+        let dot = |a: &[f32], b: &[f32]| {
+            a.iter()
+                .zip(b)
+                .map(|(&x, &y)| f64::from(x) * f64::from(y))
+                .sum::<f64>()
+        };
+        let mut kb = std::mem::take(&mut self.buffers[l].kb);
+        let mut v1 = std::mem::take(&mut self.buffers[l].v1);
+        let mut w1 = std::mem::take(&mut self.buffers[l].w1);
+        kb.copy_from_slice(&self.buffers[l].r);
+        self.vcycle(l);
+        v1.copy_from_slice(&self.buffers[l].z);
+        let lv = &self.levels[l];
+        // w1 = −K·v1 (the residual of v1 for a zero right-hand side)
+        self.buffers[l].dz.fill(0.0);
+        lv.residual(&v1, &self.buffers[l].dz, &mut w1);
+        let rho1 = dot(&v1, &kb);
+        let alpha1 = -dot(&v1, &w1);
+        let put_back = |bu: &mut Buffers, kb, v1, w1| {
+            bu.kb = kb;
+            bu.v1 = v1;
+            bu.w1 = w1;
+        };
+        if !(alpha1 > 0.0) {
+            put_back(&mut self.buffers[l], kb, v1, w1);
+            return;
+        }
+        let c1 = rho1 / alpha1;
+        // r2 = b − c1·K·v1
+        let bu = &mut self.buffers[l];
+        for ((r, &b), &w) in bu.r.iter_mut().zip(&kb).zip(&w1) {
+            *r = b + (c1 as f32) * w;
+        }
+        let bn = dot(&kb, &kb);
+        let rn = dot(&bu.r, &bu.r);
+        if rn <= KCYCLE_TOLERANCE * KCYCLE_TOLERANCE * bn {
+            for (z, &v) in bu.z.iter_mut().zip(&v1) {
+                *z = (c1 as f32) * v;
+            }
+            put_back(bu, kb, v1, w1);
+            return;
+        }
+        self.vcycle(l);
+        let lv = &self.levels[l];
+        let bu = &mut self.buffers[l];
+        // w2 = −K·v2 in res
+        bu.dz.fill(0.0);
+        lv.residual(&bu.z, &bu.dz, &mut bu.res);
+        let gamma = -dot(&bu.z, &w1);
+        let beta = -dot(&bu.z, &bu.res);
+        let rho2 = dot(&bu.z, &bu.r);
+        let alpha2 = beta - gamma * gamma / alpha1;
+        if alpha2 > 0.0 {
+            let a = (c1 - gamma * rho2 / (alpha1 * alpha2)) as f32;
+            let b = (rho2 / alpha2) as f32;
+            for (z, &v) in bu.z.iter_mut().zip(&v1) {
+                *z = a * v + b * *z;
+            }
+        } else {
+            for (z, &v) in bu.z.iter_mut().zip(&v1) {
+                *z = (c1 as f32) * v;
             }
         }
+        put_back(bu, kb, v1, w1);
     }
 }
 

@@ -175,18 +175,28 @@ impl Level {
                     bases[q] = b;
                     let e = b + np;
                     let sq = &mut s[q * np..(q + 1) * np];
-                    sq.copy_from_slice(&r[b..e]);
-                    if t > 0 {
-                        axpy(sq, &self.g_t[b - st..e - st], &z[b - st..e - st]);
-                    }
-                    if a > 0 {
-                        axpy(sq, &self.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
+                    let rl = &r[b..e];
+                    match (t > 0, a > 0) {
+                        (true, true) => {
+                            let (gt, zt) = (&self.g_t[b - st..e - st], &z[b - st..e - st]);
+                            let (gr, zr) = (&self.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
+                            for ip in 0..np {
+                                sq[ip] = rl[ip] + gt[ip] * zt[ip] + gr[ip] * zr[ip];
+                            }
+                        }
+                        (true, false) => {
+                            sq.copy_from_slice(rl);
+                            axpy(sq, &self.g_t[b - st..e - st], &z[b - st..e - st]);
+                        }
+                        (false, true) => {
+                            sq.copy_from_slice(rl);
+                            axpy(sq, &self.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
+                        }
+                        (false, false) => sq.copy_from_slice(rl),
                     }
                 }
-                lanes!(m, forward, self, &bases, np, s);
-                for q in 0..m {
-                    z[bases[q]..bases[q] + np].copy_from_slice(&s[q * np..(q + 1) * np]);
-                }
+                let mut rows = split_rows(z, &bases[..m], np);
+                lanes!(m, forward, self, &bases, np, s, &mut rows);
                 ir += m;
             }
         }
@@ -212,18 +222,27 @@ impl Level {
                     bases[q] = b;
                     let e = b + np;
                     let sq = &mut s[q * np..(q + 1) * np];
-                    sq.fill(0.0);
-                    if t + 1 < nt {
-                        axpy(sq, &self.g_t[b..e], &z[b + st..e + st]);
-                    }
-                    if a + 1 < nr {
-                        axpy(sq, &self.g_r[b..e], &z[b + sr..e + sr]);
+                    match (t + 1 < nt, a + 1 < nr) {
+                        (true, true) => {
+                            let (gt, zt) = (&self.g_t[b..e], &z[b + st..e + st]);
+                            let (gr, zr) = (&self.g_r[b..e], &z[b + sr..e + sr]);
+                            for ip in 0..np {
+                                sq[ip] = gt[ip] * zt[ip] + gr[ip] * zr[ip];
+                            }
+                        }
+                        (true, false) => {
+                            sq.fill(0.0);
+                            axpy(sq, &self.g_t[b..e], &z[b + st..e + st]);
+                        }
+                        (false, true) => {
+                            sq.fill(0.0);
+                            axpy(sq, &self.g_r[b..e], &z[b + sr..e + sr]);
+                        }
+                        (false, false) => sq.fill(0.0),
                     }
                 }
-                lanes!(m, backward, self, &bases, np, s, z);
-                for q in 0..m {
-                    z[bases[q]..bases[q] + np].copy_from_slice(&s[q * np..(q + 1) * np]);
-                }
+                let mut rows = split_rows(z, &bases[..m], np);
+                lanes!(m, backward, self, &bases, np, s, &mut rows);
                 ir += m;
             }
         }
@@ -237,54 +256,74 @@ fn axpy(x: &mut [f32], g: &[f32], y: &[f32]) {
     }
 }
 
-/// The forward recurrences along φ of `M` rows at once, in place: s ← (D + L_φ)⁻¹·s per row.
-fn forward<const M: usize>(lv: &Level, bases: &[usize; LANES], np: usize, s: &mut [f32]) {
+/// The rows of `z` starting at `bases` (increasing, `np` long, disjoint), mutably.
+fn split_rows<'a>(z: &'a mut [f32], bases: &[usize], np: usize) -> [&'a mut [f32]; LANES] {
+    let mut rows: [&mut [f32]; LANES] = Default::default();
+    let mut tail = z;
+    let mut pos = 0;
+    for (q, &b) in bases.iter().enumerate() {
+        let (_, t) = tail.split_at_mut(b - pos);
+        let (row, t) = t.split_at_mut(np);
+        rows[q] = row;
+        tail = t;
+        pos = b + np;
+    }
+    rows
+}
+
+/// The forward recurrences along φ of `M` rows at once: z ← (D + L_φ)⁻¹·s per row.
+fn forward<const M: usize>(
+    lv: &Level,
+    bases: &[usize; LANES],
+    np: usize,
+    s: &[f32],
+    z: &mut [&mut [f32]; LANES],
+) {
     let gp: [&[f32]; M] = std::array::from_fn(|q| &lv.g_p[bases[q]..bases[q] + np]);
     let id: [&[f32]; M] = std::array::from_fn(|q| &lv.inv_d[bases[q]..bases[q] + np]);
+    let sl: [&[f32]; M] = std::array::from_fn(|q| &s[q * np..(q + 1) * np]);
     let mut prev = [0f32; M];
     for q in 0..M {
-        prev[q] = s[q * np] * id[q][0];
-        s[q * np] = prev[q];
+        prev[q] = sl[q][0] * id[q][0];
+        z[q][0] = prev[q];
     }
     for ip in 1..np - 1 {
         for q in 0..M {
-            prev[q] = (s[q * np + ip] + gp[q][ip - 1] * prev[q]) * id[q][ip];
-            s[q * np + ip] = prev[q];
+            prev[q] = (sl[q][ip] + gp[q][ip - 1] * prev[q]) * id[q][ip];
+            z[q][ip] = prev[q];
         }
     }
     for q in 0..M {
-        let k = q * np + np - 1;
-        s[k] = (s[k] + gp[q][np - 2] * prev[q] + gp[q][np - 1] * s[q * np]) * id[q][np - 1];
+        z[q][np - 1] =
+            (sl[q][np - 1] + gp[q][np - 2] * prev[q] + gp[q][np - 1] * z[q][0]) * id[q][np - 1];
     }
 }
 
-/// The backward recurrences along φ of `M` rows at once: s holds the upper neighbours' terms
-/// on entry and the rows of z on exit, y read from `z`.
+/// The backward recurrences along φ of `M` rows at once, in place: z holds y on entry; s holds
+/// the upper neighbours' terms.
 fn backward<const M: usize>(
     lv: &Level,
     bases: &[usize; LANES],
     np: usize,
-    s: &mut [f32],
-    z: &[f32],
+    s: &[f32],
+    z: &mut [&mut [f32]; LANES],
 ) {
     let gp: [&[f32]; M] = std::array::from_fn(|q| &lv.g_p[bases[q]..bases[q] + np]);
     let id: [&[f32]; M] = std::array::from_fn(|q| &lv.inv_d[bases[q]..bases[q] + np]);
-    let y: [&[f32]; M] = std::array::from_fn(|q| &z[bases[q]..bases[q] + np]);
+    let sl: [&[f32]; M] = std::array::from_fn(|q| &s[q * np..(q + 1) * np]);
     let mut next = [0f32; M];
     for q in 0..M {
-        let k = q * np + np - 1;
-        next[q] = y[q][np - 1] + s[k] * id[q][np - 1];
-        s[k] = next[q];
+        next[q] = z[q][np - 1] + sl[q][np - 1] * id[q][np - 1];
+        z[q][np - 1] = next[q];
     }
     for ip in (1..np - 1).rev() {
         for q in 0..M {
-            let k = q * np + ip;
-            next[q] = y[q][ip] + (s[k] + gp[q][ip] * next[q]) * id[q][ip];
-            s[k] = next[q];
+            next[q] = z[q][ip] + (sl[q][ip] + gp[q][ip] * next[q]) * id[q][ip];
+            z[q][ip] = next[q];
         }
     }
     for q in 0..M {
-        let last = s[q * np + np - 1];
-        s[q * np] = y[q][0] + (s[q * np] + gp[q][0] * next[q] + gp[q][np - 1] * last) * id[q][0];
+        let last = z[q][np - 1];
+        z[q][0] += (sl[q][0] + gp[q][0] * next[q] + gp[q][np - 1] * last) * id[q][0];
     }
 }

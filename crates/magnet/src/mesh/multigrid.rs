@@ -89,6 +89,53 @@ pub fn matvec(k: &Stencil, x: &[f64], y: &mut [f64]) {
     }
 }
 
+/// y = K·x (as [`matvec`]), returning x·y.
+pub fn matvec_dot(k: &Stencil, x: &[f64], y: &mut [f64]) -> f64 {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    let mut acc = 0.0;
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            let e = b + np;
+            let yl = &mut y[b..e];
+            let xl = &x[b..e];
+            let dl = &k.diag[b..e];
+            let gp = &k.g_p[b..e];
+            for ip in 0..np {
+                yl[ip] = dl[ip] * xl[ip];
+            }
+            for ip in 0..np - 1 {
+                yl[ip] -= gp[ip] * xl[ip + 1];
+                yl[ip + 1] -= gp[ip] * xl[ip];
+            }
+            yl[np - 1] -= gp[np - 1] * xl[0];
+            yl[0] -= gp[np - 1] * xl[np - 1];
+            let mut add = |g: &[f64], xn: &[f64]| {
+                for ip in 0..np {
+                    yl[ip] -= g[ip] * xn[ip];
+                }
+            };
+            if it + 1 < nt {
+                add(&k.g_t[b..e], &x[b + st..e + st]);
+            }
+            if it > 0 {
+                add(&k.g_t[b - st..e - st], &x[b - st..e - st]);
+            }
+            if ir + 1 < nr {
+                add(&k.g_r[b..e], &x[b + sr..e + sr]);
+            }
+            if ir > 0 {
+                add(&k.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
+            }
+            for ip in 0..np {
+                acc += yl[ip] * xl[ip];
+            }
+        }
+    }
+    acc
+}
+
 /// z = M⁻¹·r for the incomplete factorisation M = (D + L)·D⁻¹·(D + Lᵀ) with the inverse
 /// pivots `inv_d` (the same operator as [`Stencil::precondition`]; the terms from the θ and r
 /// neighbours, already known, are gathered per φ row before the recurrence along it).
@@ -332,28 +379,42 @@ impl Multigrid {
         self.levels.len() + 1
     }
 
-    /// z = B·r, one V-cycle (module doc), in single precision on r scaled to max |r_i| = 1.
+    /// z = B·r, one cycle (module doc), in single precision on r scaled to max |r_i| = 1.
     pub fn apply(&mut self, r: &[f64], z: &mut [f64]) {
         let scale = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+        self.apply_scaled(r, scale, z, &[]);
+    }
+
+    /// [`Self::apply`] with `scale` = max |r_i| given, returning z·q (0 if `q` is empty).
+    pub fn apply_scaled(&mut self, r: &[f64], scale: f64, z: &mut [f64], q: &[f64]) -> f64 {
         if !(scale > 0.0 && scale.is_finite()) {
             z.fill(if scale == 0.0 { 0.0 } else { f64::NAN });
-            return;
+            return if scale == 0.0 { 0.0 } else { f64::NAN };
         }
         if self.levels.is_empty() {
             // the coarsest level alone: solved exactly, in double precision
             self.coarse_rhs.copy_from_slice(r);
             self.solve_coarsest();
             z.copy_from_slice(&self.coarse_rhs);
-            return;
+            return z.iter().zip(q).map(|(a, b)| a * b).sum();
         }
         let inv = 1.0 / scale;
         for (a, &b) in self.buffers[0].r.iter_mut().zip(r) {
             *a = (b * inv) as f32;
         }
         self.cycle();
-        for (a, &b) in z.iter_mut().zip(&self.buffers[0].z) {
-            *a = f64::from(b) * scale;
+        let mut zq = 0.0;
+        if q.is_empty() {
+            for (a, &b) in z.iter_mut().zip(&self.buffers[0].z) {
+                *a = f64::from(b) * scale;
+            }
+        } else {
+            for ((a, &b), &c) in z.iter_mut().zip(&self.buffers[0].z).zip(q) {
+                *a = f64::from(b) * scale;
+                zq += *a * c;
+            }
         }
+        zq
     }
 
     /// coarse_rhs ← (L·Lᵀ)⁻¹·coarse_rhs on the coarsest level.

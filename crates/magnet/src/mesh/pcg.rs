@@ -52,7 +52,7 @@ pub fn solve_multigrid(
     tol: f64,
     max_iter: usize,
 ) -> PcgResult {
-    use super::multigrid::matvec;
+    use super::multigrid::matvec_dot;
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
     let bn = dot(b, b).sqrt();
@@ -70,37 +70,41 @@ pub fn solve_multigrid(
     let mut r = b.to_vec();
     let mut q = vec![0.0; n];
     if x0.is_some_and(|v| v.len() == n) {
-        matvec(k, &x, &mut q);
+        matvec_dot(k, &x, &mut q);
         for (ri, qi) in r.iter_mut().zip(&q) {
             *ri -= qi;
         }
     }
     let mut rn = dot(&r, &r).sqrt();
+    let mut r_max = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut z = vec![0.0; n];
     let mut p = vec![0.0; n];
     let mut pq = 0.0;
     let mut it = 0;
+    let trace = std::env::var_os("RMCT_MG_TRACE").is_some();
     while rn > tol * bn && rn.is_finite() && it < max_iter {
-        mg.apply(&r, &mut z);
-        if it == 0 {
-            p.copy_from_slice(&z);
-        } else {
-            // p = z − (z·q/p·q)·p, q = K·p of the last direction
-            let beta = dot(&z, &q) / pq;
-            for i in 0..n {
-                p[i] = z[i] - beta * p[i];
-            }
+        // z = B·r, and z·q with the last direction's q = K·p
+        let zq = mg.apply_scaled(&r, r_max, &mut z, &q);
+        // p = z − (z·q/p·q)·p, and p·r
+        let beta = if it == 0 { 0.0 } else { zq / pq };
+        let mut pr = 0.0;
+        for ((pi, &zi), &ri) in p.iter_mut().zip(&z).zip(&r) {
+            *pi = zi - beta * *pi;
+            pr += *pi * ri;
         }
-        matvec(k, &p, &mut q);
-        pq = dot(&p, &q);
-        let alpha = dot(&p, &r) / pq;
-        for i in 0..n {
-            x[i] += alpha * p[i];
-            r[i] -= alpha * q[i];
+        pq = matvec_dot(k, &p, &mut q);
+        let alpha = pr / pq;
+        let (mut rr, mut rm) = (0.0, 0.0f64);
+        for (((xi, ri), &pi), &qi) in x.iter_mut().zip(r.iter_mut()).zip(&p).zip(&q) {
+            *xi += alpha * pi;
+            *ri -= alpha * qi;
+            rr += *ri * *ri;
+            rm = rm.max(ri.abs());
         }
         it += 1;
-        rn = dot(&r, &r).sqrt();
-        if std::env::var_os("RMCT_MG_TRACE").is_some() {
+        rn = rr.sqrt();
+        r_max = rm;
+        if trace {
             eprintln!("it {it} rel {:.3e}", rn / bn);
         }
     }

@@ -29,13 +29,14 @@ use super::stencil::Stencil;
 /// Levels stop when a level has at most this many cells (solved by a dense Cholesky
 /// factorisation).
 pub const COARSEST_CELLS: usize = 200;
-/// Directions coarsened per level: the two of the largest total permeance (the third, the
-/// weakest coupled, is left: the smoother does not smooth the error along a weak coupling).
-pub const COARSENED_DIRECTIONS: usize = 2;
+/// Directions coarsened from the fine level to the first coarse one: the two of the largest
+/// total permeance (the third, the weakest coupled, is left: the smoother does not smooth the
+/// error along a weak coupling); from there on all three are.
+pub const FINE_COARSENED_DIRECTIONS: usize = 2;
+/// The K-cycle's second step is skipped when its first has cut the residual by this factor.
+pub const KCYCLE_TOLERANCE: f64 = 0.5;
 /// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
 pub const SMOOTHER_OMEGA: f64 = 0.0;
-const KCYCLE: bool = true;
-const KCYCLE_TOLERANCE: f64 = 0.25;
 
 /// Aggregation of one direction: fine index → coarse index.
 fn aggregate(n: usize) -> (Vec<usize>, usize) {
@@ -231,7 +232,7 @@ pub struct Multigrid {
 }
 
 /// Galerkin coarse stencil of `k` under the tensor aggregation (module doc), and the map.
-fn coarsen(k: &Stencil) -> (Stencil, Vec<usize>) {
+fn coarsen(k: &Stencil, dirs: usize) -> (Stencil, Vec<usize>) {
     let [nr, nt, np] = k.dims;
     // coarsen along the directions of the strongest total coupling (module doc)
     let sums = [
@@ -241,7 +242,7 @@ fn coarsen(k: &Stencil) -> (Stencil, Vec<usize>) {
     ];
     let mut order = [0usize, 1, 2];
     order.sort_by(|&a, &b| sums[b].total_cmp(&sums[a]));
-    let on = |d: usize| order[..COARSENED_DIRECTIONS].contains(&d) && k.dims[d] >= 4;
+    let on = |d: usize| order[..dirs].contains(&d) && k.dims[d] >= 4;
     let keep = |n: usize| -> (Vec<usize>, usize) { ((0..n).collect(), n) };
     let (mr, cr) = if on(0) { aggregate(nr) } else { keep(nr) };
     let (mt, ct) = if on(1) { aggregate(nt) } else { keep(nt) };
@@ -354,7 +355,12 @@ impl Multigrid {
             }
             let pivots = cur.pivots_with(SMOOTHER_OMEGA);
             levels.push(Level::new(cur, &d0, &pivots));
-            let (next, map) = coarsen(cur);
+            let dirs = if levels.len() == 1 {
+                FINE_COARSENED_DIRECTIONS
+            } else {
+                3
+            };
+            let (next, map) = coarsen(cur, dirs);
             let mut d0c = vec![0.0; next.diag.len()];
             for (i, &c) in map.iter().enumerate() {
                 d0c[c] += d0[i];
@@ -486,10 +492,7 @@ impl Multigrid {
             }
             return;
         }
-        if !KCYCLE {
-            self.vcycle(l);
-            return;
-        }
+
         let dot = |a: &[f32], b: &[f32]| {
             a.iter()
                 .zip(b)
@@ -661,7 +664,7 @@ mod tests {
     #[test]
     fn coarse_matrix_is_galerkin() {
         let k = stencil([9, 7, 10]);
-        let (c, map) = coarsen(&k);
+        let (c, map) = coarsen(&k, FINE_COARSENED_DIRECTIONS);
         let (n, nc) = (k.diag.len(), c.diag.len());
         // (Pᵀ K P) e_J, column by column, against the coarse stencil's product
         for j in 0..nc {

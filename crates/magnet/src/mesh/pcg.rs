@@ -81,7 +81,6 @@ pub fn solve_multigrid(
     let mut p = vec![0.0; n];
     let mut pq = 0.0;
     let mut it = 0;
-    let trace = std::env::var_os("RMCT_MG_TRACE").is_some();
     while rn > tol * bn && rn.is_finite() && it < max_iter {
         // z = B·r, and z·q with the last direction's q = K·p
         let zq = mg.apply_scaled(&r, r_max, &mut z, &q);
@@ -104,9 +103,6 @@ pub fn solve_multigrid(
         it += 1;
         rn = rr.sqrt();
         r_max = rm;
-        if trace {
-            eprintln!("it {it} rel {:.3e}", rn / bn);
-        }
     }
     PcgResult {
         x,

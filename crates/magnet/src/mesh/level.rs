@@ -81,6 +81,43 @@ pub fn boundary_part(k: &Stencil) -> Vec<f64> {
     d0
 }
 
+/// The pivots of the plain D-ILU (the MIC(0) pivots of [`Stencil::pivots_with`] at ω = 0),
+/// d_i = k_ii − Σ_j G_ij²/d_j over the lower neighbours j (at least 10⁻³·k_ii), row by row.
+pub fn dilu_pivots(k: &Stencil) -> Vec<f64> {
+    let [nr, nt, np] = k.dims;
+    let (st, sr) = (np, nt * np);
+    let mut d = vec![0.0; k.diag.len()];
+    let mut sub = vec![0.0; np];
+    for ir in 0..nr {
+        for it in 0..nt {
+            let b = (ir * nt + it) * np;
+            sub.fill(0.0);
+            if it > 0 {
+                for ip in 0..np {
+                    let j = b - st + ip;
+                    sub[ip] += k.g_t[j] * k.g_t[j] / d[j];
+                }
+            }
+            if ir > 0 {
+                for ip in 0..np {
+                    let j = b - sr + ip;
+                    sub[ip] += k.g_r[j] * k.g_r[j] / d[j];
+                }
+            }
+            let pivot = |i: usize, s: f64| (k.diag[i] - s).max(1e-3 * k.diag[i]);
+            d[b] = pivot(b, sub[0]);
+            for ip in 1..np - 1 {
+                let g = k.g_p[b + ip - 1];
+                d[b + ip] = pivot(b + ip, sub[ip] + g * g / d[b + ip - 1]);
+            }
+            let l = b + np - 1;
+            let (g, w) = (k.g_p[l - 1], k.g_p[l]);
+            d[l] = pivot(l, sub[np - 1] + g * g / d[l - 1] + w * w / d[b]);
+        }
+    }
+    d
+}
+
 fn single(v: &[f64]) -> Vec<f32> {
     v.iter().map(|&x| x as f32).collect()
 }

@@ -77,7 +77,7 @@ pub const PCG_TOLERANCE: f64 = 1e-9;
 /// Relative residual the multigrid-preconditioned conjugate gradients stop at: on the medium
 /// mesh the torques are then within 2·10⁻⁸ of the peak of the MIC(0) solution at
 /// [`PCG_TOLERANCE`] (docs/models.md, "Solver").
-pub const MULTIGRID_TOLERANCE: f64 = 1e-6;
+pub const MULTIGRID_TOLERANCE: f64 = 3e-5;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
 /// The saturation iteration stops when max |ln(μr(B)/μ_s)| over the steel cells is below this.

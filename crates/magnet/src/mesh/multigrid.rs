@@ -23,7 +23,7 @@
 //! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
 //! count.
 
-use super::level::{boundary_part, Level};
+use super::level::{boundary_part, dilu_pivots, Level};
 use super::stencil::Stencil;
 
 /// Levels stop when a level has at most this many cells (solved by a dense Cholesky
@@ -353,7 +353,7 @@ impl Multigrid {
                     coarse_rhs: vec![0.0; n],
                 };
             }
-            let pivots = cur.pivots_with(SMOOTHER_OMEGA);
+            let pivots = dilu_pivots(cur);
             levels.push(Level::new(cur, &d0, &pivots));
             let dirs = if levels.len() == 1 {
                 FINE_COARSENED_DIRECTIONS
@@ -634,6 +634,18 @@ mod tests {
                     (a - b).abs() <= 1e-12 * (1.0 + a.abs()),
                     "{dims:?}: {a} vs {b}"
                 );
+            }
+        }
+    }
+
+    #[test]
+    fn row_wise_pivots_equal_the_stencil_s_own() {
+        for dims in [[5, 4, 9], [3, 5, 2]] {
+            let k = stencil(dims);
+            let a = k.pivots_with(0.0);
+            let b = dilu_pivots(&k);
+            for (x, y) in a.iter().zip(&b) {
+                assert!((x - y).abs() <= 1e-12 * x.abs(), "{dims:?}: {x} vs {y}");
             }
         }
     }

@@ -34,14 +34,15 @@ fn linear_limit_of_the_roschke_law() {
     // μr = 1 + (μi − 1 + c_a·b)/(1 + c_b·b + bⁿ), b = |B|/B_μmax: with B_μmax far above the
     // working flux (≤ 2 T) the law is μi to 1 + 999·(0.02)^8.3 ≈ 1 + 10⁻¹¹ at c_a = c_b = 0, and
     // within c_a·b/μi ≈ 2·10⁻³ with the AISI 430 c_a, c_b. The first gives the linear answer to
-    // the solver's tolerance (10⁻⁶; the saturation iteration's first solve is a loose one, then
-    // a tight one from it, so not to the bit)
+    // the solver's tolerance (both solved to the relative residual 10⁻⁶; the saturation
+    // iteration's first solve is a loose one, then a tight one from it, so not to the bit)
     let s = pose(10.0);
     let lin = MeshModel::new(
         with_steel(Steel::Constant { mu_r: 1000.0 }),
         MeshResolution::coarse(),
     )
     .unwrap()
+    .with_tolerance(1e-6)
     .evaluate(&s)
     .unwrap();
     let flat = Steel::Roschke {
@@ -53,6 +54,7 @@ fn linear_limit_of_the_roschke_law() {
     };
     let sat = MeshModel::new(with_steel(flat), MeshResolution::coarse())
         .unwrap()
+        .with_tolerance(1e-6)
         .evaluate(&s)
         .unwrap();
     let t = lin.torques.propeller_nm;

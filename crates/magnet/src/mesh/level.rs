@@ -78,6 +78,13 @@ pub fn boundary_part(k: &Stencil) -> Vec<f64> {
             }
         }
     }
+    // inside, d0 is 0 but for the rounding of the sums: set it so (K stays a sum of permeance
+    // differences and a non-negative diagonal)
+    for (d, &k) in d0.iter_mut().zip(&k.diag) {
+        if *d < 1e-12 * k {
+            *d = 0.0;
+        }
+    }
     d0
 }
 
@@ -185,6 +192,53 @@ impl Level {
                 }
             }
         }
+    }
+
+    /// y = K·x in double precision from this level's single-precision permeances (the
+    /// difference form), returning x·y: the product the fine level's conjugate gradients use.
+    pub fn matvec_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
+        let [nr, nt, np] = self.dims;
+        let (st, sr) = (np, nt * np);
+        let mut acc = 0.0;
+        for ir in 0..nr {
+            for it in 0..nt {
+                let b = (ir * nt + it) * np;
+                let e = b + np;
+                let xl = &x[b..e];
+                let yl = &mut y[b..e];
+                let gp = &self.g_p[b..e];
+                for ((o, &di), &xi) in yl.iter_mut().zip(&self.d0[b..e]).zip(xl) {
+                    *o = f64::from(di) * xi;
+                }
+                for ip in 0..np - 1 {
+                    yl[ip] += f64::from(gp[ip]) * (xl[ip] - xl[ip + 1]);
+                }
+                for ip in 1..np {
+                    yl[ip] += f64::from(gp[ip - 1]) * (xl[ip] - xl[ip - 1]);
+                }
+                yl[np - 1] += f64::from(gp[np - 1]) * (xl[np - 1] - xl[0]);
+                yl[0] += f64::from(gp[np - 1]) * (xl[0] - xl[np - 1]);
+                let mut face = |g: &[f32], xn: &[f64]| {
+                    for (((o, &gi), &xi), &xj) in yl.iter_mut().zip(g).zip(xl).zip(xn) {
+                        *o += f64::from(gi) * (xi - xj);
+                    }
+                };
+                if it + 1 < nt {
+                    face(&self.g_t[b..e], &x[b + st..e + st]);
+                }
+                if it > 0 {
+                    face(&self.g_t[b - st..e - st], &x[b - st..e - st]);
+                }
+                if ir + 1 < nr {
+                    face(&self.g_r[b..e], &x[b + sr..e + sr]);
+                }
+                if ir > 0 {
+                    face(&self.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
+                }
+                acc += yl.iter().zip(xl).map(|(a, c)| a * c).sum::<f64>();
+            }
+        }
+        acc
     }
 
     /// z = M⁻¹·r, the smoother's D-ILU (module doc); `scratch` is any buffer, resized here.

@@ -545,10 +545,15 @@ impl MeshModel {
             for it in 0..nt {
                 let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
                 let tc = gr.tc(it);
+                // the faces' areas and half-distances, the same along φ
+                let a_r = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                let a_t = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                let a_p = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
+                let d_p = 0.5 * rc * tc.sin() * dphi;
                 for ip in 0..np {
                     let i = gr.index(ir, it, ip);
                     // radial face at r1
-                    let a = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                    let a = a_r;
                     if ir + 1 < nr {
                         let j = gr.index(ir + 1, it, ip);
                         let (di, dj) = (r1 - rc, gr.rc(ir + 1) - r1);
@@ -565,7 +570,7 @@ impl MeshModel {
                     // polar face at t1
                     if it + 1 < nt {
                         let j = gr.index(ir, it + 1, ip);
-                        let a = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                        let a = a_t;
                         let tcj = gr.tc(it + 1);
                         let (di, dj) = (rc * (t1 - tc), rc * (tcj - t1));
                         let g = a / (di / mu[i] + dj / mu[j]);
@@ -575,8 +580,7 @@ impl MeshModel {
                     }
                     // azimuthal face at φ_{ip+1}
                     let j = gr.index(ir, it, (ip + 1) % np);
-                    let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
-                    let d = 0.5 * rc * tc.sin() * dphi;
+                    let (a, d) = (a_p, d_p);
                     let g = a / (d / mu[i] + d / mu[j]);
                     let e = (hc[i][2] + hc[j][2]) * d;
                     k.g_p[i] = g;

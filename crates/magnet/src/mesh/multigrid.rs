@@ -35,6 +35,7 @@ pub const COARSEST_CELLS: usize = 200;
 pub const FINE_COARSENED_DIRECTIONS: usize = 2;
 /// The K-cycle's second step is skipped when its first has cut the residual by this factor.
 pub const KCYCLE_TOLERANCE: f64 = 0.5;
+const FINE_MATRIX_SINGLE: bool = true;
 /// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
 pub const SMOOTHER_OMEGA: f64 = 0.0;
 
@@ -389,6 +390,34 @@ impl Multigrid {
     pub fn apply(&mut self, r: &[f64], z: &mut [f64]) {
         let scale = r.iter().fold(0.0f64, |m, x| m.max(x.abs()));
         self.apply_scaled(r, scale, z, &[]);
+    }
+
+    /// z/scale = B·(r/scale) in single precision, `scale` = max |r_i|, left in
+    /// [`Self::fine_z`]; `false` (nothing done) when the hierarchy is the coarsest level alone.
+    pub fn apply_single(&mut self, r: &[f64], scale: f64) -> bool {
+        if self.levels.is_empty() || !(scale > 0.0 && scale.is_finite()) {
+            return false;
+        }
+        let inv = 1.0 / scale;
+        for (a, &b) in self.buffers[0].r.iter_mut().zip(r) {
+            *a = (b * inv) as f32;
+        }
+        self.cycle();
+        true
+    }
+
+    /// y = K̃·x, returning x·y: K̃ the fine matrix in the single precision of the cycle's
+    /// fine level when there is one ([`Level::matvec_dot`]), else K itself.
+    pub fn fine_matvec_dot(&self, k: &Stencil, x: &[f64], y: &mut [f64]) -> f64 {
+        match self.levels.first() {
+            Some(lv) if FINE_MATRIX_SINGLE => lv.matvec_dot(x, y),
+            _ => matvec_dot(k, x, y),
+        }
+    }
+
+    /// The fine level's z of the last [`Self::apply_single`].
+    pub fn fine_z(&self) -> &[f32] {
+        &self.buffers[0].z
     }
 
     /// [`Self::apply`] with `scale` = max |r_i| given, returning z·q (0 if `q` is empty).

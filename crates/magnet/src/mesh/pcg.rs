@@ -52,7 +52,6 @@ pub fn solve_multigrid(
     tol: f64,
     max_iter: usize,
 ) -> PcgResult {
-    use super::multigrid::matvec_dot;
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
     let bn = dot(b, b).sqrt();
@@ -70,7 +69,7 @@ pub fn solve_multigrid(
     let mut r = b.to_vec();
     let mut q = vec![0.0; n];
     if x0.is_some_and(|v| v.len() == n) {
-        matvec_dot(k, &x, &mut q);
+        mg.fine_matvec_dot(k, &x, &mut q);
         for (ri, qi) in r.iter_mut().zip(&q) {
             *ri -= qi;
         }
@@ -82,16 +81,34 @@ pub fn solve_multigrid(
     let mut pq = 0.0;
     let mut it = 0;
     while rn > tol * bn && rn.is_finite() && it < max_iter {
-        // z = B·r, and z·q with the last direction's q = K·p
-        let zq = mg.apply_scaled(&r, r_max, &mut z, &q);
-        // p = z − (z·q/p·q)·p, and p·r
-        let beta = if it == 0 { 0.0 } else { zq / pq };
+        // z = B·r, z·q with the last direction's q = K·p, p = z − (z·q/p·q)·p, and p·r (z read
+        // in single precision where the cycle leaves it so)
         let mut pr = 0.0;
-        for ((pi, &zi), &ri) in p.iter_mut().zip(&z).zip(&r) {
-            *pi = zi - beta * *pi;
-            pr += *pi * ri;
+        if mg.apply_single(&r, r_max) {
+            let zs = mg.fine_z();
+            let zq = if it == 0 {
+                0.0
+            } else {
+                zs.iter()
+                    .zip(&q)
+                    .map(|(&a, &c)| f64::from(a) * c)
+                    .sum::<f64>()
+                    * r_max
+            };
+            let beta = if it == 0 { 0.0 } else { zq / pq };
+            for ((pi, &zi), &ri) in p.iter_mut().zip(zs).zip(&r) {
+                *pi = f64::from(zi) * r_max - beta * *pi;
+                pr += *pi * ri;
+            }
+        } else {
+            let zq = mg.apply_scaled(&r, r_max, &mut z, &q);
+            let beta = if it == 0 { 0.0 } else { zq / pq };
+            for ((pi, &zi), &ri) in p.iter_mut().zip(&z).zip(&r) {
+                *pi = zi - beta * *pi;
+                pr += *pi * ri;
+            }
         }
-        pq = matvec_dot(k, &p, &mut q);
+        pq = mg.fine_matvec_dot(k, &p, &mut q);
         let alpha = pr / pq;
         let (mut rr, mut rm) = (0.0, 0.0f64);
         for (((xi, ri), &pi), &qi) in x.iter_mut().zip(r.iter_mut()).zip(&p).zip(&q) {

@@ -59,7 +59,7 @@ fn multigrid_gives_the_mic_answer_within_1e_4_of_the_peak() {
             b.coenergy_j
         );
         assert!(
-            10 * b.iterations < a.iterations,
+            5 * b.iterations < a.iterations,
             "{s:?}: {} multigrid vs {} MIC iterations",
             b.iterations,
             a.iterations

@@ -668,6 +668,67 @@ mod tests {
     }
 
     #[test]
+    fn single_precision_level_equals_the_double_kernels() {
+        // the difference-form residual and product, and the wavefront D-ILU solve, against the
+        // double-precision kernels, to single precision (on a smooth z as well, where the
+        // residual is a small difference of large terms)
+        for dims in [[5, 4, 9], [3, 5, 2], [12, 11, 16]] {
+            let k = stencil(dims);
+            let n = k.diag.len();
+            let d0 = boundary_part(&k);
+            let piv = dilu_pivots(&k);
+            let lv = Level::new(&k, &d0, &piv);
+            let inv: Vec<f64> = piv.iter().map(|v| 1.0 / v).collect();
+            let rough: Vec<f64> = (0..n).map(|i| ((i * 37) % 11) as f64 - 5.0).collect();
+            let smooth: Vec<f64> = (0..n).map(|i| 100.0 + 1e-3 * rough[i]).collect();
+            for x in [&rough, &smooth] {
+                let mut kx = vec![0.0; n];
+                k.matvec(x, &mut kx);
+                let scale = kx.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                // the single-precision residual of the single-precision x
+                let xs: Vec<f32> = x.iter().map(|&v| v as f32).collect();
+                let xr: Vec<f64> = xs.iter().map(|&v| f64::from(v)).collect();
+                let mut kxr = vec![0.0; n];
+                k.matvec(&xr, &mut kxr);
+                let scale_r = kxr.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+                let zero = vec![0f32; n];
+                let mut res = vec![0f32; n];
+                lv.residual(&xs, &zero, &mut res);
+                let mut y = vec![0.0; n];
+                let dot = lv.matvec_dot(x, &mut y);
+                let mut dot_ref = 0.0;
+                for i in 0..n {
+                    dot_ref += kx[i] * x[i];
+                    assert!(
+                        (f64::from(-res[i]) - kxr[i]).abs() < 1e-4 * scale_r,
+                        "{dims:?}: {} vs {}",
+                        -res[i],
+                        kxr[i]
+                    );
+                    assert!((y[i] - kx[i]).abs() < 1e-5 * scale, "{dims:?}");
+                }
+                assert!(
+                    (dot - dot_ref).abs() < 1e-5 * dot_ref.abs(),
+                    "{dot} vs {dot_ref}"
+                );
+            }
+            let mut z0 = vec![0.0; n];
+            precondition(&k, &inv, &rough, &mut z0);
+            let rs: Vec<f32> = rough.iter().map(|&v| v as f32).collect();
+            let mut z1 = vec![0f32; n];
+            let mut scratch = Vec::new();
+            lv.precondition(&rs, &mut z1, &mut scratch);
+            let scale = z0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+            for (a, b) in z0.iter().zip(&z1) {
+                assert!(
+                    (a - f64::from(*b)).abs() < 1e-5 * scale,
+                    "{dims:?}: {a} vs {b}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn row_wise_pivots_equal_the_stencil_s_own() {
         for dims in [[5, 4, 9], [3, 5, 2]] {
             let k = stencil(dims);

@@ -217,13 +217,76 @@ struct Buffers {
     w1: Vec<f32>,
 }
 
+/// The aggregation of one level onto the next, by rows along φ: fine row (r, θ) → coarse row,
+/// and along φ in pairs (the last aggregate of an odd count three cells) or not at all.
+#[derive(Debug, Clone)]
+struct Transfer {
+    /// Coarse row of every fine row.
+    rows: Vec<usize>,
+    /// Cells along φ, fine and coarse.
+    np: usize,
+    npc: usize,
+}
+
+impl Transfer {
+    fn new(fine: [usize; 3], coarse: [usize; 3], map: &[usize]) -> Self {
+        let (np, npc) = (fine[2], coarse[2]);
+        let rows = (0..fine[0] * fine[1]).map(|q| map[q * np] / npc).collect();
+        Self { rows, np, npc }
+    }
+
+    /// rc = Pᵀ·r.
+    fn restrict(&self, r: &[f32], rc: &mut [f32]) {
+        rc.fill(0.0);
+        let (np, npc) = (self.np, self.npc);
+        for (q, &c) in self.rows.iter().enumerate() {
+            let f = &r[q * np..(q + 1) * np];
+            let t = &mut rc[c * npc..(c + 1) * npc];
+            if np == npc {
+                for (a, &b) in t.iter_mut().zip(f) {
+                    *a += b;
+                }
+            } else {
+                for (a, pair) in t.iter_mut().zip(f.chunks_exact(2)) {
+                    *a += pair[0] + pair[1];
+                }
+                if np % 2 == 1 {
+                    t[npc - 1] += f[np - 1];
+                }
+            }
+        }
+    }
+
+    /// z += P·zc.
+    fn prolong(&self, zc: &[f32], z: &mut [f32]) {
+        let (np, npc) = (self.np, self.npc);
+        for (q, &c) in self.rows.iter().enumerate() {
+            let f = &mut z[q * np..(q + 1) * np];
+            let t = &zc[c * npc..(c + 1) * npc];
+            if np == npc {
+                for (a, &b) in f.iter_mut().zip(t) {
+                    *a += b;
+                }
+            } else {
+                for (pair, &b) in f.chunks_exact_mut(2).zip(t) {
+                    pair[0] += b;
+                    pair[1] += b;
+                }
+                if np % 2 == 1 {
+                    f[np - 1] += t[npc - 1];
+                }
+            }
+        }
+    }
+}
+
 /// The multigrid hierarchy of one matrix: the levels above the coarsest in single precision
 /// ([`Level`]), the coarsest as a dense Cholesky factor in double precision.
 #[derive(Debug, Clone)]
 pub struct Multigrid {
     levels: Vec<Level>,
-    /// Coarse cell of every cell of each level but the coarsest.
-    to_coarse: Vec<Vec<u32>>,
+    /// The map of each level but the coarsest to the next.
+    to_coarse: Vec<Transfer>,
     /// Cholesky factor of the coarsest matrix (dense, lower, row-major).
     coarsest: Vec<f64>,
     coarsest_cells: usize,
@@ -367,7 +430,7 @@ impl Multigrid {
                 d0c[c] += d0[i];
             }
             d0 = d0c;
-            to_coarse.push(map.into_iter().map(|c| c as u32).collect());
+            to_coarse.push(Transfer::new(cur.dims, next.dims, &map));
             buffers.push(Buffers {
                 r: vec![0.0; n],
                 z: vec![0.0; n],
@@ -486,19 +549,12 @@ impl Multigrid {
             let lv = &self.levels[l];
             lv.precondition(&bu.r, &mut bu.z, &mut self.scratch);
             lv.residual(&bu.z, &bu.r, &mut bu.res);
-            let rc = &mut below[0].r;
-            rc.fill(0.0);
-            for (&x, &c) in bu.res.iter().zip(&self.to_coarse[l]) {
-                rc[c as usize] += x;
-            }
+            self.to_coarse[l].restrict(&bu.res, &mut below[0].r);
         }
         self.coarse_solve(l + 1);
         let (here, below) = self.buffers.split_at_mut(l + 1);
         let bu = &mut here[l];
-        let zc = &below[0].z;
-        for (zi, &c) in bu.z.iter_mut().zip(&self.to_coarse[l]) {
-            *zi += zc[c as usize];
-        }
+        self.to_coarse[l].prolong(&below[0].z, &mut bu.z);
         let lv = &self.levels[l];
         lv.residual(&bu.z, &bu.r, &mut bu.res);
         lv.precondition(&bu.res, &mut bu.dz, &mut self.scratch);

@@ -75,9 +75,10 @@ use stencil::Stencil;
 /// Relative residual the MIC(0)-preconditioned conjugate gradients stop at.
 pub const PCG_TOLERANCE: f64 = 1e-9;
 /// Relative residual the multigrid-preconditioned conjugate gradients stop at: on the medium
-/// mesh the torques are then within 2·10⁻⁸ of the peak of the MIC(0) solution at
-/// [`PCG_TOLERANCE`] (docs/models.md, "Solver").
-pub const MULTIGRID_TOLERANCE: f64 = 3e-5;
+/// mesh the torques are then within 4·10⁻⁶ of the peak of the MIC(0) solution at
+/// [`PCG_TOLERANCE`] (docs/models.md, "Solver speed"), and the coarse mesh's mirror images
+/// agree to 2·10⁻⁷ N·m.
+pub const MULTIGRID_TOLERANCE: f64 = 7e-5;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
 /// The saturation iteration stops when max |ln(μr(B)/μ_s)| over the steel cells is below this.

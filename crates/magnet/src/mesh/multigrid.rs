@@ -1,27 +1,35 @@
 //! Geometric multigrid preconditioner of the grid's 7-point matrix (docs/models.md, "Solver").
 //!
-//! Levels: the cells of a level are aggregated in pairs along the two directions of (r, θ, φ)
-//! of the largest total permeance ([`COARSENED_DIRECTIONS`]; an odd count leaves one aggregate of
-//! three; a direction of fewer than four cells is not coarsened; φ stays periodic) until at
-//! most [`COARSEST_CELLS`] cells remain. On these grids the radial permeances of the thin gap
-//! and edge layers and the azimuthal ones near the axis dominate; the weakest direction is left
-//! fine, because the smoother does not smooth the error along a weak coupling (coarsening all
-//! three directions took 66 iterations on the coarse mesh, two 43). Prolongation P is piecewise
-//! constant on the aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for
-//! piecewise-constant P is again a 7-point stencil: the permeance between two aggregates is the
-//! sum of the fine permeances across their interface, and the diagonal the sum of the fine
-//! diagonals less twice the permeances inside the aggregate. So the coarse levels see the
-//! steel–air contrast as the fine one does (no geometric interpolation across a material jump,
-//! the usual failure of geometric multigrid with jumping coefficients).
+//! Levels: the cells of the fine level are aggregated in pairs along the two directions of
+//! (r, θ, φ) of the largest total permeance ([`FINE_COARSENED_DIRECTIONS`]), those of every
+//! coarser level along all three (an odd count leaves one aggregate of three; a direction of
+//! fewer than four cells is not coarsened; φ stays periodic), until at most [`COARSEST_CELLS`]
+//! cells remain. On the fine grid the radial permeances of the thin gap and edge layers and the
+//! azimuthal ones near the axis dominate, and the weakest direction is left fine there, because
+//! the smoother does not smooth the error along a weak coupling (on the medium mesh, all three
+//! directions from the fine level on took 26–37 iterations to the relative residual 10⁻⁴, two on
+//! the fine level and three below it 17). Prolongation P is piecewise constant on the
+//! aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for piecewise-constant P
+//! is again a 7-point stencil: the permeance between two aggregates is the sum of the fine
+//! permeances across their interface, and the diagonal the sum of the fine diagonals less twice
+//! the permeances inside the aggregate. So the coarse levels see the steel–air contrast as the
+//! fine one does (no geometric interpolation across a material jump, the usual failure of
+//! geometric multigrid with jumping coefficients).
 //!
-//! One application z = B·r is a symmetric V-cycle: pre-smoothing z = M⁻¹·r with the incomplete
-//! factorisation M of [`super::pcg`] at lumping weight [`SMOOTHER_OMEGA`] (plain D-ILU: with
-//! the lumped fill of MIC the smoother over-corrects some modes and the cycle loses positive
-//! definiteness), restriction of the residual r_c = Pᵀ·(r − K·z), the coarse correction
-//! z += P·B_c·r_c, and the same smoothing again (z += M⁻¹·(r − K·z)). Pre- and post-smoother
-//! are the one symmetric M, so B is symmetric; the coarsest level is solved exactly by a dense
-//! Cholesky factorisation. Everything is sequential: the bytes do not depend on the thread
-//! count.
+//! One application z = B·r: on each level but the coarsest, pre-smoothing z = M⁻¹·r with the
+//! plain D-ILU M of the level's matrix ([`super::level`]; with the lumped fill of MIC the
+//! smoother over-corrects some modes and the cycle loses positive definiteness), restriction of
+//! the residual r_c = Pᵀ·(r − K·z), the coarse correction z += P·x_c, and the same smoothing
+//! again (z += M⁻¹·(r − K·z)). On the coarsest level x_c is exact (dense Cholesky, double
+//! precision); on the others it is the K-cycle (Notay and Vassilevski): two steps of flexible
+//! conjugate gradients on K_c·x_c = r_c, each preconditioned by this cycle one level down, the
+//! second skipped when the first has cut the residual by [`KCYCLE_TOLERANCE`]. A V-cycle (one
+//! application of the coarse cycle instead of the two CG steps) took 34–36 iterations; the
+//! K-cycle on the first coarse level only, 33–52; on every other level, 28–57. Everything above
+//! the coarsest level is in single precision ([`super::level`]: the residual in the difference
+//! form, which keeps its digits on a smooth z); the conjugate gradients of [`super::pcg`] are in
+//! double precision and take the cycle as a flexible preconditioner. Everything is sequential:
+//! the bytes do not depend on the thread count.
 
 use super::level::{boundary_part, dilu_pivots, Level};
 use super::stencil::Stencil;
@@ -35,9 +43,6 @@ pub const COARSEST_CELLS: usize = 200;
 pub const FINE_COARSENED_DIRECTIONS: usize = 2;
 /// The K-cycle's second step is skipped when its first has cut the residual by this factor.
 pub const KCYCLE_TOLERANCE: f64 = 0.5;
-const FINE_MATRIX_SINGLE: bool = true;
-/// Weight of the lumped fill in the smoother's MIC(0) (0: plain D-ILU).
-pub const SMOOTHER_OMEGA: f64 = 0.0;
 
 /// Aggregation of one direction: fine index → coarse index.
 fn aggregate(n: usize) -> (Vec<usize>, usize) {
@@ -469,12 +474,15 @@ impl Multigrid {
         true
     }
 
-    /// y = K̃·x, returning x·y: K̃ the fine matrix in the single precision of the cycle's
-    /// fine level when there is one ([`Level::matvec_dot`]), else K itself.
+    /// y = K̃·x, returning x·y: K̃ the fine matrix with its permeances rounded to the single
+    /// precision of the cycle's fine level when there is one ([`Level::matvec_dot`], products
+    /// and sums in double precision), else K itself. The conjugate gradients solve K̃·ψ = b:
+    /// permeances within 6·10⁻⁸ of K's (relative), which moves the torques by 4·10⁻⁹ of the peak
+    /// (medium mesh, against MIC(0) on K, both at the relative residual 10⁻⁹).
     pub fn fine_matvec_dot(&self, k: &Stencil, x: &[f64], y: &mut [f64]) -> f64 {
         match self.levels.first() {
-            Some(lv) if FINE_MATRIX_SINGLE => lv.matvec_dot(x, y),
-            _ => matvec_dot(k, x, y),
+            Some(lv) => lv.matvec_dot(x, y),
+            None => matvec_dot(k, x, y),
         }
     }
 
@@ -577,7 +585,6 @@ impl Multigrid {
             }
             return;
         }
-
         let dot = |a: &[f32], b: &[f32]| {
             a.iter()
                 .zip(b)

@@ -39,11 +39,14 @@ pub fn solve_mic(
 }
 
 /// Solves K·x = b from `x0` (or 0) to ‖b − K·x‖ ≤ `tol`·‖b‖, at most `max_iter` iterations, by
-/// conjugate gradients preconditioned by one multigrid V-cycle per iteration
-/// ([`super::multigrid`]; the solver of [`super::MeshSolver::Multigrid`]). Each new direction
-/// is made K-orthogonal to the last explicitly (the flexible form FCG(1), the same iterates as
-/// the classical recurrence for a fixed symmetric preconditioner, in exact arithmetic), and the
-/// products use the vectorised kernels of [`super::multigrid`].
+/// conjugate gradients preconditioned by one multigrid cycle per iteration
+/// ([`super::multigrid`]; the solver of [`super::MeshSolver::Multigrid`]). The cycle is in single
+/// precision and so not exactly linear: each new direction is made K-orthogonal to the last
+/// explicitly (the flexible form FCG(1), the same iterates as the classical recurrence for a
+/// fixed symmetric preconditioner, in exact arithmetic). K's product uses its permeances as the
+/// cycle's fine level holds them ([`super::multigrid::Multigrid::fine_matvec_dot`]), the vectors
+/// and sums in double precision; the updates of x, r and p each take one pass, fused with the
+/// dot products they need.
 pub fn solve_multigrid(
     k: &Stencil,
     mg: &mut super::multigrid::Multigrid,

@@ -64,7 +64,7 @@ pub fn boundary_part(k: &Stencil) -> Vec<f64> {
             let b = (ir * nt + it) * np;
             for ip in 0..np {
                 let i = b + ip;
-                let j = b + (ip + 1) % np;
+                let j = b + (if ip + 1 == np { 0 } else { ip + 1 });
                 d0[i] -= k.g_p[i];
                 d0[j] -= k.g_p[i];
                 if it + 1 < nt {

@@ -472,7 +472,7 @@ impl MeshModel {
                         add(i, a, rc * (t1 - tc), phi);
                         add(j, a, rc * (gr.tc(it + 1) - t1), phi);
                     }
-                    let j = gr.index(ir, it, (ip + 1) % np);
+                    let j = gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 });
                     let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
                     let d = 0.5 * rc * tc.sin() * dphi;
                     let phi = sys.k.g_p[i] * (psi[i] - psi[j] + sys.e_p[i]);
@@ -580,7 +580,7 @@ impl MeshModel {
                         e_t[i] = e;
                     }
                     // azimuthal face at φ_{ip+1}
-                    let j = gr.index(ir, it, (ip + 1) % np);
+                    let j = gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 });
                     let (a, d) = (a_p, d_p);
                     let g = a / (d / mu[i] + d / mu[j]);
                     let e = (hc[i][2] + hc[j][2]) * d;
@@ -601,7 +601,11 @@ impl MeshModel {
                         b[i] -= g * e;
                         b[j] += g * e;
                     };
-                    add(gr.index(ir, it, (ip + 1) % np), k.g_p[i], e_p[i]);
+                    add(
+                        gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 }),
+                        k.g_p[i],
+                        e_p[i],
+                    );
                     if it + 1 < nt {
                         add(i + st, k.g_t[i], e_t[i]);
                     }
@@ -631,7 +635,7 @@ impl MeshModel {
             let (ia, ib) = (it.saturating_sub(1), (it + 1).min(nt - 1));
             let dt = gr.tc(ib) - gr.tc(ia);
             let ht = -(psi[gr.index(ir, ib, ip)] - psi[gr.index(ir, ia, ip)]) / (rc * dt);
-            let pn = (ip + 1) % np;
+            let pn = if ip + 1 == np { 0 } else { ip + 1 };
             let pp = (ip + np - 1) % np;
             let hp = -(psi[gr.index(ir, it, pn)] - psi[gr.index(ir, it, pp)])
                 / (rc * gr.tc(it).sin() * 2.0 * dphi);
@@ -712,7 +716,7 @@ impl System {
                 let base = (ir * nt + it) * np;
                 for ip in 0..np {
                     let i = base + ip;
-                    let j = base + (ip + 1) % np;
+                    let j = base + (if ip + 1 == np { 0 } else { ip + 1 });
                     w += 0.5 * self.k.g_p[i] * (psi[i] - psi[j] + self.e_p[i]).powi(2);
                     if it + 1 < nt {
                         w += 0.5 * self.k.g_t[i] * (psi[i] - psi[i + st] + self.e_t[i]).powi(2);

@@ -334,7 +334,7 @@ fn coarsen(k: &Stencil, dirs: usize) -> (Stencil, Vec<usize>) {
                 map[i] = ci;
                 c.diag[ci] += k.diag[i];
                 // φ face to (ip + 1) mod np
-                let jp = (ip + 1) % np;
+                let jp = if ip + 1 == np { 0 } else { ip + 1 };
                 if np > 1 {
                     if mp[jp] == mp[ip] {
                         c.diag[ci] -= 2.0 * k.g_p[i];

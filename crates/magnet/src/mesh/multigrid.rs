@@ -6,9 +6,9 @@
 //! fewer than four cells is not coarsened; φ stays periodic), until at most [`COARSEST_CELLS`]
 //! cells remain. On the fine grid the radial permeances of the thin gap and edge layers and the
 //! azimuthal ones near the axis dominate, and the weakest direction is left fine there, because
-//! the smoother does not smooth the error along a weak coupling (on the medium mesh, all three
-//! directions from the fine level on took 26–37 iterations to the relative residual 10⁻⁴, two on
-//! the fine level and three below it 17). Prolongation P is piecewise constant on the
+//! the smoother does not smooth the error along a weak coupling (on the medium mesh, three
+//! directions on the fine level and two below took 26–37 iterations to the relative residual
+//! 10⁻⁴, two on the fine level and three below it 17–18). Prolongation P is piecewise constant on the
 //! aggregates and the coarse matrix is Galerkin's K_c = Pᵀ·K·P, which for piecewise-constant P
 //! is again a 7-point stencil: the permeance between two aggregates is the sum of the fine
 //! permeances across their interface, and the diagonal the sum of the fine diagonals less twice
@@ -23,9 +23,10 @@
 //! again (z += M⁻¹·(r − K·z)). On the coarsest level x_c is exact (dense Cholesky, double
 //! precision); on the others it is the K-cycle (Notay and Vassilevski): two steps of flexible
 //! conjugate gradients on K_c·x_c = r_c, each preconditioned by this cycle one level down, the
-//! second skipped when the first has cut the residual by [`KCYCLE_TOLERANCE`]. A V-cycle (one
-//! application of the coarse cycle instead of the two CG steps) took 34–36 iterations; the
-//! K-cycle on the first coarse level only, 33–52; on every other level, 28–57. Everything above
+//! second skipped when the first has cut the residual by [`KCYCLE_TOLERANCE`]. With two
+//! directions coarsened on every level, a V-cycle (one application of the coarse cycle instead
+//! of the two CG steps) took 34–35 iterations, the K-cycle 17–22, the K-cycle on the first coarse
+//! level only 33–52, on every other level 28–57. Everything above
 //! the coarsest level is in single precision ([`super::level`]: the residual in the difference
 //! form, which keeps its digits on a smooth z); the conjugate gradients of [`super::pcg`] are in
 //! double precision and take the cycle as a flexible preconditioner. Everything is sequential:

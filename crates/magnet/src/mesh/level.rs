@@ -100,15 +100,15 @@ pub fn dilu_pivots(k: &Stencil) -> Vec<f64> {
             let b = (ir * nt + it) * np;
             sub.fill(0.0);
             if it > 0 {
-                for ip in 0..np {
-                    let j = b - st + ip;
-                    sub[ip] += k.g_t[j] * k.g_t[j] / d[j];
+                let (g, dj) = (&k.g_t[b - st..b - st + np], &d[b - st..b - st + np]);
+                for ((x, &g), &dj) in sub.iter_mut().zip(g).zip(dj) {
+                    *x += g * g / dj;
                 }
             }
             if ir > 0 {
-                for ip in 0..np {
-                    let j = b - sr + ip;
-                    sub[ip] += k.g_r[j] * k.g_r[j] / d[j];
+                let (g, dj) = (&k.g_r[b - sr..b - sr + np], &d[b - sr..b - sr + np]);
+                for ((x, &g), &dj) in sub.iter_mut().zip(g).zip(dj) {
+                    *x += g * g / dj;
                 }
             }
             let pivot = |i: usize, s: f64| (k.diag[i] - s).max(1e-3 * k.diag[i]);

@@ -609,7 +609,7 @@ impl Multigrid {
             bu.v1 = v1;
             bu.w1 = w1;
         };
-        if !(alpha1 > 0.0) {
+        if alpha1.is_nan() || alpha1 <= 0.0 {
             put_back(&mut self.buffers[l], kb, v1, w1);
             return;
         }

@@ -56,6 +56,7 @@
 pub mod anderson;
 pub mod bodies;
 pub mod grid;
+pub mod level;
 pub mod multigrid;
 pub mod pcg;
 pub mod richardson;
@@ -74,9 +75,10 @@ use stencil::Stencil;
 /// Relative residual the MIC(0)-preconditioned conjugate gradients stop at.
 pub const PCG_TOLERANCE: f64 = 1e-9;
 /// Relative residual the multigrid-preconditioned conjugate gradients stop at: on the medium
-/// mesh the torques are then within 2·10⁻⁸ of the peak of the MIC(0) solution at
-/// [`PCG_TOLERANCE`] (docs/models.md, "Solver").
-pub const MULTIGRID_TOLERANCE: f64 = 1e-6;
+/// mesh the torques are then within 4·10⁻⁶ of the peak of the MIC(0) solution at
+/// [`PCG_TOLERANCE`] (docs/models.md, "Solver speed"), and the coarse mesh's mirror images
+/// agree to 2·10⁻⁷ N·m.
+pub const MULTIGRID_TOLERANCE: f64 = 7e-5;
 /// Iteration limit of the conjugate gradients.
 pub const PCG_MAX_ITERATIONS: usize = 20_000;
 /// The saturation iteration stops when max |ln(μr(B)/μ_s)| over the steel cells is below this.
@@ -304,8 +306,8 @@ impl MeshModel {
                 pcg::solve_mic(&sys.k, &d, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
             MeshSolver::Multigrid => {
-                let mg = multigrid::Multigrid::new(&sys.k);
-                pcg::solve_multigrid(&sys.k, &mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
+                let mut mg = multigrid::Multigrid::new(&sys.k);
+                pcg::solve_multigrid(&sys.k, &mut mg, &sys.b, x0, tol, PCG_MAX_ITERATIONS)
             }
         };
         if sol.relative_residual.is_nan() || sol.relative_residual > 1e3 * tol {
@@ -470,7 +472,7 @@ impl MeshModel {
                         add(i, a, rc * (t1 - tc), phi);
                         add(j, a, rc * (gr.tc(it + 1) - t1), phi);
                     }
-                    let j = gr.index(ir, it, (ip + 1) % np);
+                    let j = gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 });
                     let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
                     let d = 0.5 * rc * tc.sin() * dphi;
                     let phi = sys.k.g_p[i] * (psi[i] - psi[j] + sys.e_p[i]);
@@ -544,10 +546,15 @@ impl MeshModel {
             for it in 0..nt {
                 let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
                 let tc = gr.tc(it);
+                // the faces' areas and half-distances, the same along φ
+                let a_r = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                let a_t = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                let a_p = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
+                let d_p = 0.5 * rc * tc.sin() * dphi;
                 for ip in 0..np {
                     let i = gr.index(ir, it, ip);
                     // radial face at r1
-                    let a = r1 * r1 * (t0.cos() - t1.cos()) * dphi;
+                    let a = a_r;
                     if ir + 1 < nr {
                         let j = gr.index(ir + 1, it, ip);
                         let (di, dj) = (r1 - rc, gr.rc(ir + 1) - r1);
@@ -564,7 +571,7 @@ impl MeshModel {
                     // polar face at t1
                     if it + 1 < nt {
                         let j = gr.index(ir, it + 1, ip);
-                        let a = t1.sin() * 0.5 * (r1 * r1 - r0 * r0) * dphi;
+                        let a = a_t;
                         let tcj = gr.tc(it + 1);
                         let (di, dj) = (rc * (t1 - tc), rc * (tcj - t1));
                         let g = a / (di / mu[i] + dj / mu[j]);
@@ -573,9 +580,8 @@ impl MeshModel {
                         e_t[i] = e;
                     }
                     // azimuthal face at φ_{ip+1}
-                    let j = gr.index(ir, it, (ip + 1) % np);
-                    let a = 0.5 * (r1 * r1 - r0 * r0) * (t1 - t0);
-                    let d = 0.5 * rc * tc.sin() * dphi;
+                    let j = gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 });
+                    let (a, d) = (a_p, d_p);
                     let g = a / (d / mu[i] + d / mu[j]);
                     let e = (hc[i][2] + hc[j][2]) * d;
                     k.g_p[i] = g;
@@ -595,7 +601,11 @@ impl MeshModel {
                         b[i] -= g * e;
                         b[j] += g * e;
                     };
-                    add(gr.index(ir, it, (ip + 1) % np), k.g_p[i], e_p[i]);
+                    add(
+                        gr.index(ir, it, if ip + 1 == np { 0 } else { ip + 1 }),
+                        k.g_p[i],
+                        e_p[i],
+                    );
                     if it + 1 < nt {
                         add(i + st, k.g_t[i], e_t[i]);
                     }
@@ -625,7 +635,7 @@ impl MeshModel {
             let (ia, ib) = (it.saturating_sub(1), (it + 1).min(nt - 1));
             let dt = gr.tc(ib) - gr.tc(ia);
             let ht = -(psi[gr.index(ir, ib, ip)] - psi[gr.index(ir, ia, ip)]) / (rc * dt);
-            let pn = (ip + 1) % np;
+            let pn = if ip + 1 == np { 0 } else { ip + 1 };
             let pp = (ip + np - 1) % np;
             let hp = -(psi[gr.index(ir, it, pn)] - psi[gr.index(ir, it, pp)])
                 / (rc * gr.tc(it).sin() * 2.0 * dphi);
@@ -706,7 +716,7 @@ impl System {
                 let base = (ir * nt + it) * np;
                 for ip in 0..np {
                     let i = base + ip;
-                    let j = base + (ip + 1) % np;
+                    let j = base + (if ip + 1 == np { 0 } else { ip + 1 });
                     w += 0.5 * self.k.g_p[i] * (psi[i] - psi[j] + self.e_p[i]).powi(2);
                     if it + 1 < nt {
                         w += 0.5 * self.k.g_t[i] * (psi[i] - psi[i + st] + self.e_t[i]).powi(2);

@@ -39,20 +39,22 @@ pub fn solve_mic(
 }
 
 /// Solves K·x = b from `x0` (or 0) to ‖b − K·x‖ ≤ `tol`·‖b‖, at most `max_iter` iterations, by
-/// conjugate gradients preconditioned by one multigrid V-cycle per iteration
-/// ([`super::multigrid`]; the solver of [`super::MeshSolver::Multigrid`]). Each new direction
-/// is made K-orthogonal to the last explicitly (the flexible form FCG(1), the same iterates as
-/// the classical recurrence for a fixed symmetric preconditioner, in exact arithmetic), and the
-/// products use the vectorised kernels of [`super::multigrid`].
+/// conjugate gradients preconditioned by one multigrid cycle per iteration
+/// ([`super::multigrid`]; the solver of [`super::MeshSolver::Multigrid`]). The cycle is in single
+/// precision and so not exactly linear: each new direction is made K-orthogonal to the last
+/// explicitly (the flexible form FCG(1), the same iterates as the classical recurrence for a
+/// fixed symmetric preconditioner, in exact arithmetic). K's product uses its permeances as the
+/// cycle's fine level holds them ([`super::multigrid::Multigrid::fine_matvec_dot`]), the vectors
+/// and sums in double precision; the updates of x, r and p each take one pass, fused with the
+/// dot products they need.
 pub fn solve_multigrid(
     k: &Stencil,
-    mg: &super::multigrid::Multigrid,
+    mg: &mut super::multigrid::Multigrid,
     b: &[f64],
     x0: Option<&[f64]>,
     tol: f64,
     max_iter: usize,
 ) -> PcgResult {
-    use super::multigrid::matvec;
     let n = b.len();
     let dot = |a: &[f64], c: &[f64]| a.iter().zip(c).map(|(x, y)| x * y).sum::<f64>();
     let bn = dot(b, b).sqrt();
@@ -70,36 +72,57 @@ pub fn solve_multigrid(
     let mut r = b.to_vec();
     let mut q = vec![0.0; n];
     if x0.is_some_and(|v| v.len() == n) {
-        matvec(k, &x, &mut q);
+        mg.fine_matvec_dot(k, &x, &mut q);
         for (ri, qi) in r.iter_mut().zip(&q) {
             *ri -= qi;
         }
     }
     let mut rn = dot(&r, &r).sqrt();
+    let mut r_max = r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     let mut z = vec![0.0; n];
     let mut p = vec![0.0; n];
     let mut pq = 0.0;
     let mut it = 0;
     while rn > tol * bn && rn.is_finite() && it < max_iter {
-        mg.apply(&r, &mut z);
-        if it == 0 {
-            p.copy_from_slice(&z);
+        // z = B·r, z·q with the last direction's q = K·p, p = z − (z·q/p·q)·p, and p·r (z read
+        // in single precision where the cycle leaves it so)
+        let mut pr = 0.0;
+        if mg.apply_single(&r, r_max) {
+            let zs = mg.fine_z();
+            let zq = if it == 0 {
+                0.0
+            } else {
+                zs.iter()
+                    .zip(&q)
+                    .map(|(&a, &c)| f64::from(a) * c)
+                    .sum::<f64>()
+                    * r_max
+            };
+            let beta = if it == 0 { 0.0 } else { zq / pq };
+            for ((pi, &zi), &ri) in p.iter_mut().zip(zs).zip(&r) {
+                *pi = f64::from(zi) * r_max - beta * *pi;
+                pr += *pi * ri;
+            }
         } else {
-            // p = z − (z·q/p·q)·p, q = K·p of the last direction
-            let beta = dot(&z, &q) / pq;
-            for i in 0..n {
-                p[i] = z[i] - beta * p[i];
+            let zq = mg.apply_scaled(&r, r_max, &mut z, &q);
+            let beta = if it == 0 { 0.0 } else { zq / pq };
+            for ((pi, &zi), &ri) in p.iter_mut().zip(&z).zip(&r) {
+                *pi = zi - beta * *pi;
+                pr += *pi * ri;
             }
         }
-        matvec(k, &p, &mut q);
-        pq = dot(&p, &q);
-        let alpha = dot(&p, &r) / pq;
-        for i in 0..n {
-            x[i] += alpha * p[i];
-            r[i] -= alpha * q[i];
+        pq = mg.fine_matvec_dot(k, &p, &mut q);
+        let alpha = pr / pq;
+        let (mut rr, mut rm) = (0.0, 0.0f64);
+        for (((xi, ri), &pi), &qi) in x.iter_mut().zip(r.iter_mut()).zip(&p).zip(&q) {
+            *xi += alpha * pi;
+            *ri -= alpha * qi;
+            rr += *ri * *ri;
+            rm = rm.max(ri.abs());
         }
         it += 1;
-        rn = dot(&r, &r).sqrt();
+        rn = rr.sqrt();
+        r_max = rm;
     }
     PcgResult {
         x,

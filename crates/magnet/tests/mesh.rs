@@ -381,3 +381,79 @@ fn multigrid_mic_and_warm_starts_give_the_same_torques() {
         }
     }
 }
+
+/// The fidelity audit's design of N = 8 limbs over a 0.84 mm gap (3.56 mm magnets, 32.2° limbs).
+fn small_gap_n8() -> Geometry {
+    let mut g = geometry();
+    g.pole_count = 8;
+    g.pitch_rad = std::f64::consts::PI / 4.0;
+    g.sphere_radius_m = 18.7624e-3;
+    g.core_radius_m = 0.75 * g.sphere_radius_m;
+    g.air_gap_m = 0.8382e-3;
+    g.pole_face_radius_m = g.sphere_radius_m + g.air_gap_m;
+    g.limb_span_rad = 32.2361f64.to_radians();
+    g.limb_height_m = 7.0517e-3;
+    g.magnet_thickness_m = 3.5603e-3;
+    g.magnet_radial_length_m = 7.2665e-3;
+    g.magnet_height_m = 14.4573e-3;
+    g.pole_face_span_rad =
+        g.pitch_rad - 2.0 * (0.5 * g.magnet_thickness_m / g.pole_face_radius_m).asin();
+    g
+}
+
+#[test]
+fn azimuth_cells_follow_the_pitch_and_the_gap() {
+    // the FEM table's geometry keeps each preset's cells
+    let g = geometry();
+    for (res, cells) in [
+        (MeshResolution::coarse(), 60),
+        (MeshResolution::medium(), 120),
+        (MeshResolution::fine(), 180),
+    ] {
+        assert_eq!(res.azimuth_cells_for(&g), cells);
+        assert_eq!(model(res).grid().n_phi, cells);
+    }
+    // N = 12: 30 cells per pitch at the medium mesh
+    let mut g12 = g.clone();
+    g12.pole_count = 12;
+    assert_eq!(MeshResolution::medium().azimuth_cells_for(&g12), 360);
+    // a 0.6 mm gap at N = 4: cells at most 0.8 gaps long at the bore, a multiple of N
+    let mut g6 = g.clone();
+    g6.air_gap_m = 0.6e-3;
+    g6.pole_face_radius_m = g6.sphere_radius_m + g6.air_gap_m;
+    let n = MeshResolution::medium().azimuth_cells_for(&g6);
+    assert_eq!(n % 4, 0);
+    assert!(g6.pole_face_radius_m * 2.0 * std::f64::consts::PI / n as f64 <= 0.8 * 0.6e-3);
+    assert!(g6.pole_face_radius_m * 2.0 * std::f64::consts::PI / (n - 4) as f64 > 0.8 * 0.6e-3);
+}
+
+#[test]
+fn azimuth_rule_moves_a_small_gap_high_n_design_toward_the_converged_torque() {
+    // at a quarter pitch of the N = 8, 0.84 mm design the torque is a small difference of the
+    // fringe fields at four edges: the coarse preset's 60 cells over 2π alone (64, a multiple
+    // of N: 8 per pitch, 2.2 gaps long at the bore) are far from the 480-cell torque, the
+    // rule's 120 cells halve the distance
+    let g = small_gap_n8();
+    let s = pose(0.0, 0.0, 11.25);
+    let at = |res: MeshResolution| {
+        MeshModel::new(g.clone(), res)
+            .unwrap()
+            .evaluate(&s)
+            .unwrap()
+            .torques
+            .propeller_nm
+    };
+    let mut fixed = MeshResolution::coarse();
+    fixed.cells_per_pitch = 0;
+    fixed.azimuth_cell_of_gap = f64::INFINITY;
+    let mut reference = MeshResolution::coarse();
+    reference.azimuth_cells = 480;
+    assert_eq!(fixed.azimuth_cells_for(&g), 64);
+    assert_eq!(MeshResolution::coarse().azimuth_cells_for(&g), 120);
+    let (t_fixed, t_rule, t_ref) = (at(fixed), at(MeshResolution::coarse()), at(reference));
+    assert!(t_ref > 0.0, "{t_ref}");
+    assert!(
+        (t_rule - t_ref).abs() < 0.6 * (t_fixed - t_ref).abs(),
+        "fixed {t_fixed}, rule {t_rule}, 480 cells {t_ref}"
+    );
+}

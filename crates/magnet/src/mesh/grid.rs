@@ -10,7 +10,9 @@
 //! equal cells of `polar_step` in the band of latitudes that the pole pieces, the magnets and the
 //! limbs (tilted by up to [`ALPHA_MAX_RAD`]) occupy, plus [`POLAR_MARGIN_RAD`], and cells growing
 //! by [`FAR_GROWTH`] from there to the poles; the grid is symmetric about the equator. Azimuth:
-//! `azimuth_cells` equal cells starting at φ = 0 (symmetric about the x–z plane).
+//! equal cells starting at φ = 0 (symmetric about the x–z plane), at least `azimuth_cells`, at
+//! least `cells_per_pitch` per pitch and at most `azimuth_cell_of_gap` gaps long at the bore
+//! ([`MeshResolution::azimuth_cells_for`]).
 //!
 //! Grading (`graded`, the default of every preset): the fringe field at the gap's edges varies
 //! over the gap's length, so the cells there are as small as a gap layer t_g = (R_i − R_s)/
@@ -43,8 +45,13 @@ pub struct MeshResolution {
     pub radial_step_m: f64,
     /// Polar cell size in the refined band [rad].
     pub polar_step_rad: f64,
-    /// Azimuthal cells over 2π.
+    /// Azimuthal cells over 2π, at least (the grid takes more where the pitch or the gap asks
+    /// for them: [`MeshResolution::azimuth_cells_for`]).
     pub azimuth_cells: usize,
+    /// Azimuthal cells per pitch 2π/N, at least.
+    pub cells_per_pitch: usize,
+    /// Largest azimuthal cell at the bore, in air gaps: R_i·Δφ ≤ this·g.
+    pub azimuth_cell_of_gap: f64,
     /// Sample lines per cell along r and along θ for the material fractions (each line is cut
     /// exactly along φ).
     pub samples: usize,
@@ -56,43 +63,69 @@ pub struct MeshResolution {
 }
 
 impl MeshResolution {
-    /// Coarse mesh for the fast physics tests: 3 gap layers, 2 mm, 4°, 60 azimuthal cells, graded
-    /// to 0.5 mm at the gap's edges.
+    /// Coarse mesh for the fast physics tests: 3 gap layers, 2 mm, 4°, 60 azimuthal cells (at
+    /// least 15 per pitch, at most 1.6 gaps long at the bore), graded to 0.5 mm at the gap's
+    /// edges.
     pub fn coarse() -> Self {
         Self {
             gap_cells: 3,
             radial_step_m: 2.0e-3,
             polar_step_rad: 4f64.to_radians(),
             azimuth_cells: 60,
+            cells_per_pitch: 15,
+            azimuth_cell_of_gap: 1.6,
             samples: 3,
             graded: true,
         }
     }
-    /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells, graded to 0.375 mm at the
-    /// gap's edges.
+    /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells (at least 30 per pitch, and
+    /// at most 0.8 gaps long at the bore), graded to 0.375 mm at the gap's edges.
     pub fn medium() -> Self {
         Self {
             gap_cells: 4,
             radial_step_m: 1.2e-3,
             polar_step_rad: 2.5f64.to_radians(),
             azimuth_cells: 120,
+            cells_per_pitch: 30,
+            azimuth_cell_of_gap: 0.8,
             samples: 3,
             graded: true,
         }
+    }
+    /// Azimuthal cells of the grid of a geometry: the largest of `azimuth_cells`,
+    /// `cells_per_pitch`·N and 2π·R_i/(`azimuth_cell_of_gap`·g), rounded up to a multiple of N
+    /// (every pitch gets the same cells, so the grid keeps the coupling's N-fold symmetry).
+    /// The fringe field at the edges that bound the gap varies over the gap's length, and the
+    /// torque between two edges over the pitch: a grid fixed over 2π resolves neither at high N
+    /// or small gaps. The presets' three values agree at the FEM table's geometry (N = 4,
+    /// g = 1.5 mm, R_i = 21.5 mm), which keeps its `azimuth_cells`.
+    pub fn azimuth_cells_for(&self, geo: &Geometry) -> usize {
+        let n = geo.pole_count.max(1);
+        let by_gap = 2.0 * std::f64::consts::PI * geo.pole_face_radius_m
+            / (self.azimuth_cell_of_gap * geo.air_gap_m);
+        let by_gap = if by_gap.is_finite() && by_gap > 0.0 {
+            by_gap.ceil().min(1e6) as usize
+        } else {
+            0
+        };
+        let cells = self.azimuth_cells.max(self.cells_per_pitch * n).max(by_gap);
+        cells.div_ceil(n) * n
     }
     /// The default resolution of the mesh level (`studies compare`), chosen from the convergence
     /// study of docs/models.md: [`MeshResolution::medium`].
     pub fn default_level() -> Self {
         Self::medium()
     }
-    /// Fine mesh: 5 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells, graded to 0.3 mm at the gap's
-    /// edges.
+    /// Fine mesh: 5 gap layers, 0.8 mm, 1.6°, 180 azimuthal cells (at least 45 per pitch, at most
+    /// 0.53 gaps long at the bore), graded to 0.3 mm at the gap's edges.
     pub fn fine() -> Self {
         Self {
             gap_cells: 5,
             radial_step_m: 0.8e-3,
             polar_step_rad: 1.6f64.to_radians(),
             azimuth_cells: 180,
+            cells_per_pitch: 45,
+            azimuth_cell_of_gap: 0.53,
             samples: 3,
             graded: true,
         }
@@ -247,7 +280,7 @@ impl Grid {
         Self {
             r,
             theta,
-            n_phi: res.azimuth_cells,
+            n_phi: res.azimuth_cells_for(g),
             gap_first,
             gap_cells,
         }

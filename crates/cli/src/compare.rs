@@ -43,8 +43,9 @@ pub struct CompareArgs {
     /// `both` (both comparisons, and how far the two levels are apart).
     #[arg(long, default_value = "network")]
     fidelity: Fidelity,
-    /// Resolution of the mesh level: coarse (about 0.5 s per pose), medium (the default, about
-    /// 3 s) or fine (about 15 s); docs/models.md, "Mesh reluctance network".
+    /// Resolution of the mesh level: coarse (about 0.1 s per pose at N = 4), medium (the
+    /// default, about 0.3 s) or fine (about 1 s), more at high N; docs/models.md, "Mesh
+    /// reluctance network".
     #[arg(long, default_value = "medium")]
     mesh: MeshLevel,
 }

@@ -105,6 +105,23 @@ fn verify_writes_ranks_the_same_bytes_at_any_jobs_and_resumes_without_recomputin
     ] {
         assert_eq!(read(&a.join(f)), read(&b.join(f)), "{f}");
     }
+    // the verify step reports its progress (plain lines off a terminal): before its first
+    // point and at its end, the two points of `top = 2`
+    let c = tmp.path().join("c");
+    let out = studies()
+        .args(["run", "--jobs", "1", "--out"])
+        .arg(&c)
+        .arg(&study)
+        .output()
+        .unwrap();
+    assert!(out.status.success());
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(
+        err.contains("progress: verify: 0/2 points at the mesh level")
+            && err.contains("progress: verify: 2/2 points at the mesh level"),
+        "{err}"
+    );
+    assert_eq!(read(&a.join("verify.csv")), read(&c.join("verify.csv")));
     let v = read(&a.join("verify.csv"));
     assert!(
         v.starts_with("point,magnetics.air_gap_mm,operating.alpha_deg,metric,network,mesh,difference,difference_pct,rank_network,rank_mesh,error\n"),

@@ -209,6 +209,7 @@ pub fn exit_code(s: &RunSummary) -> ExitCode {
 #[derive(Default)]
 struct BarObserver {
     bar: Option<ProgressBar>,
+    verify: Option<ProgressBar>,
     failed: usize,
 }
 
@@ -234,8 +235,26 @@ impl Observer for BarObserver {
             }
         }
     }
+    fn verify_progress(&mut self, done: usize, total: usize) {
+        if self.verify.is_none() {
+            if let Some(b) = self.bar.take() {
+                b.finish_and_clear();
+            }
+            let bar = ProgressBar::new(total as u64);
+            bar.set_style(
+                ProgressStyle::with_template(
+                    "{bar:40.green/blue} {pos}/{len} points verified at the mesh level  ETA {eta}",
+                )
+                .expect("valid template"),
+            );
+            self.verify = Some(bar);
+        }
+        if let Some(b) = &self.verify {
+            b.set_position(done as u64);
+        }
+    }
     fn finished(&mut self, _s: &RunSummary) {
-        if let Some(b) = self.bar.take() {
+        for b in [self.bar.take(), self.verify.take()].into_iter().flatten() {
             b.finish_and_clear();
         }
     }
@@ -247,6 +266,7 @@ struct LineObserver {
     last: Instant,
     first_done: usize,
     failed: usize,
+    verify_start: Option<Instant>,
 }
 
 impl LineObserver {
@@ -256,6 +276,7 @@ impl LineObserver {
             last: Instant::now(),
             first_done: 0,
             failed: 0,
+            verify_start: None,
         }
     }
 }
@@ -282,6 +303,19 @@ impl Observer for LineObserver {
             "progress: {done}/{total} points ({:.0}%), {} failed, {rate:.1} points/s, ETA {eta:.0} s",
             100.0 * done as f64 / total.max(1) as f64,
             self.failed
+        );
+    }
+    fn verify_progress(&mut self, done: usize, total: usize) {
+        // the first call (before any point), then every 10 s and at the end
+        let first = self.verify_start.is_none();
+        let start = *self.verify_start.get_or_insert_with(Instant::now);
+        if !first && self.last.elapsed() < Duration::from_secs(10) && done < total {
+            return;
+        }
+        self.last = Instant::now();
+        eprintln!(
+            "progress: verify: {done}/{total} points at the mesh level, {:.0} s",
+            start.elapsed().as_secs_f64()
         );
     }
 }

@@ -40,6 +40,9 @@ pub trait Observer {
     fn started(&mut self, _total: usize, _already_done: usize) {}
     /// After each row is written; `done` counts rows in the files (resumed ones included).
     fn row_written(&mut self, _row: &PointResult, _done: usize, _total: usize) {}
+    /// During `[verify]`, before its first point and after each: `done` of the `total` points
+    /// re-evaluated at the mesh level (those kept from an interrupted verify included).
+    fn verify_progress(&mut self, _done: usize, _total: usize) {}
     /// At the end.
     fn finished(&mut self, _summary: &RunSummary) {}
 }
@@ -262,7 +265,14 @@ impl<'a> Runner<'a> {
         if summary.complete() && self.shard.is_none() {
             let table = ResultsTable::read(&csv_path)?;
             // `[verify]`: the mesh level on the best rows, before the reports that show it
-            if crate::run::verify::run_verify(self.study, &dir, &table, self.jobs, &self.stop)? {
+            if crate::run::verify::run_verify(
+                self.study,
+                &dir,
+                &table,
+                self.jobs,
+                &self.stop,
+                &mut *self.observer,
+            )? {
                 write_reports(
                     &dir,
                     &self.study.name,

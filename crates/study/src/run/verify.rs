@@ -42,6 +42,7 @@ pub fn run_verify(
     table: &ResultsTable,
     jobs: usize,
     stop: &AtomicBool,
+    observer: &mut dyn crate::run::runner::Observer,
 ) -> Result<bool, Error> {
     let Some(v) = &study.verify else {
         return Ok(true);
@@ -78,6 +79,7 @@ pub fn run_verify(
         .append(true)
         .open(&jsonl)
         .map_err(|e| Error::io(&jsonl, e))?;
+    observer.verify_progress(done.len(), needed.len());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()?;
@@ -113,6 +115,7 @@ pub fn run_verify(
                 }
             }
             done.insert(p, row);
+            observer.verify_progress(done.len(), needed.len());
         }
     });
     if let Some(e) = io_error {

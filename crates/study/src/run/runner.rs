@@ -265,13 +265,15 @@ impl<'a> Runner<'a> {
         if summary.complete() && self.shard.is_none() {
             let table = ResultsTable::read(&csv_path)?;
             // `[verify]`: the mesh level on the best rows, before the reports that show it
+            let observer = &mut self.observer;
+            let mut progress = |done: usize, total: usize| observer.verify_progress(done, total);
             if crate::run::verify::run_verify(
                 self.study,
                 &dir,
                 &table,
                 self.jobs,
                 &self.stop,
-                &mut *self.observer,
+                &mut progress,
             )? {
                 write_reports(
                     &dir,

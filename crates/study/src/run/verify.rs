@@ -35,14 +35,15 @@ type Selection = BTreeMap<Metric, Vec<(usize, usize, f64)>>;
 type MeshRow = Result<BTreeMap<Metric, Option<f64>>, String>;
 
 /// Runs the verify step of `study` over the complete results `table` in `dir`. `Ok(false)`: it
-/// was stopped by `stop` (the finished points are kept in `verify.jsonl`).
+/// was stopped by `stop` (the finished points are kept in `verify.jsonl`). `progress(done, total)`
+/// is called before the first point and after each, on the calling thread.
 pub fn run_verify(
     study: &Study,
     dir: &Path,
     table: &ResultsTable,
     jobs: usize,
     stop: &AtomicBool,
-    observer: &mut dyn crate::run::runner::Observer,
+    progress: &mut dyn FnMut(usize, usize),
 ) -> Result<bool, Error> {
     let Some(v) = &study.verify else {
         return Ok(true);
@@ -79,7 +80,7 @@ pub fn run_verify(
         .append(true)
         .open(&jsonl)
         .map_err(|e| Error::io(&jsonl, e))?;
-    observer.verify_progress(done.len(), needed.len());
+    progress(done.len(), needed.len());
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()?;
@@ -115,7 +116,7 @@ pub fn run_verify(
                 }
             }
             done.insert(p, row);
-            observer.verify_progress(done.len(), needed.len());
+            progress(done.len(), needed.len());
         }
     });
     if let Some(e) = io_error {

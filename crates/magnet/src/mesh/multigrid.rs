@@ -57,51 +57,30 @@ fn aggregate(n: usize) -> (Vec<usize>, usize) {
 /// y = K·x, row by row along φ (the same product as [`Stencil::matvec`], in a loop order the
 /// compiler vectorises).
 pub fn matvec(k: &Stencil, x: &[f64], y: &mut [f64]) {
-    let [nr, nt, np] = k.dims;
-    let (st, sr) = (np, nt * np);
-    for ir in 0..nr {
-        for it in 0..nt {
-            let b = (ir * nt + it) * np;
-            let e = b + np;
-            let yl = &mut y[b..e];
-            let xl = &x[b..e];
-            let dl = &k.diag[b..e];
-            let gp = &k.g_p[b..e];
-            for ip in 0..np {
-                yl[ip] = dl[ip] * xl[ip];
-            }
-            for ip in 0..np - 1 {
-                yl[ip] -= gp[ip] * xl[ip + 1];
-                yl[ip + 1] -= gp[ip] * xl[ip];
-            }
-            yl[np - 1] -= gp[np - 1] * xl[0];
-            yl[0] -= gp[np - 1] * xl[np - 1];
-            let mut add = |g: &[f64], xn: &[f64]| {
-                for ip in 0..np {
-                    yl[ip] -= g[ip] * xn[ip];
-                }
-            };
-            if it + 1 < nt {
-                add(&k.g_t[b..e], &x[b + st..e + st]);
-            }
-            if it > 0 {
-                add(&k.g_t[b - st..e - st], &x[b - st..e - st]);
-            }
-            if ir + 1 < nr {
-                add(&k.g_r[b..e], &x[b + sr..e + sr]);
-            }
-            if ir > 0 {
-                add(&k.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
-            }
-        }
-    }
+    for_each_row_product(k, x, y, |_, _| {});
 }
 
 /// y = K·x (as [`matvec`]), returning x·y.
 pub fn matvec_dot(k: &Stencil, x: &[f64], y: &mut [f64]) -> f64 {
+    let mut acc = 0.0;
+    for_each_row_product(k, x, y, |yl, xl| {
+        for ip in 0..yl.len() {
+            acc += yl[ip] * xl[ip];
+        }
+    });
+    acc
+}
+
+/// The rows of y = K·x along φ, each handed to `done(y row, x row)` once computed.
+#[inline(always)]
+fn for_each_row_product(
+    k: &Stencil,
+    x: &[f64],
+    y: &mut [f64],
+    mut done: impl FnMut(&[f64], &[f64]),
+) {
     let [nr, nt, np] = k.dims;
     let (st, sr) = (np, nt * np);
-    let mut acc = 0.0;
     for ir in 0..nr {
         for it in 0..nt {
             let b = (ir * nt + it) * np;
@@ -136,12 +115,9 @@ pub fn matvec_dot(k: &Stencil, x: &[f64], y: &mut [f64]) -> f64 {
             if ir > 0 {
                 add(&k.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
             }
-            for ip in 0..np {
-                acc += yl[ip] * xl[ip];
-            }
+            done(yl, xl);
         }
     }
-    acc
 }
 
 /// z = M⁻¹·r for the incomplete factorisation M = (D + L)·D⁻¹·(D + Lᵀ) with the inverse

@@ -251,8 +251,17 @@ fn audit_of_a_small_sample_compares_both_levels_at_any_jobs() {
             assert!(n * m > 0.0 && n.is_finite() && m.is_finite(), "{q}: {csv}");
         }
     }
+    for r in 0..2 {
+        for level in ["network", "mesh"] {
+            let v: f64 = cell(&csv, r, &format!("reversal_a0_pct__{level}"))
+                .parse()
+                .unwrap();
+            assert!((0.0..=100.0).contains(&v), "{level}: {csv}");
+        }
+    }
     let md = read(&a.join("audit.md"));
     assert!(md.contains("| `slip_torque_nm` | % |"), "{md}");
+    assert!(md.contains("Largest reversal at those twists"), "{md}");
     // --resume of a complete audit evaluates nothing and keeps the bytes
     let out = studies()
         .args([

@@ -15,7 +15,10 @@
 //! - `theta_h_ripple_a30_nm`: max − min over θh ∈ {0, P/4, P/2, 3P/4} of T_h at twist P/9
 //!   (10° at N = 4, the shared FEM table's θh points), α = 30°;
 //! - `fork_torque_a30_nm`: the fork torque at twist 0, θh = 0, α = 30°;
-//! - `one_sign_a0`: 1 when T_h > 0 at the 8 twists (i + ½)·P/16 of the half period at α = 0.
+//! - `one_sign_a0`: 1 when T_h > 0 at the 8 twists (i + ½)·P/16 of the half period at α = 0;
+//! - `reversal_a0_pct`: the largest reversal at those 8 twists, 100·max(0, −min T_h)/max |T_h|
+//!   ([`reversal_pct`]): how far the torque turns anti-restoring, which `one_sign_a0` only
+//!   flags.
 //!
 //! Finished designs are appended to `audit.jsonl` as they complete (`--resume` evaluates only the
 //! missing ones); at the end `audit.jsonl` is rewritten in point order and `audit.csv` and
@@ -55,7 +58,7 @@ pub const AUDIT_KEYS: [&str; 9] = [
 ];
 
 /// The quantities compared, in column order.
-pub const QUANTITIES: [&str; 7] = [
+pub const QUANTITIES: [&str; 8] = [
     "stiffness_a0_nm_per_rad",
     "stiffness_a30_nm_per_rad",
     "slip_torque_nm",
@@ -63,6 +66,7 @@ pub const QUANTITIES: [&str; 7] = [
     "theta_h_ripple_a30_nm",
     "fork_torque_a30_nm",
     "one_sign_a0",
+    "reversal_a0_pct",
 ];
 
 /// The design columns of `audit.csv`.
@@ -262,6 +266,7 @@ impl Audit {
             "seed": self.seed,
             "mesh": self.mesh.name(),
             "inputs_sha256": sha,
+            "quantities": QUANTITIES,
         })
         .to_string()
             + "\n"
@@ -361,7 +366,20 @@ fn quantities(law: &dyn CouplingLaw, alpha_rad: f64) -> Vec<f64> {
         hi - lo,
         law.torques(&AngleState::from_twist(0.0, 0.0, a30)).fork_nm,
         signs.iter().all(|&t| t > 0.0) as u8 as f64,
+        reversal_pct(&signs),
     ]
+}
+
+/// The largest reversal of the torque samples `t`, in % of their largest magnitude:
+/// 100·max(0, −min t)/max |t| (0 when every sample is zero).
+pub fn reversal_pct(t: &[f64]) -> f64 {
+    let big = t.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let low = t.iter().fold(0.0f64, |m, v| m.min(*v));
+    if low < 0.0 {
+        -100.0 * low / big
+    } else {
+        0.0
+    }
 }
 
 /// Design `i` at both levels.
@@ -601,4 +619,37 @@ fn audit_csv(rows: &[AuditRow]) -> String {
 
 fn write(path: &Path, text: &str) -> Result<(), Error> {
     std::fs::write(path, text).map_err(|e| Error::io(path, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::reversal_pct;
+
+    #[test]
+    fn reversal_is_the_deepest_negative_sample_over_the_largest_magnitude() {
+        // sin x + 0.8·sin 2x = sin x·(1 + 1.6·cos x) turns negative past cos x = −0.625
+        // (128.7°): at the half period's samples (i + ½)·180°/8 only the last two, 146.25° and
+        // 168.75°, are negative
+        let t: Vec<f64> = (0..8)
+            .map(|i| {
+                let x = (i as f64 + 0.5) * std::f64::consts::PI / 8.0;
+                x.sin() + 0.8 * (2.0 * x).sin()
+            })
+            .collect();
+        assert!(t[5] > 0.0 && t[6] < 0.0 && t[7] < 0.0);
+        let peak = t.iter().cloned().fold(0.0, f64::max);
+        let deepest = t[6].min(t[7]);
+        assert_eq!(reversal_pct(&t), -100.0 * deepest / peak);
+        assert!(
+            (10.0..60.0).contains(&reversal_pct(&t)),
+            "{}",
+            reversal_pct(&t)
+        );
+        // a torque of one sign, and no torque at all, reverse by nothing (and never by −0)
+        let one: Vec<f64> = (0..8)
+            .map(|i| ((i as f64 + 0.5) / 8.0 * std::f64::consts::PI).sin())
+            .collect();
+        assert_eq!(reversal_pct(&one).to_bits(), 0f64.to_bits());
+        assert_eq!(reversal_pct(&[0.0; 8]).to_bits(), 0f64.to_bits());
+    }
 }

@@ -4,9 +4,13 @@
 //! Error of a design: 100·(network − mesh)/|mesh| [%] for the torques and stiffnesses, network −
 //! mesh [deg] for the pull-out twist; percentiles are nearest-rank over |error|. The pass share
 //! counts the designs within the tolerance of the network's acceptance (stiffness 15 %, slip
-//! torque 10 %, fork torque 20 %, θh ripple 0.02 N·m or 20 %).
+//! torque 10 %, fork torque 20 %, θh ripple 0.02 N·m or 20 %). The sign over the half period is
+//! reported per level: the count of designs of one sign, and the percentiles of the largest
+//! reversal with the count above the study runner's tolerance
+//! ([`REVERSAL_TOLERANCE`], 5 % of the peak).
 
 use super::{Audit, AuditRow, QUANTITIES};
+use crate::model::static_check::REVERSAL_TOLERANCE;
 use rmct_core::Named;
 
 /// Nearest-rank percentile `p` (0–100) of sorted values.
@@ -52,7 +56,7 @@ pub fn audit_markdown(a: &Audit, rows: &[AuditRow]) -> String {
     );
     s.push_str("| quantity | error unit | p50 | p90 | p95 | max | within tolerance |\n|---|---|---|---|---|---|---|\n");
     for (qi, q) in QUANTITIES.iter().enumerate() {
-        if *q == "one_sign_a0" {
+        if *q == "one_sign_a0" || *q == "reversal_a0_pct" {
             continue;
         }
         let (unit, tol) = rule(q);
@@ -98,6 +102,34 @@ pub fn audit_markdown(a: &Audit, rows: &[AuditRow]) -> String {
     s.push_str(&format!(
         "\nPropeller torque of one sign over the half period at α = 0 (8 twists): {net} / {n} designs with the fast network, {mesh} / {n} at the mesh level.\n",
         n = ok.len()
+    ));
+    let ri = QUANTITIES
+        .iter()
+        .position(|q| *q == "reversal_a0_pct")
+        .expect("listed");
+    let level = |pick: fn(&(f64, f64)) -> f64| {
+        let mut v: Vec<f64> = ok
+            .iter()
+            .map(|r| pick(&r.values[ri]))
+            .filter(|v| v.is_finite())
+            .collect();
+        v.sort_by(f64::total_cmp);
+        let over = v
+            .iter()
+            .filter(|&&x| x > 100.0 * REVERSAL_TOLERANCE)
+            .count();
+        format!(
+            "p50 {:.1}, p90 {:.1}, max {:.1} %; above {:.0} % on {over}",
+            percentile(&v, 50.0),
+            percentile(&v, 90.0),
+            percentile(&v, 100.0),
+            100.0 * REVERSAL_TOLERANCE
+        )
+    };
+    s.push_str(&format!(
+        "Largest reversal at those twists, in % of the largest |T_h| there: fast network {}; mesh level {}.\n",
+        level(|p| p.0),
+        level(|p| p.1)
     ));
     s
 }

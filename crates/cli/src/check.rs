@@ -89,6 +89,14 @@ fn check_study(path: &Path) -> anyhow::Result<ExitCode> {
             format!("; failed: {}", failed.join("; "))
         }
     );
+    if let Some(v) = &study.verify {
+        println!(
+            "verify: then up to {} designs ({} per metric x {} metrics) at the mesh level, not in this estimate (seconds to a minute each: docs/study-file.md, \"[verify]\")",
+            (v.top * v.metrics.len()).min(n),
+            v.top,
+            v.metrics.len()
+        );
+    }
     if let Err(e) = Study::load(path) {
         println!(
             "note: `studies run` refuses this study without --force: {}",

@@ -637,14 +637,10 @@ mod tests {
             })
             .collect();
         assert!(t[5] > 0.0 && t[6] < 0.0 && t[7] < 0.0);
-        let peak = t.iter().cloned().fold(0.0, f64::max);
-        let deepest = t[6].min(t[7]);
-        assert_eq!(reversal_pct(&t), -100.0 * deepest / peak);
-        assert!(
-            (10.0..60.0).contains(&reversal_pct(&t)),
-            "{}",
-            reversal_pct(&t)
-        );
+        // the deepest sample is at 146.25°, sin·(1 + 1.6·cos) = 0.5556·(1 − 1.3304) = −0.1836,
+        // the largest at 56.25°, 0.8315·(1 + 0.8889) = 1.5706: 11.69 %
+        let r = reversal_pct(&t);
+        assert!((r - 11.69).abs() < 0.01, "{r}");
         // a torque of one sign, and no torque at all, reverse by nothing (and never by −0)
         let one: Vec<f64> = (0..8)
             .map(|i| ((i as f64 + 0.5) / 8.0 * std::f64::consts::PI).sin())

@@ -150,14 +150,12 @@ impl Level {
     /// out = r − K·z (difference form, module doc).
     pub fn residual(&self, z: &[f32], r: &[f32], out: &mut [f32]) {
         let [nr, nt, np] = self.dims;
-        let (st, sr) = (np, nt * np);
         for ir in 0..nr {
             for it in 0..nt {
                 let b = (ir * nt + it) * np;
                 let e = b + np;
                 let zl = &z[b..e];
                 let ol = &mut out[b..e];
-                let gp = &self.g_p[b..e];
                 for ((o, (&ri, &di)), &zi) in ol
                     .iter_mut()
                     .zip(r[b..e].iter().zip(&self.d0[b..e]))
@@ -165,32 +163,54 @@ impl Level {
                 {
                     *o = ri - di * zi;
                 }
-                for ip in 0..np - 1 {
-                    ol[ip] -= gp[ip] * (zl[ip] - zl[ip + 1]);
-                }
-                for ip in 1..np {
-                    ol[ip] -= gp[ip - 1] * (zl[ip] - zl[ip - 1]);
-                }
-                ol[np - 1] -= gp[np - 1] * (zl[np - 1] - zl[0]);
-                ol[0] -= gp[np - 1] * (zl[0] - zl[np - 1]);
-                let mut face = |g: &[f32], zn: &[f32]| {
-                    for (((o, &gi), &zi), &zj) in ol.iter_mut().zip(g).zip(zl).zip(zn) {
-                        *o -= gi * (zi - zj);
-                    }
-                };
-                if it + 1 < nt {
-                    face(&self.g_t[b..e], &z[b + st..e + st]);
-                }
-                if it > 0 {
-                    face(&self.g_t[b - st..e - st], &z[b - st..e - st]);
-                }
-                if ir + 1 < nr {
-                    face(&self.g_r[b..e], &z[b + sr..e + sr]);
-                }
-                if ir > 0 {
-                    face(&self.g_r[b - sr..e - sr], &z[b - sr..e - sr]);
-                }
+                self.add_couplings::<f32, true>(ir, it, z, ol);
             }
+        }
+    }
+
+    /// Adds row (ir, iθ)'s coupling terms to `out` (that row's n_φ values): Σ_j G_ij·(x_j − x_i)
+    /// for the residual r − K·x (`NEGATED`), Σ_j G_ij·(x_i − x_j) for K·x, j over the φ ring
+    /// (periodic) and the θ and r neighbours. Negating a difference is exact, so both are the
+    /// same bits as subtracting, or adding, G_ij·(x_i − x_j) in this order.
+    fn add_couplings<T, const NEGATED: bool>(&self, ir: usize, it: usize, x: &[T], out: &mut [T])
+    where
+        T: Copy
+            + From<f32>
+            + std::ops::Sub<Output = T>
+            + std::ops::Mul<Output = T>
+            + std::ops::AddAssign,
+    {
+        let [nr, nt, np] = self.dims;
+        let (st, sr) = (np, nt * np);
+        let b = (ir * nt + it) * np;
+        let e = b + np;
+        let xl = &x[b..e];
+        let gp = &self.g_p[b..e];
+        let d = |xi: T, xj: T| if NEGATED { xj - xi } else { xi - xj };
+        for ip in 0..np - 1 {
+            out[ip] += T::from(gp[ip]) * d(xl[ip], xl[ip + 1]);
+        }
+        for ip in 1..np {
+            out[ip] += T::from(gp[ip - 1]) * d(xl[ip], xl[ip - 1]);
+        }
+        out[np - 1] += T::from(gp[np - 1]) * d(xl[np - 1], xl[0]);
+        out[0] += T::from(gp[np - 1]) * d(xl[0], xl[np - 1]);
+        let mut face = |g: &[f32], xn: &[T]| {
+            for (((o, &gi), &xi), &xj) in out.iter_mut().zip(g).zip(xl).zip(xn) {
+                *o += T::from(gi) * d(xi, xj);
+            }
+        };
+        if it + 1 < nt {
+            face(&self.g_t[b..e], &x[b + st..e + st]);
+        }
+        if it > 0 {
+            face(&self.g_t[b - st..e - st], &x[b - st..e - st]);
+        }
+        if ir + 1 < nr {
+            face(&self.g_r[b..e], &x[b + sr..e + sr]);
+        }
+        if ir > 0 {
+            face(&self.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
         }
     }
 
@@ -198,7 +218,6 @@ impl Level {
     /// difference form), returning x·y: the product the fine level's conjugate gradients use.
     pub fn matvec_dot(&self, x: &[f64], y: &mut [f64]) -> f64 {
         let [nr, nt, np] = self.dims;
-        let (st, sr) = (np, nt * np);
         let mut acc = 0.0;
         for ir in 0..nr {
             for it in 0..nt {
@@ -206,35 +225,10 @@ impl Level {
                 let e = b + np;
                 let xl = &x[b..e];
                 let yl = &mut y[b..e];
-                let gp = &self.g_p[b..e];
                 for ((o, &di), &xi) in yl.iter_mut().zip(&self.d0[b..e]).zip(xl) {
                     *o = f64::from(di) * xi;
                 }
-                for ip in 0..np - 1 {
-                    yl[ip] += f64::from(gp[ip]) * (xl[ip] - xl[ip + 1]);
-                }
-                for ip in 1..np {
-                    yl[ip] += f64::from(gp[ip - 1]) * (xl[ip] - xl[ip - 1]);
-                }
-                yl[np - 1] += f64::from(gp[np - 1]) * (xl[np - 1] - xl[0]);
-                yl[0] += f64::from(gp[np - 1]) * (xl[0] - xl[np - 1]);
-                let mut face = |g: &[f32], xn: &[f64]| {
-                    for (((o, &gi), &xi), &xj) in yl.iter_mut().zip(g).zip(xl).zip(xn) {
-                        *o += f64::from(gi) * (xi - xj);
-                    }
-                };
-                if it + 1 < nt {
-                    face(&self.g_t[b..e], &x[b + st..e + st]);
-                }
-                if it > 0 {
-                    face(&self.g_t[b - st..e - st], &x[b - st..e - st]);
-                }
-                if ir + 1 < nr {
-                    face(&self.g_r[b..e], &x[b + sr..e + sr]);
-                }
-                if ir > 0 {
-                    face(&self.g_r[b - sr..e - sr], &x[b - sr..e - sr]);
-                }
+                self.add_couplings::<f64, false>(ir, it, x, yl);
                 acc += yl.iter().zip(xl).map(|(a, c)| a * c).sum::<f64>();
             }
         }

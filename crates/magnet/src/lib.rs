@@ -50,7 +50,9 @@ pub use geometry::Geometry;
 pub use mass::{mass_properties, Densities, MassProperties};
 pub use material::Steel;
 pub use mesh::grid::MeshResolution;
-pub use mesh::{MeshCoupling, MeshModel, MeshSolution, MeshSolver, MeshWarmStart};
+pub use mesh::{
+    GapFace, GapField, MeshCoupling, MeshModel, MeshSolution, MeshSolver, MeshWarmStart,
+};
 pub use solve::SolveOptions;
-pub use torque::{BranchFlux, NetworkSolution, ReluctanceNetwork};
+pub use torque::{BranchFlux, GapContribution, NetworkSolution, ReluctanceNetwork};
 pub use torque_map::{reluctance_coupling, TorqueMap, TorqueMapOptions};

@@ -43,6 +43,25 @@ pub struct BranchFlux {
     pub flux_density_t: f64,
 }
 
+/// One air-gap element of the solved network ([`ReluctanceNetwork::gap_contributions`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GapContribution {
+    /// Pole k of the pitch the stator face belongs to.
+    pub pole: usize,
+    /// Limb j.
+    pub limb: usize,
+    /// Stator face of the pitch: 0 the pole face, 1.. the strips of magnet k's inner face.
+    pub face: usize,
+    /// Azimuth of that face's centre from pole k's centre [rad].
+    pub face_offset_rad: f64,
+    /// Permeance G [Wb/A].
+    pub permeance: f64,
+    /// Flux from the stator face to the limb tip [Wb].
+    pub flux_wb: f64,
+    /// Its share ½·u²·∂G/∂θh of the propeller torque [N·m].
+    pub propeller_torque_nm: f64,
+}
+
 /// The solved network at one state.
 #[derive(Debug, Clone, PartialEq)]
 pub struct NetworkSolution {
@@ -288,6 +307,30 @@ impl ReluctanceNetwork {
         } else {
             Err(Error::NonFinite { what: "torque" })
         }
+    }
+
+    /// Every air-gap element at `s`, with its flux and its share of the propeller torque
+    /// ½·u²·∂G/∂θh (their sum is [`Self::propeller_torque_nm`]): the branches to set beside the
+    /// mesh level's field on the gap ([`crate::MeshModel::gap_field`]).
+    pub fn gap_contributions(&self, s: &AngleState) -> Result<Vec<GapContribution>, Error> {
+        let (gaps, _, sol) = self.solve_at(s, true)?;
+        let (nodes, psi) = (self.fixed.nodes, &sol.psi);
+        Ok(gaps
+            .iter()
+            .map(|e| {
+                let [(a, wa), (b, wb)] = nodes.stator_face(e.face, e.pole);
+                let u = wa * psi[a] + wb * psi[b] - psi[nodes.tip(e.limb)];
+                GapContribution {
+                    pole: e.pole,
+                    limb: e.limb,
+                    face: e.face,
+                    face_offset_rad: self.gap.faces[e.face].offset_rad,
+                    permeance: e.g,
+                    flux_wb: e.g * u,
+                    propeller_torque_nm: 0.5 * u * u * e.dg_h,
+                }
+            })
+            .collect())
     }
 
     /// The gap elements at `s` (see [`Self::gap_elements`] for `propeller_only`), the number of

@@ -457,3 +457,39 @@ fn azimuth_rule_moves_a_small_gap_high_n_design_toward_the_converged_torque() {
         "fixed {t_fixed}, rule {t_rule}, 480 cells {t_ref}"
     );
 }
+
+#[test]
+fn gap_field_closes_the_flux_and_splits_the_sphere_torque() {
+    // ∇·B = 0: the flux out of the gap's middle sphere, which encloses the rotor, is zero; its
+    // faces' Maxwell-stress torques sum to that sphere's torque; and the flux into the rotor
+    // alternates in sign with the poles' polarity (pole k north for even k)
+    let m = model(MeshResolution::coarse());
+    let s = pose(0.0, 22.5, 10.0);
+    let f = m.gap_field(&s).unwrap();
+    let net: f64 = f.faces.iter().map(|q| q.flux_wb).sum();
+    let gross: f64 = f.faces.iter().map(|q| q.flux_wb.abs()).sum();
+    assert!(net.abs() < 1e-4 * gross, "net {net:e} of {gross:e} Wb");
+    let sphere = m.grid().gap_cells / 2 - 1;
+    let t = f.solution.sphere_torques_nm[sphere];
+    for (k, tk) in t.iter().enumerate() {
+        let sum: f64 = f.faces.iter().map(|q| q.torque_nm[k]).sum();
+        assert!(
+            (sum - tk).abs() <= 1e-12 * tk.abs().max(1e-9),
+            "{k}: {sum} vs {tk}"
+        );
+    }
+    let g = geometry();
+    let (n, p) = (g.pole_count, g.pitch_rad);
+    let mut into_rotor = vec![0.0; n];
+    for q in &f.faces {
+        let k = (((q.azimuth_rad - s.theta_m_rad) / p)
+            .round()
+            .rem_euclid(n as f64)) as usize
+            % n;
+        into_rotor[k] -= q.flux_wb;
+    }
+    for (k, phi) in into_rotor.iter().enumerate() {
+        let north = k % 2 == 0;
+        assert_eq!(*phi > 0.0, north, "pole {k}: {phi:e} Wb into the rotor");
+    }
+}

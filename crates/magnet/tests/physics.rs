@@ -524,3 +524,42 @@ fn fork_torque_is_zero_at_alpha_zero_odd_in_alpha_and_restoring() {
         }
     }
 }
+
+#[test]
+fn gap_contributions_obey_kirchhoff_at_the_limb_tips_and_sum_to_the_torque() {
+    // at every limb tip, the flux the air-gap elements bring in leaves through the limb steel
+    // and the limb-to-limb leakage; their torque shares sum to the propeller torque
+    use rmct_magnet::network::BranchKind;
+    let n = net(&linear(proto(), 1000.0));
+    let k = n.pole_count();
+    for (tw, a) in [(0.05, 0.0), (0.3, 0.0), (0.2, 0.5)] {
+        let s = AngleState::from_twist(tw, 0.4, a);
+        let parts = n.gap_contributions(&s).unwrap();
+        let sol = n.evaluate(&s).unwrap();
+        let mut balance = vec![0.0; k];
+        for c in &parts {
+            balance[c.limb] += c.flux_wb;
+        }
+        let mut scale = 0.0f64;
+        for b in &sol.branches {
+            match b.kind {
+                BranchKind::Limb(j) => balance[j] -= b.flux_wb,
+                BranchKind::LimbLeakage(j) => {
+                    balance[j] -= b.flux_wb;
+                    balance[(j + 1) % k] += b.flux_wb;
+                }
+                _ => {}
+            }
+            scale = scale.max(b.flux_wb.abs());
+        }
+        for (j, r) in balance.iter().enumerate() {
+            assert!(
+                r.abs() < 1e-9 * scale,
+                "twist {tw}: limb {j} off by {r:e} Wb"
+            );
+        }
+        let sum: f64 = parts.iter().map(|c| c.propeller_torque_nm).sum();
+        let t = n.propeller_torque_nm(&s).unwrap();
+        assert!((sum - t).abs() <= 1e-12 * t.abs(), "{sum} vs {t}");
+    }
+}

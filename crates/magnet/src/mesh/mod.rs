@@ -244,6 +244,17 @@ impl MeshModel {
         psi: &mut Vec<f64>,
         mu_start: &mut Vec<f64>,
     ) -> Result<MeshSolution, Error> {
+        self.evaluate_system(s, psi, mu_start)
+            .map(|(solution, _)| solution)
+    }
+
+    /// [`Self::evaluate_from`], with the system of the last linear solve.
+    fn evaluate_system(
+        &self,
+        s: &AngleState,
+        psi: &mut Vec<f64>,
+        mu_start: &mut Vec<f64>,
+    ) -> Result<(MeshSolution, System), Error> {
         if !(s.theta_m_rad.is_finite() && s.theta_h_rad.is_finite() && s.alpha_rad.is_finite()) {
             return Err(Error::NonFinite {
                 what: "angle state",
@@ -274,7 +285,7 @@ impl MeshModel {
                 what: "mesh torque or co-energy",
             });
         }
-        Ok(MeshSolution {
+        let solution = MeshSolution {
             torques,
             rotor_torque_nm: [t.x, t.y, t.z],
             sphere_torques_nm: spheres.iter().map(|v| [v.x, v.y, v.z]).collect(),
@@ -283,7 +294,8 @@ impl MeshModel {
             saturation_iterations,
             steel_max_b_t,
             unknowns: self.grid.cells(),
-        })
+        };
+        Ok((solution, sys))
     }
 
     /// Solves the mesh at every pose of `poses`, in order, the poses in parallel (rayon), each
@@ -628,6 +640,26 @@ impl MeshModel {
     /// Maxwell-stress torque on the rotor on each of the gap's interior layer faces.
     fn maxwell_torques(&self, psi: &[f64], sys: &System) -> Vec<Vector3<f64>> {
         let gr = &self.grid;
+        (gr.gap_first + 1..gr.gap_first + gr.gap_cells)
+            .map(|m| {
+                let mut total = Vector3::zeros();
+                self.maxwell_faces(psi, sys, m, |_, _, _, dt| total += dt);
+                total
+            })
+            .collect()
+    }
+
+    /// The Maxwell stress on the interior gap sphere at radial face index `m`, face by face:
+    /// calls `f(it, ip, Φ, dT)` with the face's radial flux Φ = B_r·A [Wb] (outwards) and its
+    /// torque on the rotor dT = r·e_r × B_t·B_r·A/μ0 [N·m] (world axes).
+    fn maxwell_faces(
+        &self,
+        psi: &[f64],
+        sys: &System,
+        m: usize,
+        mut f: impl FnMut(usize, usize, f64, Vector3<f64>),
+    ) {
+        let gr = &self.grid;
         let (nt, np) = (gr.n_theta(), gr.n_phi);
         let dphi = gr.dphi();
         let h_tan = |ir: usize, it: usize, ip: usize| -> (f64, f64) {
@@ -641,35 +673,79 @@ impl MeshModel {
                 / (rc * gr.tc(it).sin() * 2.0 * dphi);
             (ht, hp)
         };
-        let mut out = Vec::new();
-        for m in gr.gap_first + 1..gr.gap_first + gr.gap_cells {
-            let mut total = Vector3::zeros();
-            let rf = gr.r[m];
-            for it in 0..nt {
-                let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
-                let tc = gr.tc(it);
-                let a = rf * rf * (t0.cos() - t1.cos()) * dphi;
-                for ip in 0..np {
-                    let i = gr.index(m - 1, it, ip);
-                    let j = gr.index(m, it, ip);
-                    let flux = sys.k.g_r[i] * (psi[i] - psi[j] + sys.e_r[i]);
-                    let b_r = flux / a;
-                    let (ht0, hp0) = h_tan(m - 1, it, ip);
-                    let (ht1, hp1) = h_tan(m, it, ip);
-                    let b_t = MU0 * 0.5 * (ht0 + ht1);
-                    let b_p = MU0 * 0.5 * (hp0 + hp1);
-                    let pc = (ip as f64 + 0.5) * dphi;
-                    let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
-                    let e_t = Vector3::new(ct * cp, ct * sp, -st);
-                    let e_p = Vector3::new(-sp, cp, 0.0);
-                    // r e_r × (B_θ e_θ + B_φ e_φ) = r (B_θ e_φ − B_φ e_θ)
-                    total += (e_p * b_t - e_t * b_p) * (b_r * rf * a / MU0);
-                }
+        let rf = gr.r[m];
+        for it in 0..nt {
+            let (t0, t1) = (gr.theta[it], gr.theta[it + 1]);
+            let tc = gr.tc(it);
+            let a = rf * rf * (t0.cos() - t1.cos()) * dphi;
+            for ip in 0..np {
+                let i = gr.index(m - 1, it, ip);
+                let j = gr.index(m, it, ip);
+                let flux = sys.k.g_r[i] * (psi[i] - psi[j] + sys.e_r[i]);
+                let b_r = flux / a;
+                let (ht0, hp0) = h_tan(m - 1, it, ip);
+                let (ht1, hp1) = h_tan(m, it, ip);
+                let b_t = MU0 * 0.5 * (ht0 + ht1);
+                let b_p = MU0 * 0.5 * (hp0 + hp1);
+                let pc = (ip as f64 + 0.5) * dphi;
+                let (st, ct, sp, cp) = (tc.sin(), tc.cos(), pc.sin(), pc.cos());
+                let e_t = Vector3::new(ct * cp, ct * sp, -st);
+                let e_p = Vector3::new(-sp, cp, 0.0);
+                // r e_r × (B_θ e_θ + B_φ e_φ) = r (B_θ e_φ − B_φ e_θ)
+                f(it, ip, flux, (e_p * b_t - e_t * b_p) * (b_r * rf * a / MU0));
             }
-            out.push(total);
         }
-        out
     }
+
+    /// The field on the gap's middle sphere at pose `s`, face by face (the mesh level as a
+    /// microscope: where the flux crosses the gap and where the torque is made, to set beside the
+    /// fast network's branches, [`crate::ReluctanceNetwork::gap_contributions`]). The faces'
+    /// torques sum to that sphere's entry of [`MeshSolution::sphere_torques_nm`].
+    pub fn gap_field(&self, s: &AngleState) -> Result<GapField, Error> {
+        let mut psi = Vec::new();
+        let (solution, sys) = self.evaluate_system(s, &mut psi, &mut Vec::new())?;
+        let gr = &self.grid;
+        let m = gr.gap_first + gr.gap_cells / 2;
+        let mut faces = Vec::with_capacity(gr.n_theta() * gr.n_phi);
+        let dphi = gr.dphi();
+        self.maxwell_faces(&psi, &sys, m, |it, ip, flux, dt| {
+            faces.push(GapFace {
+                polar_rad: gr.tc(it),
+                azimuth_rad: (ip as f64 + 0.5) * dphi,
+                flux_wb: flux,
+                torque_nm: [dt.x, dt.y, dt.z],
+            })
+        });
+        Ok(GapField {
+            radius_m: gr.r[m],
+            faces,
+            solution,
+        })
+    }
+}
+
+/// One face of the gap's middle sphere ([`MeshModel::gap_field`]).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GapFace {
+    /// Polar angle of the face centre from z0 [rad].
+    pub polar_rad: f64,
+    /// Azimuth of the face centre about z0 [rad].
+    pub azimuth_rad: f64,
+    /// Radial flux through the face, outwards [Wb].
+    pub flux_wb: f64,
+    /// Maxwell-stress torque on the rotor through this face, world axes [N·m].
+    pub torque_nm: [f64; 3],
+}
+
+/// The field on the gap's middle sphere ([`MeshModel::gap_field`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct GapField {
+    /// Radius of the sphere [m].
+    pub radius_m: f64,
+    /// Its faces, polar rows outer, azimuth inner.
+    pub faces: Vec<GapFace>,
+    /// The pose's solution.
+    pub solution: MeshSolution,
 }
 
 /// What a sequence of poses carries from one pose to the next ([`MeshModel::evaluate_sequence`]):

@@ -12,6 +12,9 @@
 //! - Network: its air-gap elements ([`ReluctanceNetwork::gap_contributions`]), flux and
 //!   ½·u²·∂G/∂θh, and the pole faces' leakage to the rotor core (no torque) as "own pole, beyond".
 //!
+//! With `PROFILE_CSV=PREFIX`, the mesh level's flux and torque per column of faces along the
+//! azimuth (summed over the polar rows) go to `PREFIX.TWIST.csv`, one file per twist.
+//!
 //! The two splits of the torque are not the same decomposition (virtual work per element against
 //! the stress where the field is), so they agree only as a whole; the flux split is like for like.
 //! Fluxes are signed by the polarity of the limb's own pole (positive into a limb over a north
@@ -83,7 +86,13 @@ fn main() {
         let f = mesh.gap_field(&s).expect("mesh");
         let mut mt = [[0.0f64; 2]; 6];
         let half_face = 0.5 * g.pole_face_span_rad;
+        // the profile along the azimuth, summed over the polar rows: [flux, torque] per column
+        let mut profile = vec![[0.0f64; 2]; mesh.grid().n_phi];
+        let dphi = mesh.grid().dphi();
         for face in &f.faces {
+            let ip = ((face.azimuth_rad / dphi) as usize).min(profile.len() - 1);
+            profile[ip][0] += face.flux_wb;
+            profile[ip][1] += face.torque_nm[2];
             let phi = face.azimuth_rad;
             // the nearest limb (limbs at j·P; the rotor at θh = 0)
             let j = ((phi / p).round() as usize) % n;
@@ -100,6 +109,16 @@ fn main() {
             // outward flux is from the rotor to the stator: the network's is stator → limb
             mt[path][0] -= face.flux_wb * sign(j);
             mt[path][1] += face.torque_nm[2];
+        }
+        if let Ok(path) = std::env::var("PROFILE_CSV") {
+            // one file per twist: azimuth, outward flux and torque per column of faces
+            let mut out = String::from("azimuth_deg,flux_wb,propeller_torque_nm\n");
+            for (ip, v) in profile.iter().enumerate() {
+                let az = (ip as f64 + 0.5) * dphi;
+                out += &format!("{:.4},{:.6e},{:.6e}\n", az.to_degrees(), v[0], v[1]);
+            }
+            let file = format!("{path}.{:.3}.csv", twist.to_degrees());
+            std::fs::write(&file, out).expect("profile file");
         }
         println!(
             "\ntwist {:.3} deg: propeller torque network {:.3} mN·m, mesh {:.3} mN·m (this sphere {:.3})",

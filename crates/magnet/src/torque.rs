@@ -24,7 +24,7 @@ use crate::error::Error;
 use crate::flux_tube::GapModel;
 use crate::geometry::Geometry;
 use crate::material::MU0;
-use crate::network::{BranchKind, FixedNetwork};
+use crate::network::{BranchKind, FixedNetwork, Nodes};
 use crate::solve::{solve_network, SolveOptions};
 use nalgebra::{Rotation3, Vector3};
 use rmct_core::design::{Design, MagneticsDesign};
@@ -103,6 +103,14 @@ struct GapElement {
     dg_m: f64,
     dg_h: f64,
     dg_a: f64,
+}
+
+impl GapElement {
+    /// The MMF u = ψ(stator face) − ψ(limb tip) across the element [A].
+    fn mmf(&self, nodes: Nodes, psi: &[f64]) -> f64 {
+        let [(a, wa), (b, wb)] = nodes.stator_face(self.face, self.pole);
+        wa * psi[a] + wb * psi[b] - psi[nodes.tip(self.limb)]
+    }
 }
 
 /// Step of the central differences at degenerate poses [rad].
@@ -298,8 +306,7 @@ impl ReluctanceNetwork {
         let (nodes, psi) = (self.fixed.nodes, &sol.psi);
         let mut th = 0.0;
         for e in &gaps {
-            let [(a, wa), (b, wb)] = nodes.stator_face(e.face, e.pole);
-            let u = wa * psi[a] + wb * psi[b] - psi[nodes.tip(e.limb)];
+            let u = e.mmf(nodes, psi);
             th += 0.5 * u * u * e.dg_h;
         }
         if th.is_finite() {
@@ -318,8 +325,7 @@ impl ReluctanceNetwork {
         Ok(gaps
             .iter()
             .map(|e| {
-                let [(a, wa), (b, wb)] = nodes.stator_face(e.face, e.pole);
-                let u = wa * psi[a] + wb * psi[b] - psi[nodes.tip(e.limb)];
+                let u = e.mmf(nodes, psi);
                 GapContribution {
                     pole: e.pole,
                     limb: e.limb,

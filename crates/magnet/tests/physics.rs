@@ -528,7 +528,8 @@ fn fork_torque_is_zero_at_alpha_zero_odd_in_alpha_and_restoring() {
 #[test]
 fn gap_contributions_obey_kirchhoff_at_the_limb_tips_and_sum_to_the_torque() {
     // at every limb tip, the flux the air-gap elements bring in leaves through the limb steel
-    // and the limb-to-limb leakage; their torque shares sum to the propeller torque
+    // and the limb-to-limb leakage; their torque shares (∂G/∂θh alone) sum to the propeller
+    // torque of `evaluate`, which differentiates along θm, θh and α at once
     use rmct_magnet::network::BranchKind;
     let n = net(&linear(proto(), 1000.0));
     let k = n.pole_count();
@@ -559,7 +560,7 @@ fn gap_contributions_obey_kirchhoff_at_the_limb_tips_and_sum_to_the_torque() {
             );
         }
         let sum: f64 = parts.iter().map(|c| c.propeller_torque_nm).sum();
-        let t = n.propeller_torque_nm(&s).unwrap();
-        assert!((sum - t).abs() <= 1e-12 * t.abs(), "{sum} vs {t}");
+        let t = sol.torques.propeller_nm;
+        assert!((sum - t).abs() <= 1e-9 * t.abs(), "{sum} vs {t}");
     }
 }

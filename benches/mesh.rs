@@ -3,10 +3,11 @@
 //! fractions, assembly, conjugate gradients and Maxwell stress, with the multigrid
 //! preconditioner (the default) and with MIC(0) (the slower solver), in one run; and one pose
 //! (α = 0, twist 5°) of the prototype with its saturating Roschke steel on the coarse mesh
-//! (`mesh_pose_coarse_roschke`: about 25 linear solves).
+//! (`mesh_pose_coarse_roschke`: about 25 linear solves); and the first pose on the extrapolated
+//! level (`mesh_pose_extrapolated`: the medium mesh and its refinement by 3/2, multigrid).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{AngleState, Design};
-use rmct_magnet::{Geometry, MeshModel, MeshResolution, MeshSolver};
+use rmct_magnet::{Geometry, MeshLevelModel, MeshLevelSpec, MeshModel, MeshResolution, MeshSolver};
 
 const FEM_DESIGN: &str = include_str!("../geometry/fem_n4.toml");
 const PROTOTYPE: &str = include_str!("../geometry/chocron2014.toml");
@@ -31,6 +32,10 @@ fn mesh_pose(c: &mut Criterion) {
             });
         }
     }
+    let x = MeshLevelModel::new(g.clone(), MeshLevelSpec::extrapolated()).unwrap();
+    group.bench_function("mesh_pose_extrapolated", |b| {
+        b.iter(|| x.evaluate(&s).unwrap())
+    });
     let d = Design::from_toml_str(PROTOTYPE).unwrap();
     let g = Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap();
     assert!(!g.steel.is_linear());

@@ -44,6 +44,8 @@ pub enum Level {
     Medium,
     /// Fine mesh.
     Fine,
+    /// The extrapolation of the medium mesh and its refinement by 3/2.
+    Extrapolated,
 }
 
 /// Runs `studies audit`.
@@ -60,6 +62,7 @@ pub fn execute(args: &AuditArgs) -> anyhow::Result<ExitCode> {
             Level::Coarse => MeshLevel::Coarse,
             Level::Medium => MeshLevel::Medium,
             Level::Fine => MeshLevel::Fine,
+            Level::Extrapolated => MeshLevel::Extrapolated,
         }),
         jobs,
         resume: args.resume,

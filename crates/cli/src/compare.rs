@@ -59,14 +59,19 @@ pub enum MeshLevel {
     Medium,
     /// Fine mesh (convergence study).
     Fine,
+    /// The Richardson extrapolation of the medium mesh and its refinement by 3/2 (the
+    /// first-order bias removed; about 5× the medium mesh's time).
+    Extrapolated,
 }
 
 impl MeshLevel {
-    fn resolution(self) -> rmct_study::model::models::MeshResolution {
+    fn spec(self) -> rmct_study::model::fidelity::MeshLevel {
+        use rmct_study::model::fidelity::MeshLevel as L;
         match self {
-            MeshLevel::Coarse => rmct_study::model::models::MeshResolution::coarse(),
-            MeshLevel::Medium => rmct_study::model::models::MeshResolution::medium(),
-            MeshLevel::Fine => rmct_study::model::models::MeshResolution::fine(),
+            MeshLevel::Coarse => L::Coarse,
+            MeshLevel::Medium => L::Medium,
+            MeshLevel::Fine => L::Fine,
+            MeshLevel::Extrapolated => L::Extrapolated,
         }
     }
 }
@@ -83,7 +88,7 @@ pub enum Fidelity {
 }
 
 fn side(path: &Path, kind: CouplingKind, mesh: Option<MeshLevel>) -> anyhow::Result<Side> {
-    let level = mesh.map(|l| (l.resolution(), format!("{l:?}")));
+    let level = mesh.map(|l| (l.spec().spec(), format!("{l:?}")));
     Ok(Side::from_file(
         path,
         kind,

@@ -68,7 +68,9 @@ pub fn execute(a: &TorqueArgs) -> anyhow::Result<ExitCode> {
             );
             rmct_study::model::models::build_mesh_coupling(
                 &loaded.design,
-                rmct_study::model::models::MeshResolution::default_level(),
+                rmct_magnet::MeshLevelSpec::Single(
+                    rmct_study::model::models::MeshResolution::default_level(),
+                ),
             )?
         }
         law => law?,

@@ -50,6 +50,7 @@ pub use geometry::Geometry;
 pub use mass::{mass_properties, Densities, MassProperties};
 pub use material::Steel;
 pub use mesh::grid::MeshResolution;
+pub use mesh::richardson::{MeshLevelModel, MeshLevelSpec};
 pub use mesh::{
     GapFace, GapField, MeshCoupling, MeshModel, MeshSolution, MeshSolver, MeshWarmStart,
 };

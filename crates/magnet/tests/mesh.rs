@@ -493,3 +493,99 @@ fn gap_field_closes_the_flux_and_splits_the_sphere_torque() {
         assert_eq!(*phi > 0.0, north, "pole {k}: {phi:e} Wb into the rotor");
     }
 }
+
+/// A family refined by one ratio keeps the grid's shape: `refined(1)` is the preset itself, and
+/// the medium mesh refined by 3/2 has 6 gap layers (4 × 3/2) and about (3/2)³ times the cells
+/// (the counts are rounded up per region).
+#[test]
+fn a_refined_family_scales_every_direction_by_one_ratio() {
+    use rmct_magnet::mesh::grid::Grid;
+    let g = geometry();
+    let m = MeshResolution::medium();
+    assert_eq!(Grid::new(&g, &m.refined(1.0)), Grid::new(&g, &m));
+    let (a, b) = (Grid::new(&g, &m), Grid::new(&g, &m.refined(2.0 / 3.0)));
+    assert_eq!(b.gap_cells, 6);
+    for (na, nb) in [
+        (a.n_r(), b.n_r()),
+        (a.n_theta(), b.n_theta()),
+        (a.n_phi, b.n_phi),
+    ] {
+        let q = nb as f64 / na as f64;
+        assert!((1.35..=1.65).contains(&q), "{na} -> {nb}: {q}");
+    }
+    let q = b.cells() as f64 / a.cells() as f64;
+    assert!(
+        (3.0..=3.9).contains(&q),
+        "cells {} -> {}: {q}",
+        a.cells(),
+        b.cells()
+    );
+}
+
+/// The extrapolated level (the medium mesh and its refinement by 3/2, Richardson at the first
+/// order of the rounded edges) against the 24 FEM poses: its RMS is less than half the medium
+/// mesh's (7.2 %), the peak within 2 %, the stiffness 0–5° within 5 %, the fork torque at
+/// α = 30° within 5 % (no calibration: the order is the mixing rule's).
+#[test]
+fn the_extrapolated_level_removes_the_first_order_bias() {
+    use rmct_magnet::{MeshLevelModel, MeshLevelSpec};
+    let table = fem_table();
+    let poses: Vec<AngleState> = table
+        .iter()
+        .map(|(p, _, _)| pose(p[0], p[1], p[2]))
+        .collect();
+    let x = MeshLevelModel::new(geometry(), MeshLevelSpec::extrapolated()).unwrap();
+    let t: Vec<_> = x
+        .evaluate_poses(&poses)
+        .into_iter()
+        .map(|r| r.unwrap().torques)
+        .collect();
+    let medium = model(MeshResolution::medium());
+    let tm: Vec<_> = medium
+        .evaluate_poses(&poses)
+        .into_iter()
+        .map(|r| r.unwrap().torques.propeller_nm)
+        .collect();
+    let fem_peak = table.iter().fold(0.0f64, |a, r| a.max(r.1.abs()));
+    let rms = |v: &mut dyn Iterator<Item = f64>| {
+        let e: Vec<f64> = v.zip(&table).map(|(a, r)| (a - r.1).powi(2)).collect();
+        100.0 * (e.iter().sum::<f64>() / e.len() as f64).sqrt() / fem_peak
+    };
+    let rx = rms(&mut t.iter().map(|t| t.propeller_nm));
+    let rm = rms(&mut tm.iter().copied());
+    eprintln!("RMS extrapolated {rx:.2} %, medium {rm:.2} % of the FEM peak");
+    assert!(rx <= 0.5 * rm && rx <= 3.5, "RMS {rx} % (medium {rm} %)");
+    let curve = |a: f64, fem: bool| {
+        let mut c: Vec<(f64, f64)> = table
+            .iter()
+            .zip(&t)
+            .filter(|(r, _)| r.0[0] == a && r.0[1] == 0.0)
+            .map(|(r, t)| (r.0[2], if fem { r.1 } else { t.propeller_nm }))
+            .collect();
+        c.sort_by(|x, y| x.0.total_cmp(&y.0));
+        c
+    };
+    let (fp, _) = parabola_peak(&curve(0.0, true));
+    let (xp, _) = parabola_peak(&curve(0.0, false));
+    eprintln!("peak {xp:.4} (FEM {fp:.4})");
+    assert!((xp - fp).abs() <= 0.02 * fp, "peak {xp} vs {fp}");
+    for a in [0.0, 30.0] {
+        let k = |c: Vec<(f64, f64)>| (c[1].1 - c[0].1) / (c[1].0 - c[0].0).to_radians();
+        let (kf, kx) = (k(curve(a, true)), k(curve(a, false)));
+        eprintln!("α {a}: secant stiffness {kx:.4} (FEM {kf:.4}) N·m/rad");
+        assert!(
+            (kx - kf).abs() <= 0.05 * kf,
+            "α {a}: stiffness {kx} vs {kf}"
+        );
+    }
+    for (r, t) in table.iter().zip(&t).filter(|(r, _)| r.0[0] == 30.0) {
+        let err = (t.fork_nm - r.2) / r.2;
+        assert!(
+            err.abs() <= 0.05,
+            "fork at {:?}: {} vs {}",
+            r.0,
+            t.fork_nm,
+            r.2
+        );
+    }
+}

@@ -60,6 +60,12 @@ pub struct MeshResolution {
     /// a gap layer, t_g = (R_i − R_s)/`gap_cells` (polar size t_g/R_i), and grow by at most
     /// [`EDGE_GROWTH`] per cell to `radial_step_m` and `polar_step_rad`. `false`: uniform.
     pub graded: bool,
+    /// Scale of the sizes that no field above sets, relative to the presets (1 for them): the
+    /// graded cells grow by 1 + (`EDGE_GROWTH` − 1)·`scale` per cell, the far air and the polar
+    /// caps by 1 + (`FAR_GROWTH` − 1)·`scale`, and the core has cells of r_c/4·`scale`. A family
+    /// [`MeshResolution::refined`] by one ratio in every direction keeps the grid's shape, so
+    /// its error follows one power of the ratio ([`crate::mesh::richardson`]).
+    pub scale: f64,
 }
 
 impl MeshResolution {
@@ -76,6 +82,7 @@ impl MeshResolution {
             azimuth_cell_of_gap: 1.6,
             samples: 3,
             graded: true,
+            scale: 1.0,
         }
     }
     /// Medium mesh: 4 gap layers, 1.2 mm, 2.5°, 120 azimuthal cells (at least 30 per pitch, and
@@ -90,6 +97,26 @@ impl MeshResolution {
             azimuth_cell_of_gap: 0.8,
             samples: 3,
             graded: true,
+            scale: 1.0,
+        }
+    }
+    /// This resolution with every cell size multiplied by `s` (< 1 refines): the gap layers,
+    /// the radial, polar and azimuthal steps, the edge cells and the growth rates of the grading
+    /// (through `scale`), so every direction is refined by the one ratio 1/s. The gap layers are
+    /// rounded to a whole number: choose `s` with `gap_cells`/s whole (from the medium mesh's
+    /// 4 layers, s = 2/3 and 4/9 give 6 and 9) for an exact family.
+    pub fn refined(&self, s: f64) -> Self {
+        let n = |c: usize| ((c as f64 / s).round() as usize).max(1);
+        Self {
+            gap_cells: n(self.gap_cells).max(2),
+            radial_step_m: self.radial_step_m * s,
+            polar_step_rad: self.polar_step_rad * s,
+            azimuth_cells: n(self.azimuth_cells),
+            cells_per_pitch: n(self.cells_per_pitch),
+            azimuth_cell_of_gap: self.azimuth_cell_of_gap * s,
+            samples: self.samples,
+            graded: self.graded,
+            scale: self.scale * s,
         }
     }
     /// Azimuthal cells of the grid of a geometry: the largest of `azimuth_cells`,
@@ -128,6 +155,7 @@ impl MeshResolution {
             azimuth_cell_of_gap: 0.53,
             samples: 3,
             graded: true,
+            scale: 1.0,
         }
     }
 }
@@ -174,13 +202,14 @@ fn push_graded(v: &mut Vec<f64>, to: f64, h: impl Fn(f64) -> f64) {
 }
 
 /// Local size: `fine` at the distance 0 from the nearest of `keys`, growing by `EDGE_GROWTH`
-/// per cell (linearly in the distance), at most `coarse`.
-fn edge_size(x: f64, keys: &[f64], fine: f64, coarse: f64) -> f64 {
+/// per cell (linearly in the distance; at a family's `scale`, by 1 + (`EDGE_GROWTH` − 1)·`scale`),
+/// at most `coarse`.
+fn edge_size(x: f64, keys: &[f64], fine: f64, coarse: f64, scale: f64) -> f64 {
     let d = keys
         .iter()
         .map(|k| (x - k).abs())
         .fold(f64::INFINITY, f64::min);
-    (fine + (EDGE_GROWTH - 1.0) * d).min(coarse)
+    (fine + (EDGE_GROWTH - 1.0) * scale * d).min(coarse)
 }
 
 fn push_uniform(v: &mut Vec<f64>, to: f64, step: f64) {
@@ -215,12 +244,13 @@ impl Grid {
         let ri = g.pole_face_radius_m;
         let r_max = carrier_max_radius(g);
         let mut r = vec![0.0];
-        push_uniform(&mut r, rc, 0.25 * rc);
+        push_uniform(&mut r, rc, 0.25 * rc * res.scale);
+        let far_growth = 1.0 + (FAR_GROWTH - 1.0) * res.scale;
         let gap_cells = res.gap_cells.max(2);
         let edge_r = (ri - rs) / gap_cells as f64;
         if res.graded {
             push_graded(&mut r, rs, |x| {
-                edge_size(x, &[rs], edge_r, res.radial_step_m)
+                edge_size(x, &[rs], edge_r, res.radial_step_m, res.scale)
             });
         } else {
             push_uniform(&mut r, rs, res.radial_step_m);
@@ -232,14 +262,14 @@ impl Grid {
         r.push(ri);
         if res.graded {
             push_graded(&mut r, r_max, |x| {
-                edge_size(x, &[ri], edge_r, res.radial_step_m)
+                edge_size(x, &[ri], edge_r, res.radial_step_m, res.scale)
             });
         } else {
             push_uniform(&mut r, r_max, res.radial_step_m);
         }
         let far = FAR_FACTOR * r_max;
         let first = r[r.len() - 1] - r[r.len() - 2];
-        for s in growing(far - r_max, first * FAR_GROWTH, FAR_GROWTH) {
+        for s in growing(far - r_max, first * far_growth, far_growth) {
             let last = *r.last().expect("r");
             r.push(last + s);
         }
@@ -256,7 +286,7 @@ impl Grid {
             let keys = edge_latitudes(g);
             let fine = (edge_r / ri).min(res.polar_step_rad);
             push_graded(&mut lat, band, |x| {
-                edge_size(x, &keys, fine, res.polar_step_rad)
+                edge_size(x, &keys, fine, res.polar_step_rad, res.scale)
             });
         } else {
             let n_band = (band / res.polar_step_rad).ceil().max(1.0) as usize;
@@ -266,7 +296,7 @@ impl Grid {
         }
         let step = lat[lat.len() - 1] - lat[lat.len() - 2];
         if band < half_pi - 1e-12 {
-            for s in growing(half_pi - band, step * FAR_GROWTH, FAR_GROWTH) {
+            for s in growing(half_pi - band, step * far_growth, far_growth) {
                 let last = *lat.last().expect("lat");
                 lat.push(last + s);
             }

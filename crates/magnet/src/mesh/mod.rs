@@ -151,10 +151,14 @@ impl MeshModel {
     /// saturating: [`Self::evaluate_warm`]).
     pub fn new(geometry: Geometry, resolution: MeshResolution) -> Result<Self, Error> {
         let steel = geometry.steel;
-        if resolution.azimuth_cells < 8 || resolution.samples == 0 {
+        if resolution.azimuth_cells < 8
+            || resolution.samples == 0
+            || !(resolution.scale.is_finite() && resolution.scale > 0.0)
+        {
             return Err(Error::InvalidOption {
                 key: "mesh resolution".into(),
-                message: "needs at least 8 azimuthal cells and one sample line".into(),
+                message: "needs at least 8 azimuthal cells, one sample line and a positive scale"
+                    .into(),
             });
         }
         let grid = Grid::new(&geometry, &resolution);
@@ -817,8 +821,8 @@ impl System {
 /// shows them); [`MeshModel::evaluate`] gives the error itself.
 #[derive(Debug, Clone)]
 pub struct MeshCoupling {
-    /// The model.
-    pub model: MeshModel,
+    /// The model (one grid, or the extrapolation of two).
+    pub model: richardson::MeshLevelModel,
 }
 
 impl rmct_core::CouplingLaw for MeshCoupling {
@@ -826,7 +830,7 @@ impl rmct_core::CouplingLaw for MeshCoupling {
         "mesh"
     }
     fn pole_count(&self) -> u32 {
-        self.model.geometry.pole_count as u32
+        self.model.geometry().pole_count as u32
     }
     fn torques(&self, s: &AngleState) -> CouplingTorques {
         self.model.evaluate(s).map_or(

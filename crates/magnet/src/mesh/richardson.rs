@@ -6,10 +6,22 @@
 //!
 //! with h = n^(−1/3), n the grid's cell count (the representative size of a 3-D grid refined in
 //! every direction at once).
+//!
+//! The formula holds for two grids of one family, one grid refined by one ratio in every
+//! direction ([`MeshResolution::refined`]); the presets coarse, medium and fine are not such a
+//! family (docs/models.md, "Richardson extrapolation"). The extrapolated level
+//! ([`MeshLevelSpec::extrapolated`]) pairs the medium mesh with the medium mesh refined by 3/2
+//! (s = 2/3: 6 gap layers instead of 4), at the order 1 of the rounded edges; the order is the
+//! mixing rule's, not fitted to any table.
 
+use super::grid::MeshResolution;
 use super::{MeshModel, MeshSolution};
 use crate::error::Error;
+use crate::geometry::Geometry;
 use rmct_core::{AngleState, CouplingTorques};
+
+/// Cell-size ratio of the extrapolated level's finer grid to its coarser one (the medium mesh).
+pub const EXTRAPOLATED_REFINEMENT: f64 = 2.0 / 3.0;
 
 /// The O(h) Richardson extrapolation of `fine` (at cell size `h_fine`) and `coarse` (at
 /// `h_coarse` > `h_fine`) to h = 0.
@@ -51,15 +63,108 @@ impl Richardson {
     ) -> Result<(CouplingTorques, MeshSolution, MeshSolution), Error> {
         let c = self.coarse.evaluate(s)?;
         let f = self.fine.evaluate(s)?;
+        let t = self.combine(&c, &f).torques;
+        Ok((t, c, f))
+    }
+
+    /// The extrapolation of the two levels' solutions at one pose, as one solution: torques,
+    /// rotor torque and co-energy extrapolated; the spheres' torques, the saturation's |B| of the
+    /// finer grid; iterations and unknowns of both.
+    pub fn combine(&self, c: &MeshSolution, f: &MeshSolution) -> MeshSolution {
         let (hc, hf) = (cell_size(&self.coarse), cell_size(&self.fine));
         let x = |a: f64, b: f64| extrapolate(a, hc, b, hf);
-        let t = CouplingTorques {
-            motor_nm: x(c.torques.motor_nm, f.torques.motor_nm),
-            propeller_nm: x(c.torques.propeller_nm, f.torques.propeller_nm),
-            fork_nm: x(c.torques.fork_nm, f.torques.fork_nm),
-            rotor_force_n: [0.0; 3],
-        };
-        Ok((t, c, f))
+        MeshSolution {
+            torques: CouplingTorques {
+                motor_nm: x(c.torques.motor_nm, f.torques.motor_nm),
+                propeller_nm: x(c.torques.propeller_nm, f.torques.propeller_nm),
+                fork_nm: x(c.torques.fork_nm, f.torques.fork_nm),
+                rotor_force_n: [0.0; 3],
+            },
+            rotor_torque_nm: [0, 1, 2].map(|k| x(c.rotor_torque_nm[k], f.rotor_torque_nm[k])),
+            sphere_torques_nm: f.sphere_torques_nm.clone(),
+            coenergy_j: x(c.coenergy_j, f.coenergy_j),
+            iterations: c.iterations + f.iterations,
+            saturation_iterations: c.saturation_iterations + f.saturation_iterations,
+            steel_max_b_t: f.steel_max_b_t,
+            unknowns: c.unknowns + f.unknowns,
+        }
+    }
+}
+
+/// What a mesh level solves: one grid, or the [`Richardson`] extrapolation of two grids of one
+/// family.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum MeshLevelSpec {
+    /// One grid.
+    Single(MeshResolution),
+    /// The extrapolation of `coarse` and its refinement `fine` (a grid of the same family).
+    Extrapolated {
+        /// The coarser grid.
+        coarse: MeshResolution,
+        /// The finer grid.
+        fine: MeshResolution,
+    },
+}
+
+impl MeshLevelSpec {
+    /// The extrapolated level: the medium mesh and its refinement by 1/[`EXTRAPOLATED_REFINEMENT`]
+    /// in every direction (module doc).
+    pub fn extrapolated() -> Self {
+        let m = MeshResolution::medium();
+        Self::Extrapolated {
+            coarse: m,
+            fine: m.refined(EXTRAPOLATED_REFINEMENT),
+        }
+    }
+}
+
+/// A mesh level of one geometry, built from a [`MeshLevelSpec`].
+#[derive(Debug, Clone)]
+pub enum MeshLevelModel {
+    /// One grid.
+    Single(Box<MeshModel>),
+    /// Two grids and their extrapolation.
+    Extrapolated(Box<Richardson>),
+}
+
+impl MeshLevelModel {
+    /// The level of `geometry` at `spec`.
+    pub fn new(geometry: Geometry, spec: MeshLevelSpec) -> Result<Self, Error> {
+        Ok(match spec {
+            MeshLevelSpec::Single(r) => Self::Single(Box::new(MeshModel::new(geometry, r)?)),
+            MeshLevelSpec::Extrapolated { coarse, fine } => {
+                Self::Extrapolated(Box::new(Richardson::new(
+                    MeshModel::new(geometry.clone(), coarse)?,
+                    MeshModel::new(geometry, fine)?,
+                )?))
+            }
+        })
+    }
+
+    /// The geometry.
+    pub fn geometry(&self) -> &Geometry {
+        match self {
+            Self::Single(m) => m.geometry(),
+            Self::Extrapolated(r) => r.fine.geometry(),
+        }
+    }
+
+    /// The solution at pose `s` (the extrapolated one for a pair, [`Richardson::combine`]).
+    pub fn evaluate(&self, s: &AngleState) -> Result<MeshSolution, Error> {
+        match self {
+            Self::Single(m) => m.evaluate(s),
+            Self::Extrapolated(r) => {
+                let c = r.coarse.evaluate(s)?;
+                let f = r.fine.evaluate(s)?;
+                Ok(r.combine(&c, &f))
+            }
+        }
+    }
+
+    /// [`Self::evaluate`] at every pose, in parallel (rayon).
+    pub fn evaluate_poses(&self, poses: &[AngleState]) -> Vec<Result<MeshSolution, Error>> {
+        use rayon::prelude::*;
+        poses.par_iter().map(|s| self.evaluate(s)).collect()
     }
 }
 

@@ -78,19 +78,30 @@ pub enum MeshLevel {
     Medium,
     /// `MeshResolution::fine` (convergence checks).
     Fine,
+    /// The Richardson extrapolation of the medium mesh and its refinement by 3/2 in every
+    /// direction (`MeshLevelSpec::extrapolated`: the first-order bias removed, about 5× the
+    /// medium mesh's time).
+    Extrapolated,
 }
 
 impl Named for MeshLevel {
-    const ALL: &'static [Self] = &[MeshLevel::Coarse, MeshLevel::Medium, MeshLevel::Fine];
+    const ALL: &'static [Self] = &[
+        MeshLevel::Coarse,
+        MeshLevel::Medium,
+        MeshLevel::Fine,
+        MeshLevel::Extrapolated,
+    ];
 }
 
 impl MeshLevel {
-    /// The resolution.
-    pub fn resolution(self) -> rmct_magnet::MeshResolution {
+    /// What the level solves.
+    pub fn spec(self) -> rmct_magnet::MeshLevelSpec {
+        use rmct_magnet::{MeshLevelSpec, MeshResolution};
         match self {
-            MeshLevel::Coarse => rmct_magnet::MeshResolution::coarse(),
-            MeshLevel::Medium => rmct_magnet::MeshResolution::medium(),
-            MeshLevel::Fine => rmct_magnet::MeshResolution::fine(),
+            MeshLevel::Coarse => MeshLevelSpec::Single(MeshResolution::coarse()),
+            MeshLevel::Medium => MeshLevelSpec::Single(MeshResolution::medium()),
+            MeshLevel::Fine => MeshLevelSpec::Single(MeshResolution::fine()),
+            MeshLevel::Extrapolated => MeshLevelSpec::extrapolated(),
         }
     }
     /// `true` for the default (kept out of `study.json`).
@@ -103,7 +114,7 @@ impl MeshLevel {
 /// torques; [`MeshLaw::error`] then says why).
 #[derive(Debug)]
 pub struct MeshLaw {
-    model: rmct_magnet::MeshModel,
+    model: rmct_magnet::MeshLevelModel,
     error: Mutex<Option<rmct_magnet::Error>>,
 }
 
@@ -120,7 +131,7 @@ impl MeshLaw {
         })?;
         let g = rmct_magnet::Geometry::from_design(m)?;
         Ok(Self {
-            model: rmct_magnet::MeshModel::new(g, level.resolution())?,
+            model: rmct_magnet::MeshLevelModel::new(g, level.spec())?,
             error: Mutex::new(None),
         })
     }

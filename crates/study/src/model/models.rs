@@ -100,12 +100,12 @@ fn no_magnetics(design: &Design) -> Error {
 }
 
 /// The mesh level of the design's `[magnetics]` (the second fidelity level of the reluctance
-/// network, `rmct_magnet::mesh`, at `resolution`; `MeshResolution::default_level()` is the
-/// documented default): one solve per call, seconds, for `studies compare`; the sweeps, the
-/// torque map and the dynamic models use the fast network.
+/// network, `rmct_magnet::mesh`, at `level`: one grid, or the extrapolation of two): one solve
+/// per call, seconds, for `studies compare`; the sweeps, the torque map and the dynamic models
+/// use the fast network.
 pub fn build_mesh_coupling(
     design: &Design,
-    resolution: MeshResolution,
+    level: rmct_magnet::MeshLevelSpec,
 ) -> Result<Arc<dyn CouplingLaw>, Error> {
     let m = design.magnetics.as_ref().ok_or_else(|| {
         Error::Unavailable(Unavailable::MissingSection {
@@ -116,7 +116,7 @@ pub fn build_mesh_coupling(
         })
     })?;
     let g = rmct_magnet::Geometry::from_design(m)?;
-    let model = rmct_magnet::MeshModel::new(g, resolution)?;
+    let model = rmct_magnet::MeshLevelModel::new(g, level)?;
     Ok(Arc::new(rmct_magnet::MeshCoupling { model }))
 }
 

@@ -284,12 +284,12 @@ pub fn is_table_file(path: &Path) -> bool {
 
 impl Side {
     /// The side of a file: a torque table (`.csv`, [`Side::table`]), or the design at `path`
-    /// with the coupling law `kind`; a `reluctance` one at the mesh level `mesh` (its
-    /// resolution and the level's name for the label) when given.
+    /// with the coupling law `kind`; a `reluctance` one at the mesh level `mesh` (what it
+    /// solves and the level's name for the label) when given.
     pub fn from_file(
         path: &Path,
         kind: crate::model::models::CouplingKind,
-        mesh: Option<(crate::model::models::MeshResolution, &str)>,
+        mesh: Option<(rmct_magnet::MeshLevelSpec, &str)>,
     ) -> Result<Side, Error> {
         use crate::model::models::{build_coupling, build_mesh_coupling, CouplingKind};
         if is_table_file(path) {

@@ -44,8 +44,9 @@ pub struct CompareArgs {
     #[arg(long, default_value = "network")]
     fidelity: Fidelity,
     /// Resolution of the mesh level: coarse (about 0.1 s per pose at N = 4), medium (the
-    /// default, about 0.3 s) or fine (about 1 s), more at high N; docs/models.md, "Mesh
-    /// reluctance network".
+    /// default, about 0.3 s), fine (about 1 s) or extrapolated (the first-order bias removed
+    /// from two finer meshes, about 5 s), more at high N; docs/models.md, "Mesh reluctance
+    /// network", "Richardson extrapolation".
     #[arg(long, default_value = "medium")]
     mesh: MeshLevel,
 }

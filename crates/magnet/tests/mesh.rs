@@ -522,7 +522,7 @@ fn a_refined_family_scales_every_direction_by_one_ratio() {
     );
 }
 
-/// The extrapolated level (the medium mesh and its refinement by 3/2, Richardson at the first
+/// The extrapolated level (the medium mesh refined by 3/2 and by 9/4, Richardson at the first
 /// order of the rounded edges) against the 24 FEM poses: its RMS is less than half the medium
 /// mesh's (7.2 %), the peak within 2 %, the stiffness 0–5° within 5 %, the fork torque at
 /// α = 30° within 5 % (no calibration: the order is the mixing rule's).
@@ -588,4 +588,43 @@ fn the_extrapolated_level_removes_the_first_order_bias() {
             r.2
         );
     }
+}
+
+/// The prototype near alignment (linear steel μr = 1000, α = 0, twist 2°), where the medium mesh
+/// is outside the asymptotic range: the independent FEM (validation/fem/README.md, 348 000
+/// unknowns) gives 0.0303 N·m, the medium mesh 11 % more. The extrapolated level is within 5 %
+/// of it; an extrapolation from the medium mesh and its refinement by 3/2 would give 21 % less.
+#[test]
+fn the_extrapolated_level_meets_the_fem_near_alignment_on_the_prototype() {
+    use rmct_magnet::{MeshLevelModel, MeshLevelSpec};
+    let src = include_str!("../../../geometry/chocron2014.toml").replacen(
+        "model = \"roschke\"",
+        "model = \"constant\"\nrelative_permeability = { value = 1000.0, source = \"test\" }",
+        1,
+    );
+    let d = Design::from_toml_str(&src).unwrap();
+    let g = Geometry::from_design(d.magnetics.as_ref().unwrap()).unwrap();
+    let s = pose(0.0, 0.0, 2.0);
+    let fem = 0.0303;
+    let medium = MeshModel::new(g.clone(), MeshResolution::medium())
+        .unwrap()
+        .evaluate(&s)
+        .unwrap()
+        .torques
+        .propeller_nm;
+    let x = MeshLevelModel::new(g, MeshLevelSpec::extrapolated())
+        .unwrap()
+        .evaluate(&s)
+        .unwrap()
+        .torques
+        .propeller_nm;
+    eprintln!("twist 2°: extrapolated {x:.5}, medium {medium:.5}, FEM {fem}");
+    assert!(
+        medium > 1.05 * fem,
+        "medium {medium}: the case this test is for"
+    );
+    assert!(
+        (x - fem).abs() <= 0.05 * fem,
+        "extrapolated {x} vs FEM {fem}"
+    );
 }

@@ -10,9 +10,11 @@
 //! The formula holds for two grids of one family, one grid refined by one ratio in every
 //! direction ([`MeshResolution::refined`]); the presets coarse, medium and fine are not such a
 //! family (docs/models.md, "Richardson extrapolation"). The extrapolated level
-//! ([`MeshLevelSpec::extrapolated`]) pairs the medium mesh with the medium mesh refined by 3/2
-//! (s = 2/3: 6 gap layers instead of 4), at the order 1 of the rounded edges; the order is the
-//! mixing rule's, not fitted to any table.
+//! ([`MeshLevelSpec::extrapolated`]) pairs the medium mesh refined by 3/2 and by 9/4 (s = 2/3 and
+//! 4/9: 6 and 9 gap layers instead of 4), at the order 1 of the rounded edges; the order is the
+//! mixing rule's, not fitted to any table. The medium mesh itself is not in the asymptotic range
+//! everywhere (near alignment on the prototype it is 11 % high and its refinement by 3/2 already
+//! within 0.5 % of the FEM), so it is not one of the pair.
 
 use super::grid::MeshResolution;
 use super::{MeshModel, MeshSolution};
@@ -20,8 +22,8 @@ use crate::error::Error;
 use crate::geometry::Geometry;
 use rmct_core::{AngleState, CouplingTorques};
 
-/// Cell-size ratio of the extrapolated level's finer grid to its coarser one (the medium mesh).
-pub const EXTRAPOLATED_REFINEMENT: f64 = 2.0 / 3.0;
+/// Cell sizes of the extrapolated level's two grids relative to the medium mesh (module doc).
+pub const EXTRAPOLATED_SCALES: [f64; 2] = [2.0 / 3.0, 4.0 / 9.0];
 
 /// The O(h) Richardson extrapolation of `fine` (at cell size `h_fine`) and `coarse` (at
 /// `h_coarse` > `h_fine`) to h = 0.
@@ -107,13 +109,13 @@ pub enum MeshLevelSpec {
 }
 
 impl MeshLevelSpec {
-    /// The extrapolated level: the medium mesh and its refinement by 1/[`EXTRAPOLATED_REFINEMENT`]
-    /// in every direction (module doc).
+    /// The extrapolated level: the medium mesh refined in every direction by the
+    /// [`EXTRAPOLATED_SCALES`] (module doc).
     pub fn extrapolated() -> Self {
         let m = MeshResolution::medium();
         Self::Extrapolated {
-            coarse: m,
-            fine: m.refined(EXTRAPOLATED_REFINEMENT),
+            coarse: m.refined(EXTRAPOLATED_SCALES[0]),
+            fine: m.refined(EXTRAPOLATED_SCALES[1]),
         }
     }
 }

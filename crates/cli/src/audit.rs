@@ -44,7 +44,7 @@ pub enum Level {
     Medium,
     /// Fine mesh.
     Fine,
-    /// The extrapolation of the medium mesh and its refinement by 3/2.
+    /// The extrapolation of the medium mesh refined by 3/2 and by 9/4.
     Extrapolated,
 }
 

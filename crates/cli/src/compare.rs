@@ -60,8 +60,8 @@ pub enum MeshLevel {
     Medium,
     /// Fine mesh (convergence study).
     Fine,
-    /// The Richardson extrapolation of the medium mesh and its refinement by 3/2 (the
-    /// first-order bias removed; about 5× the medium mesh's time).
+    /// The Richardson extrapolation of the medium mesh refined by 3/2 and by 9/4 (the
+    /// first-order bias removed; about 24× a medium pose's time).
     Extrapolated,
 }
 

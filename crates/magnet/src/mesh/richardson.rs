@@ -58,15 +58,15 @@ impl Richardson {
         Ok(Self { coarse, fine })
     }
 
-    /// The extrapolated torques at pose `s`, and the two solutions they come from.
+    /// The extrapolated solution at pose `s` ([`Self::combine`]), and the two solutions it comes
+    /// from.
     pub fn evaluate(
         &self,
         s: &AngleState,
-    ) -> Result<(CouplingTorques, MeshSolution, MeshSolution), Error> {
+    ) -> Result<(MeshSolution, MeshSolution, MeshSolution), Error> {
         let c = self.coarse.evaluate(s)?;
         let f = self.fine.evaluate(s)?;
-        let t = self.combine(&c, &f).torques;
-        Ok((t, c, f))
+        Ok((self.combine(&c, &f), c, f))
     }
 
     /// The extrapolation of the two levels' solutions at one pose, as one solution: torques,
@@ -155,11 +155,7 @@ impl MeshLevelModel {
     pub fn evaluate(&self, s: &AngleState) -> Result<MeshSolution, Error> {
         match self {
             Self::Single(m) => m.evaluate(s),
-            Self::Extrapolated(r) => {
-                let c = r.coarse.evaluate(s)?;
-                let f = r.fine.evaluate(s)?;
-                Ok(r.combine(&c, &f))
-            }
+            Self::Extrapolated(r) => r.evaluate(s).map(|(x, _, _)| x),
         }
     }
 

@@ -78,9 +78,9 @@ pub enum MeshLevel {
     Medium,
     /// `MeshResolution::fine` (convergence checks).
     Fine,
-    /// The Richardson extrapolation of the medium mesh and its refinement by 3/2 in every
-    /// direction (`MeshLevelSpec::extrapolated`: the first-order bias removed, about 5× the
-    /// medium mesh's time).
+    /// The Richardson extrapolation of the medium mesh refined by 3/2 and by 9/4 in every
+    /// direction (`MeshLevelSpec::extrapolated`: the first-order bias removed, about 24× a medium
+    /// pose's time).
     Extrapolated,
 }
 

@@ -4,7 +4,7 @@
 //! preconditioner (the default) and with MIC(0) (the slower solver), in one run; and one pose
 //! (α = 0, twist 5°) of the prototype with its saturating Roschke steel on the coarse mesh
 //! (`mesh_pose_coarse_roschke`: about 25 linear solves); and the first pose on the extrapolated
-//! level (`mesh_pose_extrapolated`: the medium mesh and its refinement by 3/2, multigrid).
+//! level (`mesh_pose_extrapolated`: the medium mesh refined by 3/2 and by 9/4, multigrid).
 use criterion::{criterion_group, criterion_main, Criterion};
 use rmct_core::{AngleState, Design};
 use rmct_magnet::{Geometry, MeshLevelModel, MeshLevelSpec, MeshModel, MeshResolution, MeshSolver};
